@@ -1,0 +1,42 @@
+import { requestGpuDevice } from '../src/gpu/requestGpuDevice';
+import { benchSkinning } from './skinning';
+import type { BenchPageResult } from './types';
+
+declare global {
+  interface Window {
+    /** Set when the page has finished: its results, or why it failed. */
+    atlasBench?: { ok: true; result: BenchPageResult } | { ok: false; error: string };
+  }
+}
+
+const log = document.getElementById('log');
+
+async function run(): Promise<BenchPageResult> {
+  const got = await requestGpuDevice(navigator.gpu, {
+    optionalFeatures: ['timestamp-query'],
+    limits: { maxStorageBufferBindingSize: 1 << 30, maxBufferSize: 1 << 30 },
+  });
+  if (!got.ok) throw new Error(got.message);
+  const info = got.adapterInfo;
+  const suites = [await benchSkinning(got.device)];
+  return {
+    adapter: {
+      vendor: info.vendor,
+      architecture: info.architecture,
+      device: info.device,
+      description: info.description,
+    },
+    suites,
+  };
+}
+
+run().then(
+  (result) => {
+    window.atlasBench = { ok: true, result };
+    if (log) log.textContent = JSON.stringify(result, null, 2);
+  },
+  (error: unknown) => {
+    window.atlasBench = { ok: false, error: String(error) };
+    if (log) log.textContent = String(error);
+  },
+);

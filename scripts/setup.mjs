@@ -1,0 +1,28 @@
+// First step of `npm start`, `npm test` and `npm run bench`: installs the npm packages from the
+// lockfile when they are missing or stale, then builds the wasm module. Uses only Node built-ins,
+// so it runs on a fresh clone.
+import { spawnSync } from 'node:child_process';
+import { createHash } from 'node:crypto';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+
+const root = new URL('..', import.meta.url).pathname;
+const lock = join(root, 'package-lock.json');
+const stamp = join(root, 'node_modules', '.atlas-lock.sha256');
+const want = createHash('sha256').update(readFileSync(lock)).digest('hex');
+
+function run(command, args) {
+  const r = spawnSync(command, args, { cwd: root, stdio: 'inherit' });
+  if (r.error?.code === 'ENOENT') {
+    console.error(`${command} not found: see README.md, "Prerequisites".`);
+    process.exit(1);
+  }
+  if (r.status !== 0) process.exit(r.status ?? 1);
+}
+
+if (!existsSync(stamp) || readFileSync(stamp, 'utf8') !== want) {
+  console.log('Installing npm packages from package-lock.json (npm ci)…');
+  run('npm', ['ci', '--no-audit', '--no-fund']);
+  writeFileSync(stamp, want);
+}
+run('node', [join(root, 'wasm', 'build.mjs')]);

@@ -1,0 +1,53 @@
+// Linear blend skinning with 8 influences per vertex (supplement §C, eq. for x_i):
+// x_i = Σ_k ω_ik G_{j(i,k)} x̃_i. One invocation per vertex.
+
+struct SkinParams {
+  vertexCount: u32,
+  jointCount: u32,
+  _pad0: u32,
+  _pad1: u32,
+};
+
+// Group 0: the mesh, uploaded once per model and level of detail.
+// [V,3] rest positions x̃, tightly packed (no vec3 padding).
+@group(0) @binding(0) var<storage, read> restPositions: array<f32>;
+// [V,8] joint index per influence, one byte each: .x holds influences 0..3, .y 4..7, low byte first.
+@group(0) @binding(1) var<storage, read> influenceJoints: array<vec2<u32>>;
+// [V,8] weights as [V,2] vec4: influences 0..3, then 4..7.
+@group(0) @binding(2) var<storage, read> influenceWeights: array<vec4<f32>>;
+@group(0) @binding(3) var<uniform> params: SkinParams;
+
+// Group 1: per pose. [J] skinning transforms G_j, column-major.
+@group(1) @binding(0) var<storage, read> skinTransforms: array<mat4x4<f32>>;
+
+// Group 2: output. [V,3] skinned positions, tightly packed, read by the renderer as a vertex buffer.
+@group(2) @binding(0) var<storage, read_write> skinnedPositions: array<f32>;
+
+fn jointAt(packed: u32, k: u32) -> u32 {
+  return min((packed >> (8u * k)) & 0xffu, params.jointCount - 1u);
+}
+
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+  let i = gid.x;
+  if (i >= params.vertexCount) {
+    return;
+  }
+  let joints = influenceJoints[i];
+  let w0 = influenceWeights[2u * i];
+  let w1 = influenceWeights[2u * i + 1u];
+  // Blend the matrices once, then transform once: 8 matrix reads, one matrix-vector product.
+  var g = skinTransforms[jointAt(joints.x, 0u)] * w0.x;
+  g += skinTransforms[jointAt(joints.x, 1u)] * w0.y;
+  g += skinTransforms[jointAt(joints.x, 2u)] * w0.z;
+  g += skinTransforms[jointAt(joints.x, 3u)] * w0.w;
+  g += skinTransforms[jointAt(joints.y, 0u)] * w1.x;
+  g += skinTransforms[jointAt(joints.y, 1u)] * w1.y;
+  g += skinTransforms[jointAt(joints.y, 2u)] * w1.z;
+  g += skinTransforms[jointAt(joints.y, 3u)] * w1.w;
+  let p = vec4<f32>(restPositions[3u * i], restPositions[3u * i + 1u], restPositions[3u * i + 2u], 1.0);
+  let x = g * p;
+  skinnedPositions[3u * i] = x.x;
+  skinnedPositions[3u * i + 1u] = x.y;
+  skinnedPositions[3u * i + 2u] = x.z;
+}

@@ -1,0 +1,24 @@
+/**
+ * Host-side mirrors of the WGSL structs in `shaders/`. Each struct has one packing function and one
+ * byte size, tested against the WGSL declaration in `tests/node/layouts.test.ts`.
+ */
+
+/** Byte size of WGSL `SkinParams` (`shaders/skin_lbs.wgsl`). */
+export const SKIN_PARAMS_BYTES = 16;
+
+/** Fields of WGSL `SkinParams`. */
+export interface SkinParams {
+  /** Vertex count V of the mesh being skinned. */
+  vertexCount: number;
+  /** Joint count J of the transform array. */
+  jointCount: number;
+}
+
+/** Packs {@link SkinParams} into its uniform-buffer bytes. */
+export function packSkinParams(p: SkinParams): ArrayBuffer {
+  const bytes = new ArrayBuffer(SKIN_PARAMS_BYTES);
+  const u32 = new Uint32Array(bytes);
+  u32[0] = p.vertexCount;
+  u32[1] = p.jointCount;
+  return bytes;
+}

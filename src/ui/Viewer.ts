@@ -1,0 +1,113 @@
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import {
+  Box3,
+  CircleGeometry,
+  Color,
+  DirectionalLight,
+  HemisphereLight,
+  Mesh,
+  MeshStandardNodeMaterial,
+  type Object3D,
+  PerspectiveCamera,
+  Scene,
+  Vector3,
+  WebGPURenderer,
+} from 'three/webgpu';
+
+/**
+ * A three.js scene drawn by `WebGPURenderer` on a device the app already holds, so compute passes
+ * and drawing share buffers. One per canvas.
+ */
+export class Viewer {
+  /** The renderer, bound to the app's device. */
+  readonly renderer: WebGPURenderer;
+  /** The device both the renderer and the app's compute passes use. */
+  readonly device: GPUDevice;
+  /** The scene bodies are added to. */
+  readonly scene = new Scene();
+  /** Perspective camera, metres. */
+  readonly camera = new PerspectiveCamera(35, 1, 0.01, 100);
+  private readonly controls: OrbitControls;
+  private readonly resizeObserver: ResizeObserver | null;
+
+  private constructor(renderer: WebGPURenderer, canvas: HTMLCanvasElement, device: GPUDevice) {
+    this.renderer = renderer;
+    this.device = device;
+    this.scene.background = new Color(0x1d2026);
+    this.scene.add(new HemisphereLight(0xf4f0ea, 0x3a3430, 1.4));
+    const key = new DirectionalLight(0xffffff, 2.2);
+    key.position.set(1.5, 3, 2.5);
+    this.scene.add(key);
+    const rim = new DirectionalLight(0x9fb7ff, 0.8);
+    rim.position.set(-2, 1.5, -2);
+    this.scene.add(rim);
+    // A floor disc at y = 0 gives scale and shows which way is down.
+    const floor = new Mesh(
+      new CircleGeometry(1.2, 64),
+      new MeshStandardNodeMaterial({ color: 0x3a4150, roughness: 0.9 }),
+    );
+    floor.rotation.x = -Math.PI / 2;
+    floor.name = 'floor';
+    this.scene.add(floor);
+    this.camera.position.set(0, 1.0, 3.2);
+    this.controls = new OrbitControls(this.camera, canvas);
+    this.controls.target.set(0, 0.9, 0);
+    this.controls.update();
+    this.resizeObserver = typeof ResizeObserver === 'undefined' ? null : new ResizeObserver(() => this.resize());
+    this.resizeObserver?.observe(canvas);
+    this.resize();
+  }
+
+  /**
+   * Creates a viewer on `canvas`, drawing with `device`.
+   * @param canvas the canvas to draw into; its CSS size sets the drawing size
+   * @param device the app's WebGPU device
+   */
+  static async create(canvas: HTMLCanvasElement, device: GPUDevice): Promise<Viewer> {
+    const renderer = new WebGPURenderer({ canvas, device, antialias: true });
+    await renderer.init();
+    return new Viewer(renderer, canvas, device);
+  }
+
+  /** Points the camera at `object`'s bounding box from the front (+Z). */
+  frameObject(object: Object3D): void {
+    const box = new Box3().setFromObject(object);
+    if (box.isEmpty()) return;
+    const center = box.getCenter(new Vector3());
+    const size = box.getSize(new Vector3());
+    const distance = (Math.max(size.y, size.x) * 0.5) / Math.tan((this.camera.fov * Math.PI) / 360) + size.z;
+    this.camera.position.set(center.x, center.y, center.z + distance * 1.15);
+    this.controls.target.copy(center);
+    this.controls.update();
+  }
+
+  /** Matches the drawing buffer to the canvas's CSS size. */
+  resize(): void {
+    const canvas = this.renderer.domElement;
+    const width = Math.max(1, canvas.clientWidth);
+    const height = Math.max(1, canvas.clientHeight);
+    this.renderer.setPixelRatio(globalThis.devicePixelRatio ?? 1);
+    this.renderer.setSize(width, height, false);
+    this.camera.aspect = width / height;
+    this.camera.updateProjectionMatrix();
+  }
+
+  /** Starts redrawing every animation frame. */
+  start(): void {
+    this.renderer.setAnimationLoop(() => this.renderer.render(this.scene, this.camera));
+  }
+
+  /** Draws one frame now and waits until the GPU has finished it. */
+  async renderFrame(): Promise<void> {
+    this.renderer.render(this.scene, this.camera);
+    await this.device.queue.onSubmittedWorkDone();
+  }
+
+  /** Stops drawing and frees the renderer. */
+  dispose(): void {
+    this.renderer.setAnimationLoop(null);
+    this.resizeObserver?.disconnect();
+    this.controls.dispose();
+    this.renderer.dispose();
+  }
+}
