@@ -8,6 +8,10 @@ export default defineConfig({
     open: !process.env.CI,
     port: 5173,
   },
+  // Pre-bundle up front: a dependency discovered mid-test makes vite reload the browser-test page.
+  optimizeDeps: {
+    include: ['three/webgpu', 'three/addons/controls/OrbitControls.js', 'react', 'react-dom/client', 'react/jsx-dev-runtime'],
+  },
   build: {
     target: 'es2022',
     chunkSizeWarningLimit: 2048,

@@ -1,8 +1,6 @@
 import skinShader from '../../shaders/skin_lbs.wgsl?raw';
+import { ComputeKernel, uploadBuffer } from './ComputeKernel';
 import { packSkinParams } from './layouts';
-
-/** Invocations per workgroup, `@workgroup_size` in `shaders/skin_lbs.wgsl`. */
-export const SKIN_WORKGROUP_SIZE = 64;
 
 /** A mesh's skinning inputs on the CPU, as uploaded to the GPU. */
 export interface SkinningMeshData {
@@ -22,58 +20,41 @@ export interface SkinningTarget {
   readonly vertexCount: number;
   /** Joint count J. */
   readonly jointCount: number;
+  /** `[V,3]` f32 rest positions; other passes may write it (it has `STORAGE` usage). */
+  readonly rest: GPUBuffer;
   /** `[J,4,4]` f32 column-major skinning transforms; write it with {@link SkinningPass.writeTransforms}. */
   readonly transforms: GPUBuffer;
-  /** `[V,3]` f32 skinned positions; also usable as a vertex buffer. */
+  /** `[V,3]` f32 skinned positions. */
   readonly output: GPUBuffer;
   /** Group 0 (mesh), group 1 (pose), group 2 (output). */
   readonly bindGroups: readonly [GPUBindGroup, GPUBindGroup, GPUBindGroup];
-  /** Frees every GPU buffer of this target. */
+  /** Frees the GPU buffers this target created (not an `output` passed in). */
   destroy(): void;
 }
 
-function storageEntry(binding: number, type: GPUBufferBindingType): GPUBindGroupLayoutEntry {
-  return { binding, visibility: GPUShaderStage.COMPUTE, buffer: { type } };
-}
-
-/**
- * The 8-influence LBS compute pass. One per device: its pipeline is shared by every mesh.
- */
+/** The 8-influence LBS compute pass (`shaders/skin_lbs.wgsl`). One per device. */
 export class SkinningPass {
   /** The device the pipeline lives on. */
   readonly device: GPUDevice;
-  private readonly pipeline: GPUComputePipeline;
-  private readonly layouts: [GPUBindGroupLayout, GPUBindGroupLayout, GPUBindGroupLayout];
+  private readonly kernel: ComputeKernel;
 
   /** @param device the device to build the pipeline on */
   constructor(device: GPUDevice) {
     this.device = device;
-    this.layouts = [
-      device.createBindGroupLayout({
-        label: 'skin/mesh',
-        entries: [
-          storageEntry(0, 'read-only-storage'),
-          storageEntry(1, 'read-only-storage'),
-          storageEntry(2, 'read-only-storage'),
-          storageEntry(3, 'uniform'),
-        ],
-      }),
-      device.createBindGroupLayout({ label: 'skin/pose', entries: [storageEntry(0, 'read-only-storage')] }),
-      device.createBindGroupLayout({ label: 'skin/output', entries: [storageEntry(0, 'storage')] }),
-    ];
-    this.pipeline = device.createComputePipeline({
-      label: 'skin_lbs',
-      layout: device.createPipelineLayout({ bindGroupLayouts: this.layouts }),
-      compute: { module: device.createShaderModule({ label: 'skin_lbs.wgsl', code: skinShader }), entryPoint: 'main' },
-    });
+    this.kernel = new ComputeKernel(device, 'skin_lbs', skinShader, [
+      ['read-only-storage', 'read-only-storage', 'read-only-storage', 'uniform'],
+      ['read-only-storage'],
+      ['storage'],
+    ]);
   }
 
   /**
    * Uploads a mesh and allocates its pose and output buffers.
    * @param mesh the skinning inputs; `rest.length / 3` vertices
-   * @param outputUsage extra usages for the output buffer (e.g. `VERTEX`, `COPY_SRC`)
+   * @param outputUsage extra usages for a new output buffer (e.g. `VERTEX`, `COPY_SRC`)
+   * @param output an existing `[V,3]` f32 buffer with `STORAGE` usage to write instead
    */
-  createTarget(mesh: SkinningMeshData, outputUsage: GPUBufferUsageFlags = 0): SkinningTarget {
+  createTarget(mesh: SkinningMeshData, outputUsage: GPUBufferUsageFlags = 0, output?: GPUBuffer): SkinningTarget {
     const vertexCount = mesh.rest.length / 3;
     if (
       !Number.isInteger(vertexCount) ||
@@ -86,48 +67,38 @@ export class SkinningPass {
       throw new Error(`SkinningPass: jointCount ${mesh.jointCount} is outside 1..256`);
     }
     const d = this.device;
-    const upload = (label: string, data: ArrayBufferView<ArrayBuffer>, usage: GPUBufferUsageFlags): GPUBuffer => {
-      const buffer = d.createBuffer({
-        label,
-        size: Math.max(16, data.byteLength),
-        usage: usage | GPUBufferUsage.COPY_DST,
-      });
-      d.queue.writeBuffer(buffer, 0, data);
-      return buffer;
-    };
-    const rest = upload('skin/rest', mesh.rest as Float32Array<ArrayBuffer>, GPUBufferUsage.STORAGE);
-    const joints = upload('skin/joints', mesh.joints as Uint8Array<ArrayBuffer>, GPUBufferUsage.STORAGE);
-    const weights = upload('skin/weights', mesh.weights as Float32Array<ArrayBuffer>, GPUBufferUsage.STORAGE);
-    const params = upload(
+    const storage = GPUBufferUsage.STORAGE;
+    const rest = uploadBuffer(d, 'skin/rest', mesh.rest, storage);
+    const joints = uploadBuffer(d, 'skin/joints', mesh.joints, storage);
+    const weights = uploadBuffer(d, 'skin/weights', mesh.weights, storage);
+    const params = uploadBuffer(
+      d,
       'skin/params',
-      new Uint8Array(packSkinParams({ vertexCount, jointCount: mesh.jointCount })),
+      packSkinParams({ vertexCount, jointCount: mesh.jointCount }),
       GPUBufferUsage.UNIFORM,
     );
     const transforms = d.createBuffer({
       label: 'skin/transforms',
       size: mesh.jointCount * 64,
-      usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST,
+      usage: storage | GPUBufferUsage.COPY_DST,
     });
-    const output = d.createBuffer({
-      label: 'skin/output',
-      size: Math.max(16, vertexCount * 12),
-      usage: GPUBufferUsage.STORAGE | outputUsage,
-    });
-    const buffers = [rest, joints, weights, params, transforms, output];
-    const bind = (layout: GPUBindGroupLayout, list: GPUBuffer[]): GPUBindGroup =>
-      d.createBindGroup({ layout, entries: list.map((buffer, binding) => ({ binding, resource: { buffer } })) });
+    const out =
+      output ??
+      d.createBuffer({ label: 'skin/output', size: Math.max(16, vertexCount * 12), usage: storage | outputUsage });
+    const owned = [rest, joints, weights, params, transforms, ...(output ? [] : [out])];
     return {
       vertexCount,
       jointCount: mesh.jointCount,
+      rest,
       transforms,
-      output,
+      output: out,
       bindGroups: [
-        bind(this.layouts[0], [rest, joints, weights, params]),
-        bind(this.layouts[1], [transforms]),
-        bind(this.layouts[2], [output]),
+        this.kernel.bind(0, [rest, joints, weights, params]),
+        this.kernel.bind(1, [transforms]),
+        this.kernel.bind(2, [out]),
       ],
       destroy: () => {
-        for (const b of buffers) b.destroy();
+        for (const b of owned) b.destroy();
       },
     };
   }
@@ -145,10 +116,6 @@ export class SkinningPass {
 
   /** Records the dispatch into an open compute pass. */
   encode(pass: GPUComputePassEncoder, target: SkinningTarget): void {
-    pass.setPipeline(this.pipeline);
-    target.bindGroups.forEach((group, index) => {
-      pass.setBindGroup(index, group);
-    });
-    pass.dispatchWorkgroups(Math.ceil(target.vertexCount / SKIN_WORKGROUP_SIZE));
+    this.kernel.encode(pass, target.bindGroups, target.vertexCount);
   }
 }

@@ -22,3 +22,23 @@ export function packSkinParams(p: SkinParams): ArrayBuffer {
   u32[1] = p.jointCount;
   return bytes;
 }
+
+/** Byte size of WGSL `SubdivideParams` (`shaders/subdivide.wgsl`). */
+export const SUBDIVIDE_PARAMS_BYTES = 16;
+
+/** Packs WGSL `SubdivideParams`: the stencil's output row count. */
+export function packSubdivideParams(p: { rowCount: number }): ArrayBuffer {
+  const bytes = new ArrayBuffer(SUBDIVIDE_PARAMS_BYTES);
+  new Uint32Array(bytes)[0] = p.rowCount;
+  return bytes;
+}
+
+/** Byte size of WGSL `NormalsParams` (`shaders/quad_normals.wgsl`). */
+export const NORMALS_PARAMS_BYTES = 16;
+
+/** Packs WGSL `NormalsParams`: the mesh's vertex count. */
+export function packNormalsParams(p: { vertexCount: number }): ArrayBuffer {
+  const bytes = new ArrayBuffer(NORMALS_PARAMS_BYTES);
+  new Uint32Array(bytes)[0] = p.vertexCount;
+  return bytes;
+}

@@ -1,6 +1,15 @@
 import { describe, expect, it } from 'vitest';
+import normalsShader from '../../shaders/quad_normals.wgsl?raw';
 import skinShader from '../../shaders/skin_lbs.wgsl?raw';
-import { packSkinParams, SKIN_PARAMS_BYTES } from '../../src/gpu/layouts';
+import subdivideShader from '../../shaders/subdivide.wgsl?raw';
+import {
+  NORMALS_PARAMS_BYTES,
+  packNormalsParams,
+  packSkinParams,
+  packSubdivideParams,
+  SKIN_PARAMS_BYTES,
+  SUBDIVIDE_PARAMS_BYTES,
+} from '../../src/gpu/layouts';
 import { wgslStructSize } from '../support/wgslLayout';
 
 describe('WGSL struct layouts', () => {
@@ -17,5 +26,14 @@ describe('WGSL struct layouts', () => {
     const bytes = packSkinParams({ vertexCount: 13380, jointCount: 77 });
     expect(bytes.byteLength).toBe(SKIN_PARAMS_BYTES);
     expect(Array.from(new Uint32Array(bytes))).toEqual([13380, 77, 0, 0]);
+  });
+
+  it('SubdivideParams and NormalsParams pack to their WGSL sizes', () => {
+    expect(wgslStructSize(subdivideShader, 'SubdivideParams')).toBe(SUBDIVIDE_PARAMS_BYTES);
+    expect(new Uint32Array(packSubdivideParams({ rowCount: 53514 }))[0]).toBe(53514);
+    expect(packSubdivideParams({ rowCount: 1 }).byteLength).toBe(SUBDIVIDE_PARAMS_BYTES);
+    expect(wgslStructSize(normalsShader, 'NormalsParams')).toBe(NORMALS_PARAMS_BYTES);
+    expect(new Uint32Array(packNormalsParams({ vertexCount: 13380 }))[0]).toBe(13380);
+    expect(packNormalsParams({ vertexCount: 1 }).byteLength).toBe(NORMALS_PARAMS_BYTES);
   });
 });

@@ -1,0 +1,62 @@
+import { beforeAll, describe, expect, it } from 'vitest';
+import { uploadBuffer } from '../../src/gpu/ComputeKernel';
+import { NormalsPass } from '../../src/gpu/NormalsPass';
+import { requestGpuDevice } from '../../src/gpu/requestGpuDevice';
+import { SubdivisionPass } from '../../src/gpu/SubdivisionPass';
+import { readFloats } from '../support/gpuReadback';
+import { makeBumpyGrid, makeRandomStencil, referenceQuadNormals, referenceSubdivide } from '../support/meshFixtures';
+import { makeRandom, maxAbsDiff } from '../support/syntheticSkin';
+
+describe('subdivision and normals kernels in Chromium', () => {
+  let device: GPUDevice;
+  beforeAll(async () => {
+    const got = await requestGpuDevice();
+    if (!got.ok) throw new Error(got.message);
+    device = got.device;
+  });
+
+  function run(encode: (pass: GPUComputePassEncoder) => void): void {
+    const encoder = device.createCommandEncoder();
+    const pass = encoder.beginComputePass();
+    encode(pass);
+    pass.end();
+    device.queue.submit([encoder.finish()]);
+  }
+
+  it('applies a sparse stencil as the literal product does', async () => {
+    const stencil = makeRandomStencil(1500, 700, 4);
+    const rnd = makeRandom(8);
+    const coarse = Float32Array.from({ length: 700 * 3 }, () => rnd() - 0.5);
+    const pass = new SubdivisionPass(device);
+    const gpuStencil = pass.uploadStencil(stencil);
+    const input = uploadBuffer(device, 'coarse', coarse, GPUBufferUsage.STORAGE);
+    const output = device.createBuffer({ size: 1500 * 12, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC });
+    run((p) => pass.encode(p, gpuStencil, pass.bindBuffers(input, output)));
+    const got = await readFloats(device, output, 1500 * 3);
+    expect(maxAbsDiff(got, referenceSubdivide(stencil, coarse))).toBeLessThan(1e-5);
+  });
+
+  it('rejects a stencil whose offsets do not match its entries', () => {
+    const stencil = makeRandomStencil(10, 10, 1);
+    stencil.rowOffsets[10] += 1;
+    expect(() => new SubdivisionPass(device).uploadStencil(stencil)).toThrow(/last row offset/);
+  });
+
+  it('computes area-weighted quad normals as the literal formula does', async () => {
+    const { positions, quads } = makeBumpyGrid(40, 3);
+    const vertexCount = positions.length / 3;
+    const pass = new NormalsPass(device);
+    const topology = pass.uploadTopology(quads, vertexCount);
+    const input = uploadBuffer(device, 'positions', positions, GPUBufferUsage.STORAGE);
+    const output = device.createBuffer({
+      size: vertexCount * 12,
+      usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC,
+    });
+    run((p) => pass.encode(p, topology, pass.bindBuffers(input, output)));
+    const got = await readFloats(device, output, vertexCount * 3);
+    const want = referenceQuadNormals(positions, quads);
+    expect(maxAbsDiff(got, want)).toBeLessThan(1e-5);
+    // Facing +Y: every normal points up.
+    for (let v = 0; v < vertexCount; v++) expect(got[v * 3 + 1]).toBeGreaterThan(0.5);
+  });
+});
