@@ -1,0 +1,151 @@
+/** Element types ATLAS Web reads from safetensors files. */
+export type TensorDtype = 'F32' | 'F16' | 'I32' | 'U32' | 'I16' | 'U16' | 'U8' | 'I8';
+
+const DTYPE_BYTES: Record<TensorDtype, number> = { F32: 4, F16: 2, I32: 4, U32: 4, I16: 2, U16: 2, U8: 1, I8: 1 };
+
+/** One tensor of a safetensors file: its type, shape and little-endian bytes. */
+export interface RawTensor {
+  /** Element type. */
+  dtype: TensorDtype;
+  /** Shape, outermost first (row-major). */
+  shape: number[];
+  /** The tensor's bytes, a view into the file (no copy). */
+  bytes: Uint8Array;
+}
+
+/** A model file is unusable; the message names the file and the field. */
+export class ModelFormatError extends Error {
+  /** File the problem is in. */
+  readonly file: string;
+  /** Field or tensor the problem is in. */
+  readonly field: string;
+  /**
+   * @param file the file's name
+   * @param field the field or tensor
+   * @param problem what is wrong with it
+   */
+  constructor(file: string, field: string, problem: string) {
+    super(`${file}: ${field}: ${problem}`);
+    this.name = 'ModelFormatError';
+    this.file = file;
+    this.field = field;
+  }
+}
+
+/**
+ * Parses a safetensors file (8-byte little-endian header length, JSON header, data) without copying.
+ * Checks every offset, dtype and shape against the file's length, so a truncated or corrupt file
+ * fails here with a {@link ModelFormatError} instead of giving wrong numbers later.
+ * @param file the file's name, for errors
+ * @param buffer the whole file
+ * @returns tensors by name (the `__metadata__` entry is skipped)
+ */
+export function parseSafetensors(file: string, buffer: ArrayBuffer): Map<string, RawTensor> {
+  if (buffer.byteLength < 8)
+    throw new ModelFormatError(file, 'header', `file is ${buffer.byteLength} bytes, too short`);
+  const headerLength = Number(new DataView(buffer).getBigUint64(0, true));
+  if (headerLength > buffer.byteLength - 8) {
+    throw new ModelFormatError(file, 'header', `header length ${headerLength} exceeds the file (truncated?)`);
+  }
+  let header: Record<string, unknown>;
+  try {
+    header = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 8, headerLength)));
+  } catch (error) {
+    throw new ModelFormatError(file, 'header', `is not valid JSON (${String(error)})`);
+  }
+  if (header === null || typeof header !== 'object' || Array.isArray(header)) {
+    throw new ModelFormatError(file, 'header', 'is not a JSON object');
+  }
+  const dataStart = 8 + headerLength;
+  const dataLength = buffer.byteLength - dataStart;
+  const tensors = new Map<string, RawTensor>();
+  for (const [name, entry] of Object.entries(header)) {
+    if (name === '__metadata__') continue;
+    const e = entry as { dtype?: unknown; shape?: unknown; data_offsets?: unknown };
+    if (typeof e.dtype !== 'string' || !(e.dtype in DTYPE_BYTES)) {
+      throw new ModelFormatError(file, name, `unsupported dtype ${JSON.stringify(e.dtype)}`);
+    }
+    const dtype = e.dtype as TensorDtype;
+    if (!Array.isArray(e.shape) || !e.shape.every((d) => Number.isInteger(d) && d >= 0)) {
+      throw new ModelFormatError(file, name, `bad shape ${JSON.stringify(e.shape)}`);
+    }
+    const shape = e.shape as number[];
+    const offsets = e.data_offsets;
+    if (!Array.isArray(offsets) || offsets.length !== 2 || !offsets.every((o) => Number.isInteger(o) && o >= 0)) {
+      throw new ModelFormatError(file, name, `bad data_offsets ${JSON.stringify(offsets)}`);
+    }
+    const [begin, end] = offsets as [number, number];
+    const want = shape.reduce((a, b) => a * b, 1) * DTYPE_BYTES[dtype];
+    if (end - begin !== want) {
+      throw new ModelFormatError(
+        file,
+        name,
+        `holds ${end - begin} bytes but ${dtype}[${shape.join(',')}] needs ${want}`,
+      );
+    }
+    if (end > dataLength) {
+      throw new ModelFormatError(file, name, `data ends at byte ${end} beyond the file's ${dataLength} (truncated?)`);
+    }
+    tensors.set(name, { dtype, shape, bytes: new Uint8Array(buffer, dataStart + begin, want) });
+  }
+  return tensors;
+}
+
+/** Converts IEEE half-precision bits to a float. */
+export function halfToFloat(h: number): number {
+  const sign = h & 0x8000 ? -1 : 1;
+  const exponent = (h >> 10) & 0x1f;
+  const fraction = h & 0x3ff;
+  if (exponent === 0) return sign * 2 ** -14 * (fraction / 1024);
+  if (exponent === 31) return fraction ? Number.NaN : sign * Number.POSITIVE_INFINITY;
+  return sign * 2 ** (exponent - 15) * (1 + fraction / 1024);
+}
+
+/**
+ * A tensor's values as a typed array (F16 widened to F32; a copy where the bytes are unaligned).
+ * @param file the file's name, for errors
+ * @param name the tensor's name, for errors
+ */
+export function tensorValues(
+  file: string,
+  name: string,
+  t: RawTensor,
+): Float32Array | Int32Array | Uint32Array | Int16Array | Uint16Array | Uint8Array | Int8Array {
+  const aligned = (n: number) => (t.bytes.byteOffset % n === 0 ? t.bytes : t.bytes.slice());
+  const count = t.shape.reduce((a, b) => a * b, 1);
+  switch (t.dtype) {
+    case 'F32': {
+      const b = aligned(4);
+      return new Float32Array(b.buffer, b.byteOffset, count);
+    }
+    case 'F16': {
+      const b = aligned(2);
+      const half = new Uint16Array(b.buffer, b.byteOffset, count);
+      const out = new Float32Array(count);
+      for (let i = 0; i < count; i++) out[i] = halfToFloat(half[i]);
+      return out;
+    }
+    case 'I32': {
+      const b = aligned(4);
+      return new Int32Array(b.buffer, b.byteOffset, count);
+    }
+    case 'U32': {
+      const b = aligned(4);
+      return new Uint32Array(b.buffer, b.byteOffset, count);
+    }
+    case 'I16': {
+      const b = aligned(2);
+      return new Int16Array(b.buffer, b.byteOffset, count);
+    }
+    case 'U16': {
+      const b = aligned(2);
+      return new Uint16Array(b.buffer, b.byteOffset, count);
+    }
+    case 'U8':
+      return t.bytes;
+    case 'I8':
+      return new Int8Array(t.bytes.buffer, t.bytes.byteOffset, count);
+    default:
+      throw new ModelFormatError(file, name, `unsupported dtype ${String(t.dtype)}`);
+  }
+}
