@@ -42,3 +42,15 @@ export function packNormalsParams(p: { vertexCount: number }): ArrayBuffer {
   new Uint32Array(bytes)[0] = p.vertexCount;
   return bytes;
 }
+
+/** Byte size of WGSL `BlendParams` (`shaders/blend_add.wgsl`). */
+export const BLEND_PARAMS_BYTES = 16;
+
+/** Packs WGSL `BlendParams`: rows K the basis touches and its component count N. */
+export function packBlendParams(p: { rowCount: number; componentCount: number }): ArrayBuffer {
+  const bytes = new ArrayBuffer(BLEND_PARAMS_BYTES);
+  const u32 = new Uint32Array(bytes);
+  u32[0] = p.rowCount;
+  u32[1] = p.componentCount;
+  return bytes;
+}

@@ -1,9 +1,12 @@
 import { describe, expect, it } from 'vitest';
+import blendShader from '../../shaders/blend_add.wgsl?raw';
 import normalsShader from '../../shaders/quad_normals.wgsl?raw';
 import skinShader from '../../shaders/skin_lbs.wgsl?raw';
 import subdivideShader from '../../shaders/subdivide.wgsl?raw';
 import {
+  BLEND_PARAMS_BYTES,
   NORMALS_PARAMS_BYTES,
+  packBlendParams,
   packNormalsParams,
   packSkinParams,
   packSubdivideParams,
@@ -35,5 +38,12 @@ describe('WGSL struct layouts', () => {
     expect(wgslStructSize(normalsShader, 'NormalsParams')).toBe(NORMALS_PARAMS_BYTES);
     expect(new Uint32Array(packNormalsParams({ vertexCount: 13380 }))[0]).toBe(13380);
     expect(packNormalsParams({ vertexCount: 1 }).byteLength).toBe(NORMALS_PARAMS_BYTES);
+  });
+
+  it('BlendParams packs to its WGSL size', () => {
+    expect(wgslStructSize(blendShader, 'BlendParams')).toBe(BLEND_PARAMS_BYTES);
+    const bytes = packBlendParams({ rowCount: 13380, componentCount: 128 });
+    expect(bytes.byteLength).toBe(BLEND_PARAMS_BYTES);
+    expect(Array.from(new Uint32Array(bytes))).toEqual([13380, 128, 0, 0]);
   });
 });

@@ -1,0 +1,76 @@
+import blendShader from '../../shaders/blend_add.wgsl?raw';
+import { ComputeKernel, uploadBuffer } from './ComputeKernel';
+import { packBlendParams } from './layouts';
+
+/** A linear basis over some or all of a mesh's vertices. */
+export interface BlendBasis {
+  /** `[N,K,3]` f32 basis vectors, component-major. */
+  basis: Float32Array;
+  /** `[K]` vertex index of each row, distinct. */
+  rows: Uint32Array;
+  /** Component count N. */
+  componentCount: number;
+}
+
+/** A basis on the GPU. Create with {@link BlendPass.uploadBasis}. */
+export interface GpuBlendBasis {
+  /** Row count K. */
+  readonly rowCount: number;
+  /** Component count N. */
+  readonly componentCount: number;
+  /** Group 0 of the kernel. */
+  readonly bindGroup: GPUBindGroup;
+  /** Frees the basis buffers. */
+  destroy(): void;
+}
+
+/** Adds blend shapes on the GPU (`shaders/blend_add.wgsl`). One per device. */
+export class BlendPass {
+  private readonly kernel: ComputeKernel;
+
+  /** @param device the device to build the pipeline on */
+  constructor(device: GPUDevice) {
+    this.kernel = new ComputeKernel(device, 'blend_add', blendShader, [
+      ['read-only-storage', 'read-only-storage', 'uniform'],
+      ['read-only-storage'],
+      ['storage'],
+    ]);
+  }
+
+  /** Uploads a basis once; it serves every body of the model. */
+  uploadBasis(b: BlendBasis): GpuBlendBasis {
+    const rowCount = b.rows.length;
+    if (b.basis.length !== b.componentCount * rowCount * 3) {
+      throw new Error(`BlendPass: basis holds ${b.basis.length} floats, not ${b.componentCount}×${rowCount}×3`);
+    }
+    const d = this.kernel.device;
+    const buffers = [
+      uploadBuffer(d, 'blend/basis', b.basis, GPUBufferUsage.STORAGE),
+      uploadBuffer(d, 'blend/rows', b.rows, GPUBufferUsage.STORAGE),
+      uploadBuffer(
+        d,
+        'blend/params',
+        packBlendParams({ rowCount, componentCount: b.componentCount }),
+        GPUBufferUsage.UNIFORM,
+      ),
+    ];
+    return {
+      rowCount,
+      componentCount: b.componentCount,
+      bindGroup: this.kernel.bind(0, buffers),
+      destroy: () => {
+        for (const buffer of buffers) buffer.destroy();
+      },
+    };
+  }
+
+  /** Binds `[N]` coefficients and the `[V,3]` vertices to update; returns bind groups 1 and 2. */
+  bindBuffers(coefficients: GPUBuffer, vertices: GPUBuffer): [GPUBindGroup, GPUBindGroup] {
+    return [this.kernel.bind(1, [coefficients]), this.kernel.bind(2, [vertices])];
+  }
+
+  /** Records vertices += basis × coefficients. */
+  encode(pass: GPUComputePassEncoder, basis: GpuBlendBasis, io: readonly [GPUBindGroup, GPUBindGroup]): void {
+    this.kernel.encode(pass, [basis.bindGroup, ...io], basis.rowCount);
+  }
+}
