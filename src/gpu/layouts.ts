@@ -36,10 +36,10 @@ export function packSubdivideParams(p: { rowCount: number }): ArrayBuffer {
 /** Byte size of WGSL `NormalsParams` (`shaders/quad_normals.wgsl`). */
 export const NORMALS_PARAMS_BYTES = 16;
 
-/** Packs WGSL `NormalsParams`: the mesh's vertex count. */
-export function packNormalsParams(p: { vertexCount: number }): ArrayBuffer {
+/** Packs WGSL `NormalsParams`: the render vertex count. */
+export function packNormalsParams(p: { renderCount: number }): ArrayBuffer {
   const bytes = new ArrayBuffer(NORMALS_PARAMS_BYTES);
-  new Uint32Array(bytes)[0] = p.vertexCount;
+  new Uint32Array(bytes)[0] = p.renderCount;
   return bytes;
 }
 

@@ -46,17 +46,29 @@ describe('subdivision and normals kernels in Chromium', () => {
     const { positions, quads } = makeBumpyGrid(40, 3);
     const vertexCount = positions.length / 3;
     const pass = new NormalsPass(device);
-    const topology = pass.uploadTopology(quads, vertexCount);
+    // Render vertices: every mesh vertex once, then vertices 5 and 77 again (as at a texture seam).
+    const render = Uint32Array.from([...Array.from({ length: vertexCount }, (_, i) => i), 5, 77]);
+    const topology = pass.uploadTopology(quads, vertexCount, render);
     const input = uploadBuffer(device, 'positions', positions, GPUBufferUsage.STORAGE);
-    const output = device.createBuffer({
-      size: vertexCount * 12,
-      usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC,
-    });
-    run((p) => pass.encode(p, topology, pass.bindBuffers(input, output)));
-    const got = await readFloats(device, output, vertexCount * 3);
+    const usage = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC;
+    const outPositions = device.createBuffer({ size: render.length * 12, usage });
+    const outNormals = device.createBuffer({ size: render.length * 12, usage });
+    run((p) => pass.encode(p, topology, pass.bindBuffers(input, outPositions, outNormals)));
+    const normals = await readFloats(device, outNormals, render.length * 3);
+    const points = await readFloats(device, outPositions, render.length * 3);
     const want = referenceQuadNormals(positions, quads);
-    expect(maxAbsDiff(got, want)).toBeLessThan(1e-5);
+    const expand = (a: ArrayLike<number>) =>
+      Float64Array.from(Array.from(render).flatMap((v) => [a[v * 3], a[v * 3 + 1], a[v * 3 + 2]]));
+    expect(maxAbsDiff(normals, expand(want))).toBeLessThan(1e-5);
+    expect(maxAbsDiff(points, expand(positions))).toBe(0);
     // Facing +Y: every normal points up.
-    for (let v = 0; v < vertexCount; v++) expect(got[v * 3 + 1]).toBeGreaterThan(0.5);
+    for (let r = 0; r < render.length; r++) expect(normals[r * 3 + 1]).toBeGreaterThan(0.5);
+  });
+
+  it('refuses a render vertex beyond the mesh', () => {
+    const { positions, quads } = makeBumpyGrid(2, 1);
+    expect(() => new NormalsPass(device).uploadTopology(quads, positions.length / 3, Uint32Array.from([0, 9]))).toThrow(
+      /beyond 9/,
+    );
   });
 });

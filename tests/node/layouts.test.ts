@@ -36,8 +36,8 @@ describe('WGSL struct layouts', () => {
     expect(new Uint32Array(packSubdivideParams({ rowCount: 53514 }))[0]).toBe(53514);
     expect(packSubdivideParams({ rowCount: 1 }).byteLength).toBe(SUBDIVIDE_PARAMS_BYTES);
     expect(wgslStructSize(normalsShader, 'NormalsParams')).toBe(NORMALS_PARAMS_BYTES);
-    expect(new Uint32Array(packNormalsParams({ vertexCount: 13380 }))[0]).toBe(13380);
-    expect(packNormalsParams({ vertexCount: 1 }).byteLength).toBe(NORMALS_PARAMS_BYTES);
+    expect(new Uint32Array(packNormalsParams({ renderCount: 13380 }))[0]).toBe(13380);
+    expect(packNormalsParams({ renderCount: 1 }).byteLength).toBe(NORMALS_PARAMS_BYTES);
   });
 
   it('BlendParams packs to its WGSL size', () => {
