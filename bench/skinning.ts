@@ -1,3 +1,4 @@
+import { uploadBuffer } from '../src/gpu/ComputeKernel';
 import { SkinningPass } from '../src/gpu/SkinningPass';
 import { Kinematics } from '../src/kinematics/Kinematics';
 import { makeSkinProblem } from '../tests/support/syntheticSkin';
@@ -10,7 +11,12 @@ const JOINTS = 77;
 async function timeGpu(device: GPUDevice, vertices: number, runs: number): Promise<BenchRow> {
   const problem = makeSkinProblem(vertices, JOINTS, vertices);
   const pass = new SkinningPass(device);
-  const target = pass.createTarget(problem);
+  const influences = pass.uploadInfluences(problem);
+  const storage = GPUBufferUsage.STORAGE;
+  const rest = uploadBuffer(device, 'rest', problem.rest, storage);
+  const transforms = uploadBuffer(device, 'transforms', problem.transforms, storage);
+  const output = device.createBuffer({ size: problem.rest.byteLength, usage: storage });
+  const io = pass.bindBuffers(rest, transforms, output);
   const timestamps = device.features.has('timestamp-query');
   const querySet = timestamps ? device.createQuerySet({ type: 'timestamp', count: 2 }) : null;
   const resolve = device.createBuffer({ size: 16, usage: GPUBufferUsage.QUERY_RESOLVE | GPUBufferUsage.COPY_SRC });
@@ -21,12 +27,12 @@ async function timeGpu(device: GPUDevice, vertices: number, runs: number): Promi
     // A new pose every evaluation, as in an animation: the transforms upload is part of the cost.
     problem.transforms[12] = r * 1e-3;
     const t0 = performance.now();
-    pass.writeTransforms(target, problem.transforms);
+    device.queue.writeBuffer(transforms, 0, problem.transforms);
     const encoder = device.createCommandEncoder();
     const compute = encoder.beginComputePass(
       querySet ? { timestampWrites: { querySet, beginningOfPassWriteIndex: 0, endOfPassWriteIndex: 1 } } : {},
     );
-    pass.encode(compute, target);
+    pass.encode(compute, influences, io);
     compute.end();
     if (querySet) {
       encoder.resolveQuerySet(querySet, 0, 2, resolve, 0);
@@ -43,7 +49,8 @@ async function timeGpu(device: GPUDevice, vertices: number, runs: number): Promi
     }
     if (r >= 0) wall.push(t1 - t0);
   }
-  target.destroy();
+  for (const b of [rest, transforms, output]) b.destroy();
+  influences.destroy();
   querySet?.destroy();
   resolve.destroy();
   readback.destroy();

@@ -8,17 +8,17 @@ struct SkinParams {
   _pad1: u32,
 };
 
-// Group 0: the mesh, uploaded once per model and level of detail.
-// [V,3] rest positions x̃, tightly packed (no vec3 padding).
-@group(0) @binding(0) var<storage, read> restPositions: array<f32>;
+// Group 0: skin weights, uploaded once per model and level of detail.
 // [V,8] joint index per influence, one byte each: .x holds influences 0..3, .y 4..7, low byte first.
-@group(0) @binding(1) var<storage, read> influenceJoints: array<vec2<u32>>;
+@group(0) @binding(0) var<storage, read> influenceJoints: array<vec2<u32>>;
 // [V,8] weights as [V,2] vec4: influences 0..3, then 4..7.
-@group(0) @binding(2) var<storage, read> influenceWeights: array<vec4<f32>>;
-@group(0) @binding(3) var<uniform> params: SkinParams;
+@group(0) @binding(1) var<storage, read> influenceWeights: array<vec4<f32>>;
+@group(0) @binding(2) var<uniform> params: SkinParams;
 
-// Group 1: per pose. [J] skinning transforms G_j, column-major.
-@group(1) @binding(0) var<storage, read> skinTransforms: array<mat4x4<f32>>;
+// Group 1: one body. [V,3] rest positions x̃ (tightly packed, no vec3 padding), changed by shape,
+// expression and correctives; [J] skinning transforms G_j, column-major, changed by pose.
+@group(1) @binding(0) var<storage, read> restPositions: array<f32>;
+@group(1) @binding(1) var<storage, read> skinTransforms: array<mat4x4<f32>>;
 
 // Group 2: output. [V,3] skinned positions, tightly packed, read by the renderer as a vertex buffer.
 @group(2) @binding(0) var<storage, read_write> skinnedPositions: array<f32>;

@@ -2,10 +2,8 @@ import skinShader from '../../shaders/skin_lbs.wgsl?raw';
 import { ComputeKernel, uploadBuffer } from './ComputeKernel';
 import { packSkinParams } from './layouts';
 
-/** A mesh's skinning inputs on the CPU, as uploaded to the GPU. */
-export interface SkinningMeshData {
-  /** `[V,3]` rest positions x̃, metres. */
-  rest: Float32Array;
+/** Skin weights of a mesh: 8 influences per vertex. */
+export interface SkinInfluences {
   /** `[V,8]` joint index per influence, one byte each. */
   joints: Uint8Array;
   /** `[V,8]` weight per influence, summing to 1 per vertex. */
@@ -14,21 +12,15 @@ export interface SkinningMeshData {
   jointCount: number;
 }
 
-/** GPU buffers and bind groups of one skinned mesh. Create with {@link SkinningPass.createTarget}. */
-export interface SkinningTarget {
+/** Skin weights on the GPU, shared by every body at one level of detail. */
+export interface GpuSkinInfluences {
   /** Vertex count V. */
   readonly vertexCount: number;
   /** Joint count J. */
   readonly jointCount: number;
-  /** `[V,3]` f32 rest positions; other passes may write it (it has `STORAGE` usage). */
-  readonly rest: GPUBuffer;
-  /** `[J,4,4]` f32 column-major skinning transforms; write it with {@link SkinningPass.writeTransforms}. */
-  readonly transforms: GPUBuffer;
-  /** `[V,3]` f32 skinned positions. */
-  readonly output: GPUBuffer;
-  /** Group 0 (mesh), group 1 (pose), group 2 (output). */
-  readonly bindGroups: readonly [GPUBindGroup, GPUBindGroup, GPUBindGroup];
-  /** Frees the GPU buffers this target created (not an `output` passed in). */
+  /** Group 0 of the kernel. */
+  readonly bindGroup: GPUBindGroup;
+  /** Frees the buffers. */
   destroy(): void;
 }
 
@@ -42,80 +34,52 @@ export class SkinningPass {
   constructor(device: GPUDevice) {
     this.device = device;
     this.kernel = new ComputeKernel(device, 'skin_lbs', skinShader, [
-      ['read-only-storage', 'read-only-storage', 'read-only-storage', 'uniform'],
-      ['read-only-storage'],
+      ['read-only-storage', 'read-only-storage', 'uniform'],
+      ['read-only-storage', 'read-only-storage'],
       ['storage'],
     ]);
   }
 
-  /**
-   * Uploads a mesh and allocates its pose and output buffers.
-   * @param mesh the skinning inputs; `rest.length / 3` vertices
-   * @param outputUsage extra usages for a new output buffer (e.g. `VERTEX`, `COPY_SRC`)
-   * @param output an existing `[V,3]` f32 buffer with `STORAGE` usage to write instead
-   */
-  createTarget(mesh: SkinningMeshData, outputUsage: GPUBufferUsageFlags = 0, output?: GPUBuffer): SkinningTarget {
-    const vertexCount = mesh.rest.length / 3;
-    if (
-      !Number.isInteger(vertexCount) ||
-      mesh.joints.length !== vertexCount * 8 ||
-      mesh.weights.length !== vertexCount * 8
-    ) {
-      throw new Error(`SkinningPass: mesh arrays disagree on the vertex count (rest ${mesh.rest.length / 3})`);
+  /** Uploads skin weights once per model and level of detail. */
+  uploadInfluences(s: SkinInfluences): GpuSkinInfluences {
+    const vertexCount = s.joints.length / 8;
+    if (!Number.isInteger(vertexCount) || s.weights.length !== s.joints.length) {
+      throw new Error(`SkinningPass: ${s.joints.length} joint indices and ${s.weights.length} weights are not [V,8]`);
     }
-    if (mesh.jointCount < 1 || mesh.jointCount > 256) {
-      throw new Error(`SkinningPass: jointCount ${mesh.jointCount} is outside 1..256`);
+    if (s.jointCount < 1 || s.jointCount > 256)
+      throw new Error(`SkinningPass: jointCount ${s.jointCount} is outside 1..256`);
+    for (const j of s.joints) {
+      if (j >= s.jointCount) throw new Error(`SkinningPass: influence names joint ${j} of ${s.jointCount}`);
     }
     const d = this.device;
-    const storage = GPUBufferUsage.STORAGE;
-    const rest = uploadBuffer(d, 'skin/rest', mesh.rest, storage);
-    const joints = uploadBuffer(d, 'skin/joints', mesh.joints, storage);
-    const weights = uploadBuffer(d, 'skin/weights', mesh.weights, storage);
-    const params = uploadBuffer(
-      d,
-      'skin/params',
-      packSkinParams({ vertexCount, jointCount: mesh.jointCount }),
-      GPUBufferUsage.UNIFORM,
-    );
-    const transforms = d.createBuffer({
-      label: 'skin/transforms',
-      size: mesh.jointCount * 64,
-      usage: storage | GPUBufferUsage.COPY_DST,
-    });
-    const out =
-      output ??
-      d.createBuffer({ label: 'skin/output', size: Math.max(16, vertexCount * 12), usage: storage | outputUsage });
-    const owned = [rest, joints, weights, params, transforms, ...(output ? [] : [out])];
+    const buffers = [
+      uploadBuffer(d, 'skin/joints', s.joints, GPUBufferUsage.STORAGE),
+      uploadBuffer(d, 'skin/weights', s.weights, GPUBufferUsage.STORAGE),
+      uploadBuffer(d, 'skin/params', packSkinParams({ vertexCount, jointCount: s.jointCount }), GPUBufferUsage.UNIFORM),
+    ];
     return {
       vertexCount,
-      jointCount: mesh.jointCount,
-      rest,
-      transforms,
-      output: out,
-      bindGroups: [
-        this.kernel.bind(0, [rest, joints, weights, params]),
-        this.kernel.bind(1, [transforms]),
-        this.kernel.bind(2, [out]),
-      ],
+      jointCount: s.jointCount,
+      bindGroup: this.kernel.bind(0, buffers),
       destroy: () => {
-        for (const b of owned) b.destroy();
+        for (const b of buffers) b.destroy();
       },
     };
   }
 
   /**
-   * Uploads skinning transforms for the next dispatch.
-   * @param transforms `[J,4,4]` f32 column-major
+   * Binds one body's buffers.
+   * @param rest `[V,3]` f32 rest positions
+   * @param transforms `[J,4,4]` f32 column-major skinning transforms
+   * @param output `[V,3]` f32 skinned positions to write
+   * @returns bind groups 1 and 2
    */
-  writeTransforms(target: SkinningTarget, transforms: Float32Array): void {
-    if (transforms.length !== target.jointCount * 16) {
-      throw new Error(`SkinningPass: expected ${target.jointCount * 16} transform floats, got ${transforms.length}`);
-    }
-    this.device.queue.writeBuffer(target.transforms, 0, transforms as Float32Array<ArrayBuffer>);
+  bindBuffers(rest: GPUBuffer, transforms: GPUBuffer, output: GPUBuffer): [GPUBindGroup, GPUBindGroup] {
+    return [this.kernel.bind(1, [rest, transforms]), this.kernel.bind(2, [output])];
   }
 
-  /** Records the dispatch into an open compute pass. */
-  encode(pass: GPUComputePassEncoder, target: SkinningTarget): void {
-    this.kernel.encode(pass, target.bindGroups, target.vertexCount);
+  /** Records output = LBS(rest, transforms). */
+  encode(pass: GPUComputePassEncoder, influences: GpuSkinInfluences, io: readonly [GPUBindGroup, GPUBindGroup]): void {
+    this.kernel.encode(pass, [influences.bindGroup, ...io], influences.vertexCount);
   }
 }

@@ -11,6 +11,7 @@ import {
 } from 'three/webgpu';
 import { describe, expect, it } from 'vitest';
 import { bindVertexBuffer } from '../../src/gpu/bindVertexBuffer';
+import { uploadBuffer } from '../../src/gpu/ComputeKernel';
 import { requestGpuDevice } from '../../src/gpu/requestGpuDevice';
 import { SkinningPass } from '../../src/gpu/SkinningPass';
 
@@ -30,11 +31,17 @@ describe('drawing compute output with three.js', () => {
     const weights = new Float32Array(4 * 8);
     for (let v = 0; v < 4; v++) weights[v * 8] = 1;
     const pass = new SkinningPass(device);
-    const target = pass.createTarget({ rest, joints, weights, jointCount: 1 }, GPUBufferUsage.VERTEX);
-    pass.writeTransforms(target, new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0.5, 0, 0, 1]));
+    const influences = pass.uploadInfluences({ joints, weights, jointCount: 1 });
+    const translate = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0.5, 0, 0, 1]);
+    const output = device.createBuffer({ size: 48, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.VERTEX });
+    const io = pass.bindBuffers(
+      uploadBuffer(device, 'rest', rest, GPUBufferUsage.STORAGE),
+      uploadBuffer(device, 'transforms', translate, GPUBufferUsage.STORAGE),
+      output,
+    );
     const encoder = device.createCommandEncoder();
     const compute = encoder.beginComputePass();
-    pass.encode(compute, target);
+    pass.encode(compute, influences, io);
     compute.end();
     device.queue.submit([encoder.finish()]);
 
@@ -43,7 +50,7 @@ describe('drawing compute output with three.js', () => {
     const position = new BufferAttribute(rest.slice(), 3);
     geometry.setAttribute('position', position);
     geometry.setIndex([0, 1, 2, 0, 2, 3]);
-    bindVertexBuffer(renderer, position, target.output);
+    bindVertexBuffer(renderer, position, output);
     const mesh = new Mesh(geometry, new MeshBasicNodeMaterial({ color: 0x00ff00 }));
     mesh.frustumCulled = false;
     const scene = new Scene();
