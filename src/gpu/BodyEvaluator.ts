@@ -1,0 +1,196 @@
+import type { LevelName } from '../model/lod';
+import type { BodyModelGpu, GpuDetailLevel } from './BodyModelGpu';
+
+/**
+ * One body's evaluation on the GPU at one level of detail, as chained stages (paper eq. 1–2):
+ *
+ *   identity  = X̄ + Σ β^s_n S_n             (surface; on shape change)
+ *   expressed = identity + Σ β^f_n F_n        (expressions; on expression change)
+ *   rest_l    = stencil_l × rest_{l−1}        (subdivision to the level; after either)
+ *   skinned   = LBS(rest_L, G)                 (skinning; on pose change)
+ *   drawn     = positions and normals per render vertex (after skinning)
+ *
+ * Only stages downstream of a change are recorded, and nothing is read back: `positions` and
+ * `normals` are the vertex buffers three.js draws.
+ */
+export class BodyEvaluator {
+  /** The shared model data and kernels. */
+  readonly model: BodyModelGpu;
+  /** The level evaluated. */
+  readonly levelName: LevelName;
+  /** `[R,3]` f32 drawn positions, `VERTEX | STORAGE`. */
+  readonly positions: GPUBuffer;
+  /** `[R,3]` f32 drawn unit normals, `VERTEX | STORAGE`. */
+  readonly normals: GPUBuffer;
+  private readonly levels: GpuDetailLevel[];
+  private readonly surfaceCoefficients: GPUBuffer;
+  private readonly expressionCoefficients: GPUBuffer | null;
+  private readonly transforms: GPUBuffer;
+  private readonly identity: GPUBuffer;
+  private readonly expressed: GPUBuffer;
+  private readonly levelRest: GPUBuffer[];
+  private readonly skinned: GPUBuffer;
+  private readonly owned: GPUBuffer[];
+  private readonly bindings: {
+    surface: [GPUBindGroup, GPUBindGroup];
+    expressions: [GPUBindGroup, GPUBindGroup] | null;
+    subdivide: [GPUBindGroup, GPUBindGroup][];
+    skin: [GPUBindGroup, GPUBindGroup];
+    normals: [GPUBindGroup, GPUBindGroup];
+  };
+  private shapeDirty = true;
+  private expressionDirty = true;
+  private poseDirty = true;
+
+  /**
+   * Allocates a body's buffers. Its shape, expression and pose start at zero/identity until set.
+   * @param model the model on this device
+   * @param levelName the level of detail to evaluate and draw
+   * @param vertexUsage usages added to the drawn buffers (e.g. `COPY_SRC` for tests)
+   */
+  constructor(model: BodyModelGpu, levelName: LevelName, vertexUsage: GPUBufferUsageFlags = 0) {
+    this.model = model;
+    this.levelName = levelName;
+    const d = model.device;
+    const names = ['base', 'high', 'ultra'] as const;
+    this.levels = names.slice(0, names.indexOf(levelName) + 1).map((n) => model.level(n));
+    const top = this.levels[this.levels.length - 1];
+    const storage = GPUBufferUsage.STORAGE;
+    const buffer = (label: string, floats: number, usage: GPUBufferUsageFlags) =>
+      d.createBuffer({ label: `body/${label}`, size: Math.max(16, floats * 4), usage });
+    const V = model.vertexCount;
+    const J = model.source.jointCount;
+    this.surfaceCoefficients = buffer(
+      'surfaceCoefficients',
+      model.surface.componentCount,
+      storage | GPUBufferUsage.COPY_DST,
+    );
+    this.expressionCoefficients = model.expressions
+      ? buffer('expressionCoefficients', model.expressions.componentCount, storage | GPUBufferUsage.COPY_DST)
+      : null;
+    this.transforms = buffer('transforms', J * 16, storage | GPUBufferUsage.COPY_DST);
+    const identityTransforms = new Float32Array(J * 16);
+    for (let j = 0; j < J; j++) identityTransforms.set([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], j * 16);
+    d.queue.writeBuffer(this.transforms, 0, identityTransforms);
+    const copy = GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST;
+    this.identity = buffer('identity', V * 3, storage | copy);
+    this.expressed = buffer('expressed', V * 3, storage | copy);
+    this.levelRest = this.levels
+      .slice(1)
+      .map((l) => buffer(`rest-${l.level.name}`, l.level.mesh.vertexCount * 3, storage));
+    const rest = this.levelRest.length ? this.levelRest[this.levelRest.length - 1] : this.expressed;
+    this.skinned = buffer('skinned', top.level.mesh.vertexCount * 3, storage);
+    const drawn = storage | GPUBufferUsage.VERTEX | vertexUsage;
+    this.positions = buffer('positions', top.topology.renderCount * 3, drawn);
+    this.normals = buffer('normals', top.topology.renderCount * 3, drawn);
+    this.owned = [
+      this.surfaceCoefficients,
+      ...(this.expressionCoefficients ? [this.expressionCoefficients] : []),
+      this.transforms,
+      this.identity,
+      this.expressed,
+      ...this.levelRest,
+      this.skinned,
+    ];
+    const chain = [this.expressed, ...this.levelRest];
+    this.bindings = {
+      surface: model.blend.bindBuffers(this.surfaceCoefficients, this.identity),
+      expressions: this.expressionCoefficients
+        ? model.blend.bindBuffers(this.expressionCoefficients, this.expressed)
+        : null,
+      subdivide: this.levelRest.map((fine, i) => model.subdivide.bindBuffers(chain[i], fine)),
+      skin: model.skin.bindBuffers(rest, this.transforms, this.skinned),
+      normals: model.normals.bindBuffers(this.skinned, this.positions, this.normals),
+    };
+  }
+
+  /** Render vertex count R of the drawn buffers. */
+  get renderCount(): number {
+    return this.levels[this.levels.length - 1].topology.renderCount;
+  }
+
+  /** Whether {@link BodyEvaluator.encode} has work to record. */
+  get dirty(): boolean {
+    return this.shapeDirty || this.expressionDirty || this.poseDirty;
+  }
+
+  /** Sets surface coefficients β^s `[N_s]` (shorter arrays leave the rest at zero). */
+  setSurface(coefficients: Float32Array): void {
+    this.write(this.surfaceCoefficients, coefficients, this.model.surface.componentCount, 'surface');
+    this.shapeDirty = true;
+  }
+
+  /** Sets expression coefficients β^f `[N_f]`. */
+  setExpressions(coefficients: Float32Array): void {
+    if (!this.expressionCoefficients || !this.model.expressions) {
+      if (coefficients.some((c) => c !== 0)) throw new Error('BodyEvaluator: this model has no expressions');
+      return;
+    }
+    this.write(this.expressionCoefficients, coefficients, this.model.expressions.componentCount, 'expression');
+    this.expressionDirty = true;
+  }
+
+  /** Sets skinning transforms G `[J,4,4]` column-major, from the kinematics module. */
+  setSkinTransforms(transforms: Float32Array): void {
+    const J = this.model.source.jointCount;
+    if (transforms.length !== J * 16)
+      throw new Error(`BodyEvaluator: expected ${J * 16} transform floats, got ${transforms.length}`);
+    this.model.device.queue.writeBuffer(this.transforms, 0, transforms as Float32Array<ArrayBuffer>);
+    this.poseDirty = true;
+  }
+
+  /** Records the stages downstream of what changed since the last call; returns whether it recorded any. */
+  encode(encoder: GPUCommandEncoder): boolean {
+    if (!this.dirty) return false;
+    const m = this.model;
+    const bytes = m.vertexCount * 12;
+    if (this.shapeDirty) {
+      encoder.copyBufferToBuffer(m.template, 0, this.identity, 0, bytes);
+      const pass = encoder.beginComputePass({ label: 'body/surface' });
+      m.blend.encode(pass, m.surface, this.bindings.surface);
+      pass.end();
+      this.expressionDirty = true;
+    }
+    if (this.expressionDirty) {
+      encoder.copyBufferToBuffer(this.identity, 0, this.expressed, 0, bytes);
+      if (m.expressions && this.bindings.expressions) {
+        const pass = encoder.beginComputePass({ label: 'body/expressions' });
+        m.blend.encode(pass, m.expressions, this.bindings.expressions);
+        pass.end();
+      }
+    }
+    const pass = encoder.beginComputePass({ label: 'body/pose' });
+    if (this.expressionDirty) {
+      this.levels.slice(1).forEach((l, i) => {
+        if (l.stencil) m.subdivide.encode(pass, l.stencil, this.bindings.subdivide[i]);
+      });
+    }
+    const top = this.levels[this.levels.length - 1];
+    m.skin.encode(pass, top.influences, this.bindings.skin);
+    m.normals.encode(pass, top.topology, this.bindings.normals);
+    pass.end();
+    this.shapeDirty = false;
+    this.expressionDirty = false;
+    this.poseDirty = false;
+    return true;
+  }
+
+  /** Frees this body's buffers, except `positions` and `normals` once three.js owns them. */
+  destroy(includeDrawn = false): void {
+    for (const b of this.owned) b.destroy();
+    if (includeDrawn) {
+      this.positions.destroy();
+      this.normals.destroy();
+    }
+  }
+
+  private write(target: GPUBuffer, values: Float32Array, count: number, what: string): void {
+    if (values.length > count)
+      throw new Error(`BodyEvaluator: ${values.length} ${what} coefficients, the model has ${count}`);
+    for (const v of values)
+      if (!Number.isFinite(v)) throw new Error(`BodyEvaluator: ${what} coefficients contain NaN or infinity`);
+    const padded = new Float32Array(count);
+    padded.set(values);
+    this.model.device.queue.writeBuffer(target, 0, padded);
+  }
+}
