@@ -1,0 +1,126 @@
+import {
+  BufferAttribute,
+  BufferGeometry,
+  type Material,
+  Mesh,
+  Sphere,
+  Vector3,
+  type WebGPURenderer,
+} from 'three/webgpu';
+import { BodyEvaluator } from '../gpu/BodyEvaluator';
+import type { BodyModelGpu } from '../gpu/BodyModelGpu';
+import { bindVertexBuffer } from '../gpu/bindVertexBuffer';
+import type { LevelName } from '../model/lod';
+
+/**
+ * A body a page adds to its own three.js scene. The GPU evaluates it (blend shapes, subdivision,
+ * skinning, normals) into the very buffers this mesh draws, just before it is drawn, and only
+ * when something changed. Bodies of one model share its kernels and data ({@link BodyModelGpu}).
+ */
+export class BodyMesh extends Mesh<BufferGeometry, Material> {
+  /** Marks this object as a body for code that walks a scene. */
+  readonly isBodyMesh = true;
+  private readonly model: BodyModelGpu;
+  private readonly renderer: WebGPURenderer;
+  private evaluator: BodyEvaluator;
+  private surface = new Float32Array(0);
+  private expressions = new Float32Array(0);
+  private transforms: Float32Array | null = null;
+
+  /**
+   * @param model the model on the renderer's device
+   * @param renderer the `WebGPURenderer` that draws this mesh; it must use `model.device`
+   * @param material the surface material (see `createSkinMaterial`)
+   * @param level the level of detail to start at
+   */
+  constructor(model: BodyModelGpu, renderer: WebGPURenderer, material: Material, level: LevelName = 'base') {
+    super(new BufferGeometry(), material);
+    this.model = model;
+    this.renderer = renderer;
+    this.evaluator = this.createEvaluator(level);
+    this.name = 'body';
+  }
+
+  /** The level of detail drawn. */
+  get level(): LevelName {
+    return this.evaluator.levelName;
+  }
+
+  /** Switches the level of detail; the shape, expression and pose carry over. */
+  setLevel(level: LevelName): void {
+    if (level === this.level) return;
+    const old = this.geometry;
+    this.evaluator.destroy();
+    this.evaluator = this.createEvaluator(level);
+    // Disposing the geometry releases the drawn buffers three.js took over.
+    old.dispose();
+  }
+
+  /** Sets surface coefficients β^s `[N_s]`. */
+  setSurface(coefficients: Float32Array): void {
+    this.evaluator.setSurface(coefficients);
+    this.surface = coefficients.slice();
+  }
+
+  /** Sets expression coefficients β^f `[N_f]`. */
+  setExpressions(coefficients: Float32Array): void {
+    this.evaluator.setExpressions(coefficients);
+    this.expressions = coefficients.slice();
+  }
+
+  /** Sets skinning transforms G `[J,4,4]` column-major. */
+  setSkinTransforms(transforms: Float32Array): void {
+    this.evaluator.setSkinTransforms(transforms);
+    this.transforms = transforms.slice();
+  }
+
+  /**
+   * Sets the bounds three.js culls and frames with; the GPU holds the vertices, so the caller
+   * (which knows the joints) provides them.
+   */
+  setBounds(center: Vector3, radius: number): void {
+    this.geometry.boundingSphere = new Sphere(center.clone(), radius);
+  }
+
+  /** Records and submits this body's pending GPU work now (three.js calls it before drawing). */
+  update(): void {
+    const device = this.model.device;
+    const encoder = device.createCommandEncoder({ label: 'body' });
+    if (this.evaluator.encode(encoder)) device.queue.submit([encoder.finish()]);
+  }
+
+  /** three.js hook: the evaluation is submitted before the draw that reads it. */
+  override onBeforeRender(): void {
+    this.update();
+  }
+
+  /** Frees this body's GPU buffers and geometry. */
+  override dispose(): void {
+    this.evaluator.destroy();
+    this.geometry.dispose();
+    super.dispose();
+  }
+
+  private createEvaluator(level: LevelName): BodyEvaluator {
+    const evaluator = new BodyEvaluator(this.model, level);
+    if (this.surface.length) evaluator.setSurface(this.surface);
+    if (this.expressions.length) evaluator.setExpressions(this.expressions);
+    if (this.transforms) evaluator.setSkinTransforms(this.transforms);
+    const render = this.model.level(level).level.render;
+    const R = evaluator.renderCount;
+    const geometry = new BufferGeometry();
+    // The CPU arrays only size the attributes; their contents are never uploaded.
+    const position = new BufferAttribute(new Float32Array(R * 3), 3);
+    const normal = new BufferAttribute(new Float32Array(R * 3), 3);
+    geometry.setAttribute('position', position);
+    geometry.setAttribute('normal', normal);
+    geometry.setAttribute('uv', new BufferAttribute(render.uvs, 2));
+    geometry.setIndex(new BufferAttribute(render.index, 1));
+    bindVertexBuffer(this.renderer, position, evaluator.positions);
+    bindVertexBuffer(this.renderer, normal, evaluator.normals);
+    const old = this.geometry.boundingSphere;
+    geometry.boundingSphere = old ? old.clone() : new Sphere(new Vector3(0, 0.9, 0), 1.2);
+    this.geometry = geometry;
+    return evaluator;
+  }
+}
