@@ -1,24 +1,42 @@
-import { useCallback, useEffect, useState } from 'react';
-import { type GpuAcquisition, requestGpuDevice } from '../gpu/requestGpuDevice';
+import { useCallback, useEffect } from 'react';
 import { ErrorBoundary } from './ErrorBoundary';
 import { GpuUnavailable } from './GpuUnavailable';
 import { showDefaultModel } from './showDefaultModel';
+import { useGpuDevice } from './useGpuDevice';
 import type { Viewer } from './Viewer';
 import { ViewerPanel } from './ViewerPanel';
 
-/** The ATLAS Web page: a WebGPU check, then the viewer. */
+declare global {
+  interface Window {
+    /** Development-only hooks for the e2e tests (absent from production builds). */
+    atlasDebug?: { loseDevice(): void };
+  }
+}
+
+/** The ATLAS Web page: a WebGPU check, then the viewer; a lost device is replaced. */
 export function App() {
-  const [gpu, setGpu] = useState<GpuAcquisition | null>(null);
-
-  useEffect(() => {
-    requestGpuDevice().then(setGpu);
-  }, []);
-
+  const gpu = useGpuDevice();
   const fill = useCallback((viewer: Viewer) => showDefaultModel(viewer), []);
 
+  useEffect(() => {
+    if (!import.meta.env.DEV || gpu.status !== 'ready') return;
+    window.atlasDebug = { loseDevice: () => gpu.device.destroy() };
+  }, [gpu]);
+
   let body = <p className="status">Starting WebGPU…</p>;
-  if (gpu && !gpu.ok) body = <GpuUnavailable message={gpu.message} />;
-  if (gpu?.ok) body = <ViewerPanel device={gpu.device} onReady={fill} />;
+  if (gpu.status === 'unavailable') body = <GpuUnavailable message={gpu.message} />;
+  if (gpu.status === 'ready') {
+    body = (
+      <>
+        {gpu.notice && (
+          <p className="status" role="status" data-testid="gpu-notice">
+            {gpu.notice}
+          </p>
+        )}
+        <ViewerPanel key={gpu.generation} device={gpu.device} onReady={fill} />
+      </>
+    );
+  }
 
   return (
     <ErrorBoundary>

@@ -19,9 +19,6 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
     if (!canvas) return;
     let viewer: Viewer | null = null;
     let cancelled = false;
-    device.lost.then((info) => {
-      if (!cancelled) setStatus(`The GPU device was lost (${info.reason}): ${info.message}. Reload the page.`);
-    });
     Viewer.create(canvas, device)
       .then(async (v) => {
         if (cancelled) {

@@ -1,7 +1,26 @@
+import type { Page } from 'playwright-core';
 import type { ViteDevServer } from 'vite';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { launchChromium, startAppServer } from '../support/appServer';
 import { noWebgpuArgs, webgpuArgs } from '../support/chromium.mjs';
+
+/** The canvas shows a picture: the floor (lit) below the horizon, the background above it. */
+async function expectPicture(page: Page): Promise<void> {
+  const png = await page.getByTestId('viewer-canvas').screenshot();
+  const colors = await page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = new OffscreenCanvas(img.width, img.height);
+    const ctx = c.getContext('2d');
+    if (!ctx) throw new Error('no 2d context');
+    ctx.drawImage(img, 0, 0);
+    const px = (x: number, y: number) => Array.from(ctx.getImageData(x * img.width, y * img.height, 1, 1).data);
+    return { top: px(0.5, 0.05), floor: px(0.5, 0.93) };
+  }, png.toString('base64'));
+  expect(colors.top.slice(0, 3)).toEqual([0x1d, 0x20, 0x26]);
+  expect(colors.floor.slice(0, 3)).not.toEqual([0x1d, 0x20, 0x26]);
+}
 
 describe('the app as `npm start` serves it', () => {
   let server: ViteDevServer;
@@ -35,21 +54,27 @@ describe('the app as `npm start` serves it', () => {
       expect(status).not.toMatch(/failed|lost/i);
       expect(errors).toEqual([]);
       expect(foreign).toEqual([]);
-      // The canvas shows a picture: the floor (lit) below the horizon, the background above it.
-      const png = await page.getByTestId('viewer-canvas').screenshot();
-      const colors = await page.evaluate(async (b64) => {
-        const img = new Image();
-        img.src = `data:image/png;base64,${b64}`;
-        await img.decode();
-        const c = new OffscreenCanvas(img.width, img.height);
-        const ctx = c.getContext('2d');
-        if (!ctx) throw new Error('no 2d context');
-        ctx.drawImage(img, 0, 0);
-        const px = (x: number, y: number) => Array.from(ctx.getImageData(x * img.width, y * img.height, 1, 1).data);
-        return { top: px(0.5, 0.05), floor: px(0.5, 0.93) };
-      }, png.toString('base64'));
-      expect(colors.top.slice(0, 3)).toEqual([0x1d, 0x20, 0x26]);
-      expect(colors.floor.slice(0, 3)).not.toEqual([0x1d, 0x20, 0x26]);
+      await expectPicture(page);
+    } finally {
+      await browser.close();
+    }
+  });
+
+  it('recreates a lost GPU device and draws again, with a message', async () => {
+    const browser = await launchChromium(webgpuArgs);
+    try {
+      const page = await browser.context.newPage();
+      await page.goto(url);
+      await page.getByTestId('viewer-canvas').waitFor({ timeout: 60_000 });
+      await page.waitForFunction(() => window.atlasDebug !== undefined);
+      await page.evaluate(() => window.atlasDebug?.loseDevice());
+      const notice = page.getByTestId('gpu-notice');
+      await notice.waitFor({ timeout: 60_000 });
+      expect(await notice.textContent()).toMatch(/lost .*recreated/);
+      await page.getByTestId('viewer-canvas').waitFor({ timeout: 60_000 });
+      await expect
+        .poll(() => page.getByTestId('viewer-status').textContent(), { timeout: 60_000 })
+        .not.toMatch(/Starting|failed/);
     } finally {
       await browser.close();
     }
