@@ -16,17 +16,18 @@ export interface QuadMesh {
 export interface SubdivisionStep {
   /** The refined mesh. */
   mesh: QuadMesh;
-  /** `[V+F+E] × [V]` stencil: fine position = Σ w × coarse position. */
+  /** `[V+E+F] × [V]` stencil: fine position = Σ w × coarse position. */
   stencil: SubdivisionStencil;
 }
 
 /**
- * Vertex order of a refined mesh: the V vertex points first (so coarse vertex i keeps index i),
- * then one face point per face in face order, then one edge point per edge in the order edges are
- * first met walking faces in order and corners k → k+1. Coarse face f becomes fine faces 4f..4f+3,
+ * One Catmull-Clark step, exactly as `docs/model-format.md` ("Levels of detail") specifies it.
+ * Vertex order of the refined mesh: the V vertex points first (so coarse vertex i keeps index i),
+ * then one edge point per edge in the order edges are first met walking faces in order and corners
+ * k → k+1, then one face point per face in face order. Coarse face f becomes fine faces 4f..4f+3,
  * fine face 4f+k = (vertex point of corner k, edge point k→k+1, face point, edge point k−1→k).
- * Boundaries follow OpenSubdiv's default: boundary edges are cubic B-spline curves
- * (edge point = midpoint, vertex point = ¾ P + ⅛ (two boundary neighbours)), one-face corners stay.
+ * Boundary edges are cubic B-spline curves: edge point = midpoint, a vertex on a boundary edge =
+ * (v_prev + 6v + v_next)/8 over its two boundary neighbours (no corner rule).
  */
 export function catmullClarkStep(coarse: QuadMesh): SubdivisionStep {
   const { vertexCount: V, quads } = coarse;
@@ -56,12 +57,14 @@ export function catmullClarkStep(coarse: QuadMesh): SubdivisionStep {
     }
   }
   const E = edgeVerts.length / 2;
-  const rows: Map<number, number>[] = Array.from({ length: V + F + E }, () => new Map());
+  const rows: Map<number, number>[] = Array.from({ length: V + E + F }, () => new Map());
+  const edgeRow = (e: number) => V + e;
+  const faceRow = (f: number) => V + E + f;
   const add = (row: Map<number, number>, col: number, w: number) => row.set(col, (row.get(col) ?? 0) + w);
   const addFacePoint = (row: Map<number, number>, f: number, w: number) => {
     for (let k = 0; k < 4; k++) add(row, quads[f * 4 + k], w / 4);
   };
-  for (let f = 0; f < F; f++) addFacePoint(rows[V + f], f, 1);
+  for (let f = 0; f < F; f++) addFacePoint(rows[faceRow(f)], f, 1);
   // Per vertex: its incident faces and edges, and its boundary neighbours.
   const vertexFaces: number[][] = Array.from({ length: V }, () => []);
   for (let f = 0; f < F; f++) for (let k = 0; k < 4; k++) vertexFaces[quads[f * 4 + k]].push(f);
@@ -71,7 +74,7 @@ export function catmullClarkStep(coarse: QuadMesh): SubdivisionStep {
     vertexEdges[edgeVerts[e * 2 + 1]].push(e);
   }
   for (let e = 0; e < E; e++) {
-    const row = rows[V + F + e];
+    const row = rows[edgeRow(e)];
     const [a, b] = [edgeVerts[e * 2], edgeVerts[e * 2 + 1]];
     const [f1, f2] = [edgeFaces[e * 2], edgeFaces[e * 2 + 1]];
     if (f2 === -1) {
@@ -89,8 +92,7 @@ export function catmullClarkStep(coarse: QuadMesh): SubdivisionStep {
     const edges = vertexEdges[v];
     const boundary = edges.filter((e) => edgeFaces[e * 2 + 1] === -1);
     const other = (e: number) => (edgeVerts[e * 2] === v ? edgeVerts[e * 2 + 1] : edgeVerts[e * 2]);
-    if (edges.length === 0 || vertexFaces[v].length === 1) {
-      // Isolated vertices and corners (one face) stay put, as OpenSubdiv's default "edge and corner" rule.
+    if (edges.length === 0) {
       add(row, v, 1);
     } else if (boundary.length > 0) {
       if (boundary.length !== 2) throw new Error(`catmullClarkStep: vertex ${v} has ${boundary.length} boundary edges`);
@@ -162,12 +164,9 @@ function refineTopology(coarse: QuadMesh, faceEdges: Uint32Array, V: number, F: 
     const mids = [0, 1, 2, 3].map((k) => midpoint(c[k], c[(k + 1) % 4]));
     for (let k = 0; k < 4; k++) {
       const prev = (k + 3) % 4;
-      fine.set(
-        [quads[f * 4 + k], V + F + faceEdges[f * 4 + k], V + f, V + F + faceEdges[f * 4 + prev]],
-        (f * 4 + k) * 4,
-      );
+      fine.set([quads[f * 4 + k], V + faceEdges[f * 4 + k], V + E + f, V + faceEdges[f * 4 + prev]], (f * 4 + k) * 4);
       fineUv.set([c[k], mids[k], centre, mids[prev]], (f * 4 + k) * 4);
     }
   }
-  return { vertexCount: V + F + E, quads: fine, uvQuads: fineUv, uvs: Float32Array.from(newUvs) };
+  return { vertexCount: V + E + F, quads: fine, uvQuads: fineUv, uvs: Float32Array.from(newUvs) };
 }

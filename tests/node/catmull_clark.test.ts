@@ -33,7 +33,7 @@ function grid(n: number): { mesh: QuadMesh; positions: Float32Array } {
 }
 
 describe('Catmull-Clark stencils', () => {
-  it('counts V + F + E vertices and 4F quads', () => {
+  it('counts V + E + F vertices and 4F quads', () => {
     const { mesh } = cube();
     const step = catmullClarkStep(mesh);
     expect(step.mesh.vertexCount).toBe(8 + 6 + 12);
@@ -47,12 +47,33 @@ describe('Catmull-Clark stencils', () => {
     const { stencil } = catmullClarkStep(mesh);
     const fine = referenceSubdivide(stencil, positions);
     for (let a = 0; a < 3; a++) expect(fine[6 * 3 + a]).toBeCloseTo(5 / 9, 6);
-    // Face point of face 1 (z = +1) is its centre.
-    expect(Array.from(fine.subarray((8 + 1) * 3, (8 + 1) * 3 + 3))).toEqual([0, 0, 1]);
+    // Face point of face 1 (z = +1), after the 12 edge points, is its centre.
+    expect(Array.from(fine.subarray((8 + 12 + 1) * 3, (8 + 12 + 1) * 3 + 3))).toEqual([0, 0, 1]);
     for (let r = 0; r < stencil.rowCount; r++) {
       let sum = 0;
       for (let k = stencil.rowOffsets[r]; k < stencil.rowOffsets[r + 1]; k++) sum += stencil.weights[k];
       expect(sum).toBeCloseTo(1, 6);
+    }
+  });
+
+  it('gives each child face its corner, edge points and the parent face centre', () => {
+    const { mesh, positions } = cube();
+    const step = catmullClarkStep(mesh);
+    const fine = referenceSubdivide(step.stencil, positions);
+    const p = (i: number) => [fine[i * 3], fine[i * 3 + 1], fine[i * 3 + 2]];
+    for (let f = 0; f < 6; f++) {
+      const centre = [0, 1, 2].map(
+        (a) => [0, 1, 2, 3].reduce((s, k) => s + positions[mesh.quads[f * 4 + k] * 3 + a], 0) / 4,
+      );
+      for (let c = 0; c < 4; c++) {
+        const child = step.mesh.quads.subarray((f * 4 + c) * 4, (f * 4 + c) * 4 + 4);
+        expect(child[0]).toBe(mesh.quads[f * 4 + c]);
+        const got = p(child[2]);
+        for (let a = 0; a < 3; a++) expect(got[a]).toBeCloseTo(centre[a], 6);
+        // The edge points lie on the cube's edge midplane: |coordinate| = 3/4 on two axes for an edge point.
+        for (const e of [child[1], child[3]])
+          expect(p(e).filter((x) => Math.abs(Math.abs(x) - 0.75) < 1e-6).length).toBe(2);
+      }
     }
   });
 
@@ -65,9 +86,9 @@ describe('Catmull-Clark stencils', () => {
       expect(fine[v * 3]).toBeGreaterThanOrEqual(0);
       expect(fine[v * 3]).toBeLessThanOrEqual(4);
     }
-    // A regular grid's interior and boundary-edge points land exactly on the finer grid.
-    expect(fine[0]).toBe(0);
-    expect(fine[1]).toBe(0);
+    // A corner has two boundary neighbours: (v_prev + 6v + v_next)/8 pulls it inwards.
+    expect(fine[0]).toBe(0.125);
+    expect(fine[1]).toBe(0.125);
     // Shared edges share their midpoint uv: (4+1)^2 corners + 16 centres + 40 edge midpoints.
     expect(step.mesh.uvs.length / 2).toBe(25 + 16 + 40);
   });

@@ -43,7 +43,7 @@ describe('levels of detail', () => {
     const V = mesh.vertexCount;
     const F = mesh.quads.length / 4;
     const midEdge = Array.from({ length: stencil.rowCount }, (_, r) => r).find((r) => {
-      if (r < V + F) return false;
+      if (r < V || r >= V + stencil.rowCount - V - F) return false;
       const w = Array.from(fine.weights.subarray(r * 8, r * 8 + 2));
       return Math.abs(w[0] - 0.5) < 1e-6 && Math.abs(w[1] - 0.5) < 1e-6;
     });

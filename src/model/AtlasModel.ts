@@ -1,0 +1,232 @@
+import type { ModelMeta } from './modelMeta';
+import { ModelFormatError, parseSafetensors, type RawTensor, type TensorDtype, tensorValues } from './safetensors';
+
+/** Counts every tensor shape is checked against (`docs/model-format.md`, "Conventions"). */
+export interface ModelCounts {
+  /** Template vertices. */
+  V: number;
+  /** Quads. */
+  F: number;
+  /** Texture coordinates. */
+  NUV: number;
+  /** Joints. */
+  J: number;
+  /** Skeletal attributes. */
+  A: number;
+  /** Surface components. */
+  S: number;
+  /** Skeleton components. */
+  K: number;
+  /** Expressions. */
+  E: number;
+  /** Vertices the expressions move. */
+  Ve: number;
+}
+
+/** One keypoint set as a sparse matrix over `[J joints; V posed vertices]`. */
+export interface KeypointSet {
+  /** Landmark names in row order. */
+  names: string[];
+  /** `[N+1]` CSR row pointers. */
+  indptr: Int32Array;
+  /** `[nnz]` point index: `< J` a joint, else vertex `i − J`. */
+  indices: Int32Array;
+  /** `[nnz]` weights; rows sum to 1. */
+  weights: Float32Array;
+}
+
+type Spec = { dtype: TensorDtype; shape: (c: ModelCounts) => number[] };
+const F32 = 'F32';
+const TENSORS: Record<string, Spec> = {
+  'template.vertices': { dtype: F32, shape: (c) => [c.V, 3] },
+  'mesh.faces': { dtype: 'U32', shape: (c) => [c.F, 4] },
+  'mesh.uvs': { dtype: F32, shape: (c) => [c.NUV, 2] },
+  'mesh.faceUvs': { dtype: 'U32', shape: (c) => [c.F, 4] },
+  'mesh.mirror': { dtype: 'U32', shape: (c) => [c.V] },
+  'skin.indices': { dtype: 'U16', shape: (c) => [c.V, 8] },
+  'skin.weights': { dtype: F32, shape: (c) => [c.V, 8] },
+  'skeleton.parents': { dtype: 'I32', shape: (c) => [c.J] },
+  'skeleton.restRotations': { dtype: F32, shape: (c) => [c.J, 3] },
+  'skeleton.restOffsets': { dtype: F32, shape: (c) => [c.J, 3] },
+  'attributes.joint': { dtype: 'I32', shape: (c) => [c.A] },
+  'attributes.directions': { dtype: F32, shape: (c) => [c.A, 3] },
+  'skeleton.basis': { dtype: F32, shape: (c) => [c.K, c.A] },
+  'shape.basis': { dtype: F32, shape: (c) => [c.S, c.V, 3] },
+  'expression.vertexIndices': { dtype: 'U32', shape: (c) => [c.Ve] },
+  'expression.basis': { dtype: F32, shape: (c) => [c.E, c.Ve, 3] },
+};
+
+/**
+ * A loaded, validated ATLAS-format body model: `model.json` plus typed views of every tensor.
+ * Construct with {@link AtlasModel.fromFiles} (or `loadModel`), which checks every count, shape,
+ * dtype, index range and float, so a corrupt model fails at load with the file and field named.
+ */
+export class AtlasModel {
+  /** The checked `model.json`. */
+  readonly meta: ModelMeta;
+  /** Counts the tensors were checked against. */
+  readonly counts: ModelCounts;
+  private readonly values = new Map<string, ReturnType<typeof tensorValues>>();
+
+  private constructor(meta: ModelMeta, counts: ModelCounts) {
+    this.meta = meta;
+    this.counts = counts;
+  }
+
+  /**
+   * Validates `meta`'s tensors in the given files and builds the model.
+   * @param files every safetensors file `meta.files` lists, by name, as bytes
+   */
+  static fromFiles(meta: ModelMeta, files: Map<string, ArrayBuffer>): AtlasModel {
+    const parsed = new Map<string, Map<string, RawTensor>>();
+    for (const [name, info] of Object.entries(meta.files)) {
+      const bytes = files.get(name);
+      if (!bytes) throw new ModelFormatError(name, '(file)', 'is missing');
+      if (bytes.byteLength !== info.bytes) {
+        throw new ModelFormatError(
+          name,
+          '(file)',
+          `is ${bytes.byteLength} bytes, model.json says ${info.bytes} (truncated or replaced?)`,
+        );
+      }
+      parsed.set(name, parseSafetensors(name, bytes));
+    }
+    const raw = (name: string): RawTensor => {
+      const where = meta.tensors[name];
+      if (!where) throw new ModelFormatError('model.json', `tensors.${name}`, 'is missing');
+      const t = parsed.get(where.file)?.get(name);
+      if (!t) throw new ModelFormatError(where.file, name, 'is missing from the file');
+      if (t.dtype !== where.dtype || t.shape.join(',') !== where.shape.join(',')) {
+        throw new ModelFormatError(
+          where.file,
+          name,
+          `is ${t.dtype}[${t.shape}] but model.json says ${where.dtype}[${where.shape}]`,
+        );
+      }
+      return t;
+    };
+    const counts: ModelCounts = {
+      V: meta.mesh.vertices,
+      F: meta.mesh.faces,
+      NUV: meta.mesh.uvs,
+      J: meta.joints.length,
+      A: meta.skeletalAttributes.length,
+      S: meta.shapeComponents,
+      K: meta.skeletonComponents,
+      E: meta.expressions.length,
+      Ve: raw('expression.vertexIndices').shape[0] ?? 0,
+    };
+    const model = new AtlasModel(meta, counts);
+    for (const [name, spec] of Object.entries(TENSORS)) model.check(name, raw(name), spec.dtype, spec.shape(counts));
+    for (const [set, k] of Object.entries(meta.keypoints)) {
+      const indptr = model.check(`keypoints.${set}.indptr`, raw(`keypoints.${set}.indptr`), 'I32', [k.count + 1]);
+      const nnz = indptr[k.count];
+      model.check(`keypoints.${set}.indices`, raw(`keypoints.${set}.indices`), 'I32', [nnz]);
+      model.check(`keypoints.${set}.weights`, raw(`keypoints.${set}.weights`), F32, [nnz]);
+    }
+    model.checkRanges();
+    return model;
+  }
+
+  /** A tensor's values, typed by its dtype (F16 widened to F32). */
+  tensor(name: string): ReturnType<typeof tensorValues> {
+    const v = this.values.get(name);
+    if (!v) throw new Error(`AtlasModel: no tensor ${name}`);
+    return v;
+  }
+
+  /** A float tensor. */
+  f32(name: string): Float32Array {
+    const v = this.tensor(name);
+    if (!(v instanceof Float32Array)) throw new Error(`AtlasModel: ${name} is not a float tensor`);
+    return v;
+  }
+
+  /** `[V,3]` template X̄. */
+  get template(): Float32Array {
+    return this.f32('template.vertices');
+  }
+
+  /** `[F,4]` quads. */
+  get faces(): Uint32Array {
+    return this.tensor('mesh.faces') as Uint32Array;
+  }
+
+  /** Keypoint set `name` (`body`, `leftHand`, `rightHand`, `face`). */
+  keypointSet(name: string): KeypointSet {
+    const k = this.meta.keypoints[name];
+    if (!k) throw new Error(`AtlasModel: no keypoint set ${name}`);
+    return {
+      names: k.names,
+      indptr: this.tensor(`keypoints.${name}.indptr`) as Int32Array,
+      indices: this.tensor(`keypoints.${name}.indices`) as Int32Array,
+      weights: this.f32(`keypoints.${name}.weights`),
+    };
+  }
+
+  private check(name: string, t: RawTensor, dtype: TensorDtype, shape: number[]): ReturnType<typeof tensorValues> {
+    const file = this.meta.tensors[name]?.file ?? '?';
+    if (t.dtype !== dtype) throw new ModelFormatError(file, name, `dtype ${t.dtype}, expected ${dtype}`);
+    if (t.shape.join(',') !== shape.join(',')) {
+      throw new ModelFormatError(file, name, `shape [${t.shape}], expected [${shape}] from the counts in model.json`);
+    }
+    const values = tensorValues(file, name, t);
+    if (values instanceof Float32Array) {
+      for (let i = 0; i < values.length; i++) {
+        if (!Number.isFinite(values[i])) throw new ModelFormatError(file, name, `element ${i} is ${values[i]}`);
+      }
+    }
+    this.values.set(name, values);
+    return values;
+  }
+
+  private checkRanges(): void {
+    const { V, J, NUV } = this.counts;
+    const below = (name: string, limit: number, from = 0) => {
+      const v = this.tensor(name);
+      for (let i = 0; i < v.length; i++) {
+        if (v[i] < from || v[i] >= limit) {
+          throw new ModelFormatError(
+            this.meta.tensors[name]?.file ?? '?',
+            name,
+            `element ${i} = ${v[i]} is outside [${from}, ${limit})`,
+          );
+        }
+      }
+    };
+    below('mesh.faces', V);
+    below('mesh.faceUvs', NUV);
+    below('mesh.mirror', V);
+    below('skin.indices', J);
+    below('attributes.joint', J);
+    below('expression.vertexIndices', V);
+    const parents = this.tensor('skeleton.parents');
+    this.meta.joints.forEach((j, i) => {
+      if (parents[i] !== j.parent) {
+        throw new ModelFormatError(
+          'model.safetensors',
+          'skeleton.parents',
+          `joint ${i} has parent ${parents[i]}, model.json says ${j.parent}`,
+        );
+      }
+    });
+    const attrJoint = this.tensor('attributes.joint');
+    this.meta.skeletalAttributes.forEach((a, i) => {
+      if (attrJoint[i] !== a.joint)
+        throw new ModelFormatError('model.safetensors', 'attributes.joint', `attribute ${i} disagrees with model.json`);
+    });
+    for (const set of Object.keys(this.meta.keypoints)) {
+      below(`keypoints.${set}.indices`, J + V);
+      const indptr = this.tensor(`keypoints.${set}.indptr`);
+      for (let r = 0; r + 1 < indptr.length; r++) {
+        if (indptr[r + 1] < indptr[r] || indptr[0] !== 0) {
+          throw new ModelFormatError(
+            'model.safetensors',
+            `keypoints.${set}.indptr`,
+            `row ${r} is not monotonic from 0`,
+          );
+        }
+      }
+    }
+  }
+}
