@@ -10,7 +10,14 @@ export default defineConfig({
   },
   // Pre-bundle up front: a dependency discovered mid-test makes vite reload the browser-test page.
   optimizeDeps: {
-    include: ['three/webgpu', 'three/tsl', 'three/addons/controls/OrbitControls.js', 'react', 'react-dom/client', 'react/jsx-dev-runtime'],
+    include: [
+      'three/webgpu',
+      'three/tsl',
+      'three/addons/controls/OrbitControls.js',
+      'react',
+      'react-dom/client',
+      'react/jsx-dev-runtime',
+    ],
   },
   build: {
     target: 'es2022',

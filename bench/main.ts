@@ -1,4 +1,6 @@
 import { requestGpuDevice } from '../src/gpu/requestGpuDevice';
+import { benchBody } from './body';
+import { benchKinematics } from './kinematics';
 import { benchSkinning } from './skinning';
 import type { BenchPageResult } from './types';
 
@@ -18,7 +20,17 @@ async function run(): Promise<BenchPageResult> {
   });
   if (!got.ok) throw new Error(got.message);
   const info = got.adapterInfo;
-  const suites = [await benchSkinning(got.device)];
+  // ?suites=skinning,body runs a subset; ?frames=N sets the frames per body measurement.
+  const params = new URLSearchParams(location.search);
+  const wanted = params.get('suites')?.split(',');
+  const frames = Number(params.get('frames') ?? 10);
+  const all: Record<string, () => Promise<BenchPageResult['suites'][number]>> = {
+    skinning: () => benchSkinning(got.device),
+    kinematics: () => benchKinematics(),
+    body: () => benchBody(got.device, frames),
+  };
+  const suites = [];
+  for (const [name, run] of Object.entries(all)) if (!wanted || wanted.includes(name)) suites.push(await run());
   return {
     adapter: {
       vendor: info.vendor,

@@ -2,6 +2,7 @@
 // prints a table and writes bench/results/<date>-<host>.json.
 //   node bench/run.mjs                  SwiftShader (works without a GPU)
 //   node bench/run.mjs --hardware-gpu   the machine's own GPU through Vulkan
+import { execFileSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { cpus, hostname, release, tmpdir, totalmem } from 'node:os';
 import { join } from 'node:path';
@@ -19,6 +20,9 @@ const gpuArgs = hardware
   ? ['--enable-unsafe-webgpu', '--enable-features=Vulkan', '--ignore-gpu-blocklist']
   : webgpuArgs;
 const args = [...baseArgs, ...gpuArgs];
+
+// The kinematics suite loads the benchmark build of the wasm module (synthetic bodies included).
+execFileSync('node', [join(root, 'wasm', 'build.mjs'), '--bench'], { stdio: ['ignore', 'inherit', 'inherit'] });
 
 const server = await createServer({
   configFile: join(root, 'vite.config.ts'),
@@ -51,6 +55,19 @@ if (!outcome.ok) {
 }
 
 const { adapter, suites } = outcome.result;
+// The same Rust code and synthetic bodies built natively, measured in this run beside the wasm figures.
+console.log('Timing the native build of the kinematics benchmarks (cargo --release)…');
+const native = execFileSync(
+  'cargo',
+  ['run', '--quiet', '--release', '--features', 'synthetic', '--example', 'bench_native'],
+  { cwd: join(root, 'wasm'), encoding: 'utf8', stdio: ['ignore', 'pipe', 'inherit'] },
+);
+suites.push({
+  name: 'kinematics (native)',
+  method:
+    'wasm/examples/bench_native.rs: the kinematics suite on the same synthetic bodies, native x86_64 (SSE2), one thread.',
+  rows: JSON.parse(native).rows,
+});
 const report = {
   date: new Date().toISOString(),
   machine: {
@@ -65,7 +82,7 @@ const report = {
   suites,
 };
 
-const fmt = (x) => (x === undefined ? '—' : x < 1 ? x.toFixed(3) : x.toFixed(2));
+const fmt = (x) => (x === undefined ? '—' : x < 0.1 ? x.toFixed(4) : x < 1 ? x.toFixed(3) : x.toFixed(2));
 console.log(`\nATLAS Web benchmarks, ${report.date}`);
 console.log(`machine: ${report.machine.cpu} (${report.machine.cores} cores), ${report.machine.os}`);
 console.log(
@@ -74,11 +91,11 @@ console.log(
 for (const suite of suites) {
   console.log(`\n${suite.name}: ${suite.method}`);
   console.log(
-    `${'what'.padEnd(38)} ${'vertices'.padStart(9)} ${'median ms'.padStart(10)} ${'GPU ms'.padStart(9)} ${'runs'.padStart(5)}`,
+    `${'what'.padEnd(48)} ${'vertices'.padStart(9)} ${'median ms'.padStart(10)} ${'GPU ms'.padStart(9)} ${'runs'.padStart(5)}`,
   );
   for (const r of suite.rows) {
     console.log(
-      `${r.label.padEnd(38)} ${String(r.vertices ?? '').padStart(9)} ${fmt(r.medianMs).padStart(10)} ${fmt(r.gpuMedianMs).padStart(9)} ${String(r.runs).padStart(5)}`,
+      `${r.label.padEnd(48)} ${String(r.vertices ?? '').padStart(9)} ${fmt(r.medianMs).padStart(10)} ${fmt(r.gpuMedianMs).padStart(9)} ${String(r.runs).padStart(5)}`,
     );
   }
 }

@@ -1,5 +1,6 @@
 import type { LevelName } from '../model/lod';
 import type { BodyModelGpu, GpuDetailLevel } from './BodyModelGpu';
+import type { NormalsBindings } from './NormalsPass';
 
 /**
  * One body's evaluation on the GPU at one level of detail, as chained stages (paper eq. 1–2):
@@ -36,7 +37,7 @@ export class BodyEvaluator {
     expressions: [GPUBindGroup, GPUBindGroup] | null;
     subdivide: [GPUBindGroup, GPUBindGroup][];
     skin: [GPUBindGroup, GPUBindGroup];
-    normals: [GPUBindGroup, GPUBindGroup];
+    normals: NormalsBindings;
   };
   private shapeDirty = true;
   private expressionDirty = true;
@@ -100,7 +101,7 @@ export class BodyEvaluator {
         : null,
       subdivide: this.levelRest.map((fine, i) => model.subdivide.bindBuffers(chain[i], fine)),
       skin: model.skin.bindBuffers(rest, this.transforms, this.skinned),
-      normals: model.normals.bindBuffers(this.skinned, this.positions, this.normals),
+      normals: model.normals.bindBuffers(top.topology, this.skinned, this.positions, this.normals),
     };
   }
 
@@ -178,6 +179,7 @@ export class BodyEvaluator {
   /** Frees this body's buffers, except `positions` and `normals` once three.js owns them. */
   destroy(includeDrawn = false): void {
     for (const b of this.owned) b.destroy();
+    this.bindings.normals.faceNormals.destroy();
     if (includeDrawn) {
       this.positions.destroy();
       this.normals.destroy();

@@ -20,6 +20,8 @@ export interface GpuModelSource {
   baseMesh: QuadMesh;
   /** Base skin weights. */
   influences: SkinInfluences;
+  /** Contiguous face ranges at base resolution drawn with their own material (e.g. body, eyes). */
+  parts?: { name: string; faceStart: number; faceCount: number }[];
 }
 
 /** A level of detail on the GPU. */

@@ -54,3 +54,13 @@ export function packBlendParams(p: { rowCount: number; componentCount: number })
   u32[1] = p.componentCount;
   return bytes;
 }
+
+/** Byte size of WGSL `FaceNormalsParams` (`shaders/face_normals.wgsl`). */
+export const FACE_NORMALS_PARAMS_BYTES = 16;
+
+/** Packs WGSL `FaceNormalsParams`: the quad count. */
+export function packFaceNormalsParams(p: { faceCount: number }): ArrayBuffer {
+  const bytes = new ArrayBuffer(FACE_NORMALS_PARAMS_BYTES);
+  new Uint32Array(bytes)[0] = p.faceCount;
+  return bytes;
+}

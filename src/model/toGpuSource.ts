@@ -28,5 +28,6 @@ export function toGpuSource(model: AtlasModel): GpuModelSource {
       uvs: model.f32('mesh.uvs'),
     },
     influences: { joints, weights: model.f32('skin.weights'), jointCount: J },
+    parts: model.meta.mesh.parts,
   };
 }

@@ -1,4 +1,5 @@
 import {
+  Box3,
   BufferAttribute,
   BufferGeometry,
   type Material,
@@ -17,7 +18,7 @@ import type { LevelName } from '../model/lod';
  * skinning, normals) into the very buffers this mesh draws, just before it is drawn, and only
  * when something changed. Bodies of one model share its kernels and data ({@link BodyModelGpu}).
  */
-export class BodyMesh extends Mesh<BufferGeometry, Material> {
+export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
   /** Marks this object as a body for code that walks a scene. */
   readonly isBodyMesh = true;
   private readonly model: BodyModelGpu;
@@ -26,19 +27,28 @@ export class BodyMesh extends Mesh<BufferGeometry, Material> {
   private surface = new Float32Array(0);
   private expressions = new Float32Array(0);
   private transforms: Float32Array | null = null;
+  private readonly restBounds: Box3;
 
   /**
    * @param model the model on the renderer's device
    * @param renderer the `WebGPURenderer` that draws this mesh; it must use `model.device`
-   * @param material the surface material (see `createSkinMaterial`)
+   * @param material one material, or one per model part in `source.parts` order (skin, eyes)
    * @param level the level of detail to start at
    */
-  constructor(model: BodyModelGpu, renderer: WebGPURenderer, material: Material, level: LevelName = 'base') {
+  constructor(
+    model: BodyModelGpu,
+    renderer: WebGPURenderer,
+    material: Material | Material[],
+    level: LevelName = 'base',
+  ) {
     super(new BufferGeometry(), material);
     this.model = model;
     this.renderer = renderer;
+    this.restBounds = new Box3().setFromArray(model.source.template);
     this.evaluator = this.createEvaluator(level);
     this.name = 'body';
+    // The posed vertices exist only on the GPU, so three.js cannot cull them against a true bound.
+    this.frustumCulled = false;
   }
 
   /** The level of detail drawn. */
@@ -75,11 +85,12 @@ export class BodyMesh extends Mesh<BufferGeometry, Material> {
   }
 
   /**
-   * Sets the bounds three.js culls and frames with; the GPU holds the vertices, so the caller
-   * (which knows the joints) provides them.
+   * Sets the bounds used to frame the body; the GPU holds the vertices, so the caller (which knows
+   * the posed joints) provides them. They start as the template's rest-pose bounds.
    */
-  setBounds(center: Vector3, radius: number): void {
-    this.geometry.boundingSphere = new Sphere(center.clone(), radius);
+  setBounds(box: Box3): void {
+    this.geometry.boundingBox = box.clone();
+    this.geometry.boundingSphere = box.getBoundingSphere(new Sphere());
   }
 
   /** Records and submits this body's pending GPU work now (three.js calls it before drawing). */
@@ -116,10 +127,16 @@ export class BodyMesh extends Mesh<BufferGeometry, Material> {
     geometry.setAttribute('normal', normal);
     geometry.setAttribute('uv', new BufferAttribute(render.uvs, 2));
     geometry.setIndex(new BufferAttribute(render.index, 1));
+    // Each part's faces stay contiguous at every level (4^l children per face, 6 indices each).
+    const split = 4 ** ['base', 'high', 'ultra'].indexOf(level) * 6;
+    this.model.source.parts?.forEach((p, i) => {
+      geometry.addGroup(p.faceStart * split, p.faceCount * split, i);
+    });
     bindVertexBuffer(this.renderer, position, evaluator.positions);
     bindVertexBuffer(this.renderer, normal, evaluator.normals);
-    const old = this.geometry.boundingSphere;
-    geometry.boundingSphere = old ? old.clone() : new Sphere(new Vector3(0, 0.9, 0), 1.2);
+    const box = this.geometry.boundingBox ?? this.restBounds;
+    geometry.boundingBox = box.clone();
+    geometry.boundingSphere = box.getBoundingSphere(new Sphere());
     this.geometry = geometry;
     return evaluator;
   }

@@ -28,6 +28,7 @@ export class Viewer {
   /** Perspective camera, metres. */
   readonly camera = new PerspectiveCamera(35, 1, 0.01, 100);
   private readonly controls: OrbitControls;
+  private readonly floor: Mesh;
   private readonly resizeObserver: ResizeObserver | null;
 
   private constructor(renderer: WebGPURenderer, canvas: HTMLCanvasElement, device: GPUDevice) {
@@ -48,6 +49,7 @@ export class Viewer {
     );
     floor.rotation.x = -Math.PI / 2;
     floor.name = 'floor';
+    this.floor = floor;
     this.scene.add(floor);
     this.camera.position.set(0, 1.0, 3.2);
     this.controls = new OrbitControls(this.camera, canvas);
@@ -69,10 +71,11 @@ export class Viewer {
     return new Viewer(renderer, canvas, device);
   }
 
-  /** Points the camera at `object`'s bounding box from the front (+Z). */
+  /** Points the camera at `object`'s bounding box from the front (+Z) and puts the floor under it. */
   frameObject(object: Object3D): void {
     const box = new Box3().setFromObject(object);
     if (box.isEmpty()) return;
+    this.floor.position.y = box.min.y;
     const center = box.getCenter(new Vector3());
     const size = box.getSize(new Vector3());
     const distance = (Math.max(size.y, size.x) * 0.5) / Math.tan((this.camera.fov * Math.PI) / 360) + size.z;

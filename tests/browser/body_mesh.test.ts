@@ -25,7 +25,6 @@ describe('BodyMesh in a three.js scene', () => {
     const model = new BodyModelGpu(got.device, makeSyntheticModel(5));
     const { material } = createSkinMaterial({ masks: await loadSkinMasks('/assets/skin/') });
     const body = new BodyMesh(model, renderer, material);
-    body.setBounds(new Vector3(0.5, 0, 0), 2);
     // All joints translate the closed mesh (radius ≈ 0.6) by +0.5 in x and scale it by 0.5.
     const J = 5;
     const g = new Float32Array(J * 16);

@@ -1,12 +1,15 @@
 import { describe, expect, it } from 'vitest';
 import blendShader from '../../shaders/blend_add.wgsl?raw';
+import faceNormalsShader from '../../shaders/face_normals.wgsl?raw';
 import normalsShader from '../../shaders/quad_normals.wgsl?raw';
 import skinShader from '../../shaders/skin_lbs.wgsl?raw';
 import subdivideShader from '../../shaders/subdivide.wgsl?raw';
 import {
   BLEND_PARAMS_BYTES,
+  FACE_NORMALS_PARAMS_BYTES,
   NORMALS_PARAMS_BYTES,
   packBlendParams,
+  packFaceNormalsParams,
   packNormalsParams,
   packSkinParams,
   packSubdivideParams,
@@ -45,5 +48,11 @@ describe('WGSL struct layouts', () => {
     const bytes = packBlendParams({ rowCount: 13380, componentCount: 128 });
     expect(bytes.byteLength).toBe(BLEND_PARAMS_BYTES);
     expect(Array.from(new Uint32Array(bytes))).toEqual([13380, 128, 0, 0]);
+  });
+
+  it('FaceNormalsParams packs to its WGSL size', () => {
+    expect(wgslStructSize(faceNormalsShader, 'FaceNormalsParams')).toBe(FACE_NORMALS_PARAMS_BYTES);
+    expect(new Uint32Array(packFaceNormalsParams({ faceCount: 13518 }))[0]).toBe(13518);
+    expect(packFaceNormalsParams({ faceCount: 1 }).byteLength).toBe(FACE_NORMALS_PARAMS_BYTES);
   });
 });
