@@ -1,0 +1,137 @@
+"""The build, stage by stage: sample bodies -> template skeleton and fits -> inverse LBS ->
+PCA bases -> expressions and keypoints. ``run`` returns everything the writer stores."""
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import attributes as at
+from . import keypoints as kp
+from . import makehuman as mh
+from . import skeleton as sk
+from . import skinning
+from .bodies import BodySampler
+from .expressions import EXPRESSION_NAMES, expression_basis
+from .fitting import fit_skeleton, residual_weights
+from .kinematics import rest_world, skinning_transforms, unskin
+from .pca import pca
+from .sources import unpacked_root
+from .template import build_template_rig
+
+CHUNK = 200
+
+
+@dataclass
+class BuildConfig:
+    bodies: int = 2000
+    test_bodies: int = 200
+    seed: int = 20250613
+    shape_components: int = 128
+    skeleton_components: int = 16
+
+
+def mesh_layout(base, groups):
+    """Model vertex i -> hm08 vertex: the body (0..13379), then the left and right eyeballs."""
+    eyes = [groups[g] for g in mh.EYE_GROUPS]
+    model_to_full = np.concatenate([np.arange(mh.BODY_VERTEX_COUNT)] + eyes)
+    full_to_model = np.full(mh.FULL_VERTEX_COUNT, -1)
+    full_to_model[model_to_full] = np.arange(len(model_to_full))
+    faces = [base.group_faces["body"]] + [full_to_model[base.group_faces[g]] for g in mh.EYE_GROUPS]
+    uv_faces = [base.group_face_uvs["body"]] + [base.group_face_uvs[g] for g in mh.EYE_GROUPS]
+    return model_to_full, full_to_model, np.concatenate(faces), np.concatenate(uv_faces)
+
+
+def sample_bodies(sampler, points, model_to_full, rng, count, log):
+    """Posed (A-pose) model vertices [N,V,3] float32, rig heads and tails [N,J,3]."""
+    phen, macro_w, local_w = sampler.draw_parameters(rng, count)
+    sampler.prepare(macro_w)
+    posed = np.empty((count, len(model_to_full), 3), dtype=np.float32)
+    heads = np.empty((count, len(points.head), 3))
+    tails = np.empty_like(heads)
+    for i in range(0, count, CHUNK):
+        full = sampler.vertices(macro_w[i : i + CHUNK], local_w[i : i + CHUNK])
+        posed[i : i + CHUNK] = full[:, model_to_full]
+        heads[i : i + CHUNK] = sk.regress(points.head, full)
+        tails[i : i + CHUNK] = sk.regress(points.tail, full)
+    log(f"  sampled {count} bodies; heights {np.ptp(posed[:, :mh.BODY_VERTEX_COUNT, 1], axis=1).min():.2f}"
+        f"-{np.ptp(posed[:, :mh.BODY_VERTEX_COUNT, 1], axis=1).max():.2f} m")
+    return phen, posed, heads, tails
+
+
+def unpose(rig, skin_idx, skin_w, fit, posed):
+    """Inverse LBS of each body onto the template skeleton: its soft-tissue rest shape."""
+    ell, theta, tau = fit[:3]
+    rest = np.empty(posed.shape, dtype=np.float64)
+    for i in range(0, len(posed), CHUNK):
+        g = skinning_transforms(rig, ell[i : i + CHUNK], theta[i : i + CHUNK], tau[i : i + CHUNK])
+        rest[i : i + CHUNK] = unskin(skin_idx, skin_w, g, posed[i : i + CHUNK].astype(np.float64))
+    return rest
+
+
+def mirror_vertices(x, vertex_mirror):
+    return x[..., vertex_mirror, :] * np.array([-1.0, 1.0, 1.0])
+
+
+def run(config, log=print):
+    start = time.time()
+    root = unpacked_root()
+    base, groups = mh.load_base_mesh(root), mh.load_vertex_groups(root)
+    model_to_full, full_to_model, faces, face_uvs = mesh_layout(base, groups)
+    names = [n for n, _ in sk.joint_table()]
+    index = {n: i for i, n in enumerate(names)}
+    parents = np.array([-1 if p is None else index[p] for _, p in sk.joint_table()])
+    table = at.attribute_table()
+    points = sk.rig_points(mh.load_rig(root), groups, names)
+    vertex_mirror = full_to_model[mh.load_mirror(root)[model_to_full]]
+
+    log("stage 1/5: sampling bodies")
+    sampler = BodySampler(root)
+    rng = np.random.default_rng(config.seed)
+    total = config.bodies + config.test_bodies
+    phen, posed, heads, tails = sample_bodies(sampler, points, model_to_full, rng, total, log)
+    train = slice(0, config.bodies)
+    test = slice(config.bodies, total)
+
+    log("stage 2/5: template skeleton and skeletal fits")
+    rig, train_fit = build_template_rig(names, parents, points, heads[train], tails[train], table, log)
+    test_fit = fit_skeleton(rig, heads[test], residual_weights(names))
+
+    dense = skinning.dense_weights(mh.load_rig(root), mh.load_weights(root), names, model_to_full)
+    eye_start = mh.BODY_VERTEX_COUNT
+    eye_count = len(groups[mh.EYE_GROUPS[0]])
+    dense = skinning.rigid_rows(dense, np.arange(eye_start, eye_start + eye_count), index["eye.L"])
+    dense = skinning.rigid_rows(dense, np.arange(eye_start + eye_count, eye_start + 2 * eye_count), index["eye.R"])
+    joint_mirror = np.array([index[sk.mirror_name(n)] for n in names])
+    skin_idx, skin_w, lost = skinning.mirror_consistent(dense, vertex_mirror, joint_mirror, base.vertices[model_to_full, 0])
+
+    log("stage 3/5: inverse skinning onto the template skeleton")
+    rest_train = unpose(rig, skin_idx, skin_w, train_fit, posed[train])
+    rest_test = unpose(rig, skin_idx, skin_w, test_fit, posed[test])
+
+    log("stage 4/5: PCA bases (training bodies and their mirror images)")
+    surface = np.concatenate([rest_train, mirror_vertices(rest_train, vertex_mirror)])
+    template, shape_basis, shape_ratio = pca(surface.reshape(len(surface), -1), config.shape_components)
+    attr_mirror = at.attribute_mirror(table)
+    ell_all = np.concatenate([train_fit[0], train_fit[0][:, attr_mirror]])
+    skel_mean, skel_basis, skel_ratio = pca(ell_all, config.skeleton_components)
+
+    log("stage 5/5: expressions and keypoints")
+    expr_idx, expr_basis = expression_basis(root, model_to_full)
+    template = template.reshape(-1, 3)
+    joints_rest = rest_world(rig)[:, :3, 3]
+    geometry = kp.Geometry(template, mh.BODY_VERTEX_COUNT,
+                           {"L": (eye_start, eye_count), "R": (eye_start + eye_count, eye_count)},
+                           dense / dense.sum(1, keepdims=True), names, parents, joints_rest,
+                           expr_idx, expr_basis, EXPRESSION_NAMES)
+    log(f"  done in {time.time() - start:.0f} s")
+    return dict(
+        config=config, names=names, parents=parents, table=table, rig=rig, base=base,
+        faces=faces, face_uvs=face_uvs, uvs=base.uvs, eye_count=eye_count,
+        template=template, shape_basis=shape_basis.reshape(len(shape_basis), -1, 3), shape_ratio=shape_ratio,
+        skel_mean=skel_mean, skel_basis=skel_basis, skel_ratio=skel_ratio,
+        skin_idx=skin_idx, skin_w=skin_w, skin_lost=lost, skin_dense=dense,
+        expr_idx=expr_idx, expr_basis=expr_basis, keypoints=kp.keypoint_sets(geometry),
+        train_fit=train_fit, test_fit=test_fit, posed=posed, heads=heads, phen=phen,
+        rest_train=rest_train, rest_test=rest_test, vertex_mirror=vertex_mirror, attr_mirror=attr_mirror,
+        seconds=time.time() - start,
+    )

@@ -1,0 +1,106 @@
+"""The forward model as pure stages, one per equation (paper eq. 1-2, supplement §C).
+
+    X̃ = X̄ + Σ β^s_n S_n + Σ β^f_n F_n                       (eq. 1; B^p is not yet learned)
+    ℓ = σ ⊕ t = Σ β^k_n K_n + δℓ                             (skeleton blend shape + direct edits)
+    L_a = [ 2^σ(a) R(θ_a) R(θ̄_a) | Σ_e t_e d_e + t̄_a (+ τ at the root) ]
+    T_j = Π_{a ∈ K(j)} L_a        G_j = T_j(θ, ℓ) · T_j(0, 0)^-1
+    x_i = Σ_k ω_ik G_{j_ik} x̃_i                              (LBS, up to 8 influences)
+
+Shapes: V vertices, J joints, A = 76 attributes. Matrices are [..., 4, 4] acting on column
+vectors (the files store them column-major; numpy here is row-major, M[row, col]).
+"""
+import numpy as np
+
+from tools.atlas_build.rotations import euler_xyz_to_matrix
+
+
+def identity_params(model):
+    """Zero parameters: the template in its rest pose."""
+    meta = model.meta
+    return {
+        "shape": np.zeros(meta["shapeComponents"]),
+        "skeleton": np.zeros(meta["skeletonComponents"]),
+        "attributes": np.zeros(len(meta["skeletalAttributes"])),
+        "expression": np.zeros(len(meta["expressions"])),
+        "rotations": np.zeros((len(meta["joints"]), 3)),
+        "translation": np.zeros(3),
+    }
+
+
+def rest_vertices(model, shape, expression):
+    """Eq. 1: X̃ [V,3] from surface β^s [<=S] and expression β^f [E] coefficients."""
+    t = model.t
+    basis = t["shape.basis"][: len(shape)]
+    x = t["template.vertices"] + np.tensordot(shape, basis, axes=1)
+    idx = t["expression.vertexIndices"].astype(np.int64)
+    x[idx] += np.tensordot(expression, t["expression.basis"], axes=1)
+    return x
+
+
+def skeletal_attributes(model, skeleton, attributes):
+    """ℓ [A] = K^T β^k + δℓ: skeleton PCA coefficients [<=16] plus direct attribute edits."""
+    return skeleton @ model.t["skeleton.basis"][: len(skeleton)] + attributes
+
+
+def local_transforms(model, ell, rotations, translation):
+    """[J,4,4] per-joint local matrices L_a of supplement §C."""
+    t = model.t
+    joints = len(model.parents)
+    scale = np.zeros(joints)
+    offset = t["skeleton.restOffsets"].copy()
+    is_scale = np.array([a["kind"] == "scale" for a in model.meta["skeletalAttributes"]])
+    joint_of = t["attributes.joint"].astype(np.int64)
+    np.add.at(scale, joint_of[is_scale], ell[is_scale])
+    np.add.at(offset, joint_of[~is_scale], ell[~is_scale, None] * t["attributes.directions"][~is_scale])
+    offset[0] += translation
+    rot = euler_xyz_to_matrix(rotations) @ euler_xyz_to_matrix(t["skeleton.restRotations"])
+    local = np.zeros((joints, 4, 4))
+    local[:, :3, :3] = (2.0 ** scale)[:, None, None] * rot
+    local[:, :3, 3] = offset
+    local[:, 3, 3] = 1.0
+    return local
+
+
+def forward_kinematics(parents, local):
+    """[J,4,4] world transforms T_j = T_parent · L_j (parents precede children)."""
+    world = np.empty_like(local)
+    for j, p in enumerate(parents):
+        world[j] = local[j] if p < 0 else world[p] @ local[j]
+    return world
+
+
+def skinning_transforms(world, rest_world):
+    """[J,4,4] G_j = T_j · T_j(0)^-1: maps template (rest, unscaled) space to posed space."""
+    return world @ np.linalg.inv(rest_world)
+
+
+def linear_blend_skinning(vertices, indices, weights, transforms):
+    """Posed [V,3] vertices: x_i = Σ_k w_ik G_{idx_ik} x̃_i."""
+    blended = np.einsum("vk,vkab->vab", weights, transforms[indices.astype(np.int64)])
+    return np.einsum("vab,vb->va", blended[:, :3, :3], vertices) + blended[:, :3, 3]
+
+
+def keypoints(model, name, joints, vertices):
+    """[K,3] keypoints of set ``name``: sparse rows over the points [joints (J); vertices (V)]."""
+    t = model.t
+    points = np.concatenate([joints, vertices])
+    indptr = t[f"keypoints.{name}.indptr"].astype(np.int64)
+    idx = t[f"keypoints.{name}.indices"].astype(np.int64)
+    w = t[f"keypoints.{name}.weights"]
+    rows = np.repeat(np.arange(len(indptr) - 1), np.diff(indptr))
+    out = np.zeros((len(indptr) - 1, 3))
+    np.add.at(out, rows, w[:, None] * points[idx])
+    return out
+
+
+def forward(model, params):
+    """Chain the stages. Returns posed vertices [V,3], joint world transforms [J,4,4] and
+    skinning transforms [J,4,4]."""
+    x_rest = rest_vertices(model, params["shape"], params["expression"])
+    ell = skeletal_attributes(model, params["skeleton"], params["attributes"])
+    joints = len(model.parents)
+    rest_world = forward_kinematics(model.parents, local_transforms(model, np.zeros_like(ell), np.zeros((joints, 3)), np.zeros(3)))
+    world = forward_kinematics(model.parents, local_transforms(model, ell, params["rotations"], params["translation"]))
+    g = skinning_transforms(world, rest_world)
+    x = linear_blend_skinning(x_rest, model.t["skin.indices"], model.t["skin.weights"], g)
+    return {"vertices": x, "world": world, "skinning": g, "restVertices": x_rest}

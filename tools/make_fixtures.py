@@ -1,0 +1,143 @@
+"""Write the golden fixtures other implementations (Rust/wasm, TypeScript, WGSL) are tested
+against, computed by the numpy reference from the committed default model:
+
+  tests/fixtures/model/forward.json       random parameters -> joints, skinning transforms,
+                                          rest and posed vertices of a vertex subset, keypoints
+  tests/fixtures/model/subdivision.json   Catmull-Clark stencils, faces, UVs and LOD skin
+                                          weights (small meshes in full, the template sampled)
+
+Usage: ``tools/.venv/bin/python -m tools.make_fixtures``. Deterministic (fixed seed)."""
+import hashlib
+import json
+from pathlib import Path
+
+import numpy as np
+
+from tools.atlas_ref import forward as fw
+from tools.atlas_ref.io import load_model
+from tools.atlas_ref.subdivision import edge_table, lod_skin, lod_stencil, subdivide, subdivide_uvs
+
+REPO = Path(__file__).resolve().parent.parent
+MODEL_DIR = REPO / "public" / "models" / "default"
+OUT = REPO / "tests" / "fixtures" / "model"
+SEED = 424242
+
+
+def column_major(m):
+    """[..., 4, 4] -> [..., 16] in column-major order (the files' matrix layout)."""
+    return np.swapaxes(m, -1, -2).reshape(m.shape[:-2] + (16,))
+
+
+def vertex_subset(model, rng, count=256):
+    v = len(model.t["template.vertices"])
+    picks = set(np.linspace(0, v - 1, count // 2).astype(int).tolist())
+    picks |= set(rng.choice(model.t["expression.vertexIndices"].astype(int), count // 4, replace=False).tolist())
+    picks |= set(rng.choice(v, count // 4, replace=False).tolist())
+    return np.array(sorted(picks))
+
+
+def cases(model, rng):
+    meta = model.meta
+    joints = len(meta["joints"])
+
+    def params(**kw):
+        p = fw.identity_params(model)
+        p.update(kw)
+        return p
+
+    shape = rng.normal(size=meta["shapeComponents"])
+    skeleton = rng.normal(size=meta["skeletonComponents"])
+    attributes = rng.normal(0, 0.1, 76) * np.array([0.3 if a["kind"] == "scale" else 0.1 for a in meta["skeletalAttributes"]])
+    rotations = rng.normal(0, 0.3, (joints, 3))
+    translation = rng.normal(0, 0.2, 3)
+    expression = rng.uniform(0, 1, len(meta["expressions"]))
+    return {
+        "zero": params(),
+        "shape": params(shape=shape),
+        "skeleton": params(skeleton=skeleton, attributes=attributes),
+        "pose": params(rotations=rotations, translation=translation),
+        "expression": params(expression=expression),
+        "all": params(shape=shape, skeleton=skeleton, attributes=attributes, rotations=rotations,
+                      translation=translation, expression=expression),
+    }
+
+
+def forward_fixture(model, rng):
+    subset = vertex_subset(model, rng)
+    out = []
+    for name, p in cases(model, rng).items():
+        result = fw.forward(model, p)
+        joints = result["world"][:, :3, 3]
+        out.append({
+            "name": name,
+            "params": {k: np.asarray(v).tolist() for k, v in p.items()},
+            "world": column_major(result["world"]).tolist(),
+            "skinning": column_major(result["skinning"]).tolist(),
+            "restVertices": result["restVertices"][subset].tolist(),
+            "vertices": result["vertices"][subset].tolist(),
+            "keypoints": {k: fw.keypoints(model, k, joints, result["vertices"]).tolist() for k in model.meta["keypoints"]},
+        })
+    return {"vertexIndices": subset.tolist(), "cases": out}
+
+
+def small_mesh_fixture(name, vertices, faces):
+    stencil, children = subdivide(faces, len(vertices))
+    coo = stencil.tocoo()
+    edges, face_edges = edge_table(faces)
+    return {"name": name, "vertices": vertices.tolist(), "faces": faces.tolist(), "edges": edges.tolist(),
+            "faceEdges": face_edges.tolist(), "children": children.tolist(),
+            "stencil": {"shape": list(stencil.shape), "rows": coo.row.tolist(), "cols": coo.col.tolist(), "weights": coo.data.tolist()},
+            "subdivided": (stencil @ vertices).tolist()}
+
+
+def template_lod_fixture(model, rng):
+    faces = model.t["mesh.faces"].astype(np.int64)
+    x = model.t["template.vertices"]
+    count = len(x)
+    out = []
+    uvs, face_uvs = model.t["mesh.uvs"], model.t["mesh.faceUvs"].astype(np.int64)
+    for lod in model.meta["lods"][1:]:
+        stencil, children = lod_stencil(faces, count, lod["subdivisions"])
+        rows = np.unique(np.concatenate([[0, 1, count - 1, count, stencil.shape[0] - 1],
+                                         rng.choice(stencil.shape[0], 40, replace=False)]))
+        idx, w = lod_skin(stencil, model.t["skin.indices"], model.t["skin.weights"], len(model.parents))
+        u, fu = uvs, face_uvs
+        for _ in range(lod["subdivisions"]):
+            u, fu = subdivide_uvs(fu, u)
+        coo = stencil.tocoo()
+        out.append({
+            "name": lod["name"], "vertices": int(stencil.shape[0]), "faces": int(len(children)),
+            "stencilNonZeros": int(stencil.nnz),
+            "stencilColumnMoment": float(np.sum(coo.data * coo.col)),
+            "positionSum": (stencil @ x).sum(axis=0).tolist(),
+            "firstChildren": children[:8].tolist(),
+            "rows": [{"row": int(r), "cols": stencil[r].indices.tolist(), "weights": stencil[r].data.tolist(),
+                      "position": (stencil[r] @ x)[0].tolist(), "skinIndices": idx[r].tolist(), "skinWeights": w[r].tolist()}
+                     for r in rows],
+            "uvCount": int(len(u)), "firstFaceUvs": fu[:8].tolist(), "firstUvs": u[fu[:2].ravel()].tolist(),
+        })
+    return out
+
+
+def main():
+    model = load_model(MODEL_DIR)
+    rng = np.random.default_rng(SEED)
+    OUT.mkdir(parents=True, exist_ok=True)
+    files = {name: info["sha256"] for name, info in model.meta["files"].items()}
+    header = {"generator": "tools/make_fixtures.py", "model": "public/models/default", "modelFiles": files,
+              "note": "float64 numpy reference; matrices are column-major [16] per joint"}
+    forward = {**header, **forward_fixture(model, rng)}
+    cube_v = np.array([[x, y, z] for x in (0.0, 1.0) for y in (0.0, 1.0) for z in (0.0, 1.0)])
+    cube_f = np.array([[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6], [0, 2, 6, 4], [1, 5, 7, 3]])
+    strip_v = np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0.2], [0, 1, 0], [1, 1, 0.1], [2, 1, 0.0]])
+    strip_f = np.array([[0, 1, 4, 3], [1, 2, 5, 4]])
+    subdivision = {**header, "meshes": [small_mesh_fixture("cube", cube_v, cube_f), small_mesh_fixture("strip", strip_v, strip_f)],
+                   "template": template_lod_fixture(model, rng)}
+    for name, data in (("forward.json", forward), ("subdivision.json", subdivision)):
+        text = json.dumps(data, separators=(",", ":")) + "\n"
+        (OUT / name).write_text(text)
+        print(f"{OUT / name}: {len(text):,} bytes, sha256 {hashlib.sha256(text.encode()).hexdigest()[:16]}")
+
+
+if __name__ == "__main__":
+    main()

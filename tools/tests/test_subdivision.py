@@ -1,0 +1,53 @@
+"""Catmull-Clark reference: counts, known values, boundary rules and LOD skin weights."""
+import numpy as np
+
+from tools.atlas_ref.subdivision import edge_table, lod_skin, lod_stencil, subdivide, subdivide_uvs
+
+CUBE_V = np.array([[x, y, z] for x in (0.0, 1.0) for y in (0.0, 1.0) for z in (0.0, 1.0)])
+CUBE_F = np.array([[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6], [0, 2, 6, 4], [1, 5, 7, 3]])
+
+
+def test_cube_step_has_the_textbook_values():
+    stencil, faces = subdivide(CUBE_F, 8)
+    x = stencil @ CUBE_V
+    assert stencil.shape == (8 + 12 + 6, 8) and faces.shape == (24, 4)
+    assert np.allclose(x[0], [2 / 9] * 3)  # valence-3 corner: ((n-2)v + (Σ nbrs + Σ faces)/n)/n
+    edges, _ = edge_table(CUBE_F)
+    assert edges[0].tolist() == [0, 1]
+    assert np.allclose(x[8], [0.0, 0.0, 0.5] + np.array([0.25, 0.25, 0.0]) * 0.5)  # (v0+v1+fA+fB)/4
+    assert np.allclose(x[-1], CUBE_V[CUBE_F[-1]].mean(axis=0))
+
+
+def test_children_keep_orientation_and_order():
+    stencil, faces = subdivide(CUBE_F, 8)
+    _, face_edges = edge_table(CUBE_F)
+    f, c = 2, 1
+    assert faces[4 * f + c].tolist() == [CUBE_F[f, c], 8 + face_edges[f, c], 8 + 12 + f, 8 + face_edges[f, c - 1]]
+
+
+def test_boundary_rules_on_an_open_strip():
+    faces = np.array([[0, 1, 4, 3], [1, 2, 5, 4]])
+    stencil, _ = subdivide(faces, 6)
+    dense = stencil.toarray()
+    assert np.allclose(dense[1], [0.125, 0.75, 0.125, 0, 0, 0])
+    edges, _ = edge_table(faces)
+    boundary = [e for e, (a, b) in enumerate(edges) if {a, b} == {0, 1}][0]
+    assert np.allclose(dense[6 + boundary], [0.5, 0.5, 0, 0, 0, 0])
+
+
+def test_template_lod_counts_and_partition_of_unity(model):
+    faces = model.t["mesh.faces"].astype(np.int64)
+    count = len(model.t["template.vertices"])
+    for lod in model.meta["lods"]:
+        stencil, f = lod_stencil(faces, count, lod["subdivisions"])
+        assert stencil.shape == (lod["vertices"], count) and len(f) == lod["faces"]
+        assert np.abs(np.asarray(stencil.sum(axis=1)).ravel() - 1).max() < 1e-12
+        idx, w = lod_skin(stencil, model.t["skin.indices"], model.t["skin.weights"], len(model.parents))
+        assert np.allclose(w.sum(axis=1), 1.0) and np.all(np.diff(w, axis=1) <= 0)
+
+
+def test_uvs_subdivide_linearly_per_face():
+    uvs = np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]])
+    new, faces = subdivide_uvs(np.array([[0, 1, 2, 3]]), uvs)
+    assert len(new) == 4 + 4 + 1 and faces.shape == (4, 4)
+    assert np.allclose(new[faces[0]], [[0, 0], [0.5, 0], [0.5, 0.5], [0, 0.5]])
