@@ -1,48 +1,13 @@
+import { CpuMesh, type MeshSizes } from './CpuMesh';
+import { ABI_VERSION, check, KinematicsError, type KinematicsExports, MeshBufferId } from './exports';
+import { type KeypointDefinition, KeypointEvaluator } from './KeypointEvaluator';
+import { Rig, type SkeletonDescription } from './Rig';
 import { WasmBuffer } from './WasmBuffer';
 
-/** Version of the `extern "C"` ABI this wrapper speaks; must equal the crate's `ABI_VERSION`. */
-export const ABI_VERSION = 1;
+export { ABI_VERSION, ErrorCode, KinematicsError } from './exports';
 
 /** Influences per vertex, the crate's `skin::MAX_INFLUENCES`. */
 export const MAX_INFLUENCES = 8;
-
-const ERROR_TEXT: Record<number, string> = {
-  1: 'array length does not match its shape',
-  2: 'a skinning influence names a joint that does not exist',
-  3: 'input contains NaN or infinity',
-  4: 'null pointer for a non-empty array',
-};
-
-/** A kinematics call failed; `code` is the crate's `KinematicsError::code()`. */
-export class KinematicsError extends Error {
-  /** Numeric error code from the wasm module. */
-  readonly code: number;
-  /**
-   * @param call the export that failed
-   * @param code its return value
-   */
-  constructor(call: string, code: number) {
-    super(`${call}: ${ERROR_TEXT[code] ?? `error code ${code}`}`);
-    this.name = 'KinematicsError';
-    this.code = code;
-  }
-}
-
-interface Exports {
-  memory: WebAssembly.Memory;
-  atlas_abi_version(): number;
-  atlas_alloc(bytes: number): number;
-  atlas_free(ptr: number, bytes: number): void;
-  atlas_skin_positions(
-    rest: number,
-    joints: number,
-    weights: number,
-    vertexCount: number,
-    transforms: number,
-    jointCount: number,
-    out: number,
-  ): number;
-}
 
 /** Buffers for {@link Kinematics.skinPositions}, all inside wasm memory. */
 export interface SkinningBuffers {
@@ -82,9 +47,9 @@ async function readModuleBytes(url: URL): Promise<ArrayBuffer> {
  * call per frame.
  */
 export class Kinematics {
-  private readonly exports: Exports;
+  private readonly exports: KinematicsExports;
 
-  private constructor(exports: Exports) {
+  private constructor(exports: KinematicsExports) {
     this.exports = exports;
   }
 
@@ -95,7 +60,7 @@ export class Kinematics {
   static async load(source: URL | ArrayBuffer = DEFAULT_URL): Promise<Kinematics> {
     const bytes = source instanceof URL ? await readModuleBytes(source) : source;
     const { instance } = await WebAssembly.instantiate(bytes, {});
-    const exports = instance.exports as unknown as Exports;
+    const exports = instance.exports as unknown as KinematicsExports;
     const version = exports.atlas_abi_version();
     if (version !== ABI_VERSION) {
       throw new Error(`Kinematics module ABI ${version} does not match this build's ${ABI_VERSION}; rebuild wasm/`);
@@ -145,7 +110,143 @@ export class Kinematics {
       b.jointCount,
       b.out.ptr,
     );
-    if (code !== 0) throw new KinematicsError('skinPositions', code);
+    check('skinPositions', code);
+  }
+
+  /**
+   * Creates a rig from a skeleton description (copied into wasm memory). It starts in the zero pose
+   * with zero attributes, unlimited, in `clamp` mode, already updated.
+   * @throws KinematicsError for inconsistent lengths, NaN, a bad parent table or attribute
+   */
+  createRig(d: SkeletonDescription): Rig {
+    const J = d.parents.length;
+    const A = d.attributeKinds.length;
+    const K = A === 0 ? 0 : d.skeletonBasis.length / A;
+    if (!Number.isInteger(K)) throw new KinematicsError('createRig', 1);
+    const arrays = [
+      d.parents,
+      d.restRotations,
+      d.restOffsets,
+      d.attributeKinds,
+      d.attributeJoints,
+      d.attributeDirections,
+      d.skeletonBasis,
+      d.skeletonMean ?? null,
+    ];
+    const handle = this.withCopies('createRig', arrays, [J, J * 3, J * 3, A, A, A * 3, K * A, A], (p, status) =>
+      this.exports.atlas_rig_new(J, p[0], p[1], p[2], A, p[3], p[4], p[5], K, p[6], p[7], status),
+    );
+    return new Rig(this.exports, handle);
+  }
+
+  /** Creates a zero-filled level of detail; fill its data arrays, then `validate()` it. */
+  createMesh(sizes: MeshSizes): CpuMesh {
+    const s = sizes;
+    const handle = this.withCopies('createMesh', [], [], (_, status) =>
+      this.exports.atlas_mesh_new(
+        s.vertexCount,
+        s.shapeCount,
+        s.expressionCount,
+        s.expressionVertexCount,
+        s.faceCount,
+        s.stencilEntryCount,
+        status,
+      ),
+    );
+    return new CpuMesh(this.exports, handle, { ...sizes });
+  }
+
+  /**
+   * Creates a keypoint set on `rig`. Entries that name vertices (index ≥ J) need `mesh`, whose skin
+   * and current X̃ (`restVertices`) anchor them.
+   * @throws KinematicsError for inconsistent rows or an index past J + V
+   */
+  createKeypoints(rig: Rig, def: KeypointDefinition, mesh?: CpuMesh): KeypointEvaluator {
+    const N = def.indptr.length - 1;
+    const nnz = def.indices.length;
+    const V = mesh ? mesh.sizes.vertexCount : 0;
+    const [rest, joints, weights] = mesh
+      ? [MeshBufferId.restVertices, MeshBufferId.skinJoints, MeshBufferId.skinWeights].map((id) => mesh.address(id))
+      : [0, 0, 0];
+    const handle = this.withCopies(
+      'createKeypoints',
+      [def.indptr, def.indices, def.weights],
+      [N + 1, nnz, nnz],
+      (p, s) => this.exports.atlas_keypoints_new(rig.live(), N, p[0], p[1], p[2], V, rest, joints, weights, s),
+    );
+    return new KeypointEvaluator(this.exports, handle);
+  }
+
+  /**
+   * The benchmarks' synthetic rig: 79 joints, 76 attributes, K = 16, in a random pose (only in the
+   * module `node wasm/build.mjs --bench` builds).
+   */
+  createSyntheticRig(seed: number): Rig {
+    const make = this.exports.atlas_synthetic_rig;
+    if (!make) throw new Error('createSyntheticRig: this is not the benchmark build of the kinematics module');
+    return new Rig(this.exports, make(seed));
+  }
+
+  /**
+   * The benchmarks' synthetic levels base ..= `level` (0 base: 13,524 vertices, 64 surface components,
+   * 52 expressions; each further level subdivides ×4) skinned to `rig` (benchmark build only).
+   */
+  createSyntheticLevels(rig: Rig, level: number, seed: number): CpuMesh[] {
+    const make = this.exports.atlas_synthetic_levels;
+    if (!make) throw new Error('createSyntheticLevels: this is not the benchmark build of the kinematics module');
+    const out = this.allocF32(level + 1);
+    try {
+      const n = make(rig.live(), level, seed, out.ptr);
+      const handles = Array.from(new Uint32Array(this.exports.memory.buffer, out.ptr, n));
+      return handles.map((h) => {
+        const len = (id: number) => this.exports.atlas_mesh_buffer_len(h, id);
+        const sizes = {
+          vertexCount: len(MeshBufferId.positions) / 3,
+          shapeCount: len(MeshBufferId.shapeCoefficients),
+          expressionCount: len(MeshBufferId.expressionCoefficients),
+          expressionVertexCount: len(MeshBufferId.expressionIndices),
+          faceCount: len(MeshBufferId.faces) / 4,
+          stencilEntryCount: len(MeshBufferId.stencilCols),
+        };
+        return new CpuMesh(this.exports, h, sizes);
+      });
+    } finally {
+      this.free(out);
+    }
+  }
+
+  /**
+   * Copies `arrays` into temporary wasm buffers (null stays a null pointer), calls `create` with their
+   * addresses and a status slot, frees the copies, and throws unless a handle came back.
+   */
+  private withCopies(
+    call: string,
+    arrays: (Float32Array | Int32Array | Uint32Array | null)[],
+    lengths: number[],
+    create: (ptrs: number[], status: number) => number,
+  ): number {
+    arrays.forEach((a, i) => {
+      if (a && a.length !== lengths[i]) throw new KinematicsError(call, 1);
+    });
+    const temps = arrays.map((a) => (a && a.length > 0 ? this.allocF32(a.length) : null));
+    const status = this.allocF32(1);
+    try {
+      temps.forEach((t, i) => {
+        const a = arrays[i];
+        // Through a view of the array's own type, so integer data keeps its bits.
+        if (t && a) new (a.constructor as Int32ArrayConstructor)(this.exports.memory.buffer, t.ptr, a.length).set(a);
+      });
+      const handle = create(
+        temps.map((t) => t?.ptr ?? 0),
+        status.ptr,
+      );
+      const code = new Int32Array(this.exports.memory.buffer, status.ptr, 1)[0];
+      if (handle === 0) check(call, code === 0 ? 4 : code);
+      return handle;
+    } finally {
+      for (const t of temps) if (t) this.free(t);
+      this.free(status);
+    }
   }
 
   private alloc(bytes: number): number {

@@ -2,9 +2,13 @@
 //! `x_i = Σ_k ω_ik G_{j(i,k)} x̃_i`.
 
 use crate::error::KinematicsError;
+use crate::simd::F32x4;
 
 /// Influences per vertex. Vertices with fewer influences pad with weight 0.
 pub const MAX_INFLUENCES: usize = 8;
+
+/// Joints a one-byte index can name; kernels pad transforms to this many so no index can fall outside.
+pub const MAX_JOINTS: usize = 256;
 
 /// Skins `rest` into `out`.
 ///
@@ -37,29 +41,70 @@ pub fn skin_positions(
     if !transforms.iter().all(|x| x.is_finite()) {
         return Err(KinematicsError::NonFinite);
     }
+    let mut padded = PaddedTransforms::new();
+    padded.copy_from(transforms);
+    skin_padded(rest, joints, weights, &padded, out);
+    Ok(())
+}
+
+/// `[256,4,4]` skinning transforms, the unused tail zero, so any one-byte joint index is in bounds.
+pub struct PaddedTransforms(pub Box<[f32; MAX_JOINTS * 16]>);
+
+impl PaddedTransforms {
+    /// All zero.
+    pub fn new() -> PaddedTransforms {
+        PaddedTransforms(Box::new([0.0; MAX_JOINTS * 16]))
+    }
+    /// Copies `[J,4,4]` transforms (J ≤ 256) to the front.
+    pub fn copy_from(&mut self, transforms: &[f32]) {
+        let n = transforms.len().min(MAX_JOINTS * 16);
+        self.0[..n].copy_from_slice(&transforms[..n]);
+    }
+}
+
+impl Default for PaddedTransforms {
+    fn default() -> Self {
+        PaddedTransforms::new()
+    }
+}
+
+/// The LBS kernel: lengths checked by the caller, indices in bounds by construction. Blends the
+/// four columns of the influences' G as 4-lane vectors, then applies the blend once.
+pub(crate) fn skin_padded(
+    rest: &[f32],
+    joints: &[u8],
+    weights: &[f32],
+    g: &PaddedTransforms,
+    out: &mut [f32],
+) {
+    let v = rest.len() / 3;
     for i in 0..v {
-        let mut blended = [0.0f32; 12];
-        for k in 0..MAX_INFLUENCES {
-            let w = weights[i * MAX_INFLUENCES + k];
+        let mut cols = [F32x4::splat(0.0); 4];
+        let w8 = &weights[i * MAX_INFLUENCES..(i + 1) * MAX_INFLUENCES];
+        let j8 = &joints[i * MAX_INFLUENCES..(i + 1) * MAX_INFLUENCES];
+        for (&w, &j) in w8.iter().zip(j8) {
+            // Most vertices have fewer than 8 influences; padding weights are exactly 0.
             if w == 0.0 {
                 continue;
             }
-            let j = usize::from(joints[i * MAX_INFLUENCES + k]);
-            let g = &transforms[j * 16..j * 16 + 16];
-            // Only the affine 3x4 part matters; blend it once, then apply it once.
-            for c in 0..4 {
-                for r in 0..3 {
-                    blended[c * 3 + r] += w * g[c * 4 + r];
-                }
+            let m = &g.0[usize::from(j) * 16..usize::from(j) * 16 + 16];
+            let wv = F32x4::splat(w);
+            for (c, col) in cols.iter_mut().enumerate() {
+                *col = F32x4::from_slice(&m[c * 4..]).mul_add(wv, *col);
             }
         }
         let p = &rest[i * 3..i * 3 + 3];
-        for r in 0..3 {
-            out[i * 3 + r] =
-                blended[r] * p[0] + blended[3 + r] * p[1] + blended[6 + r] * p[2] + blended[9 + r];
+        let r = cols[0].mul_add(
+            F32x4::splat(p[0]),
+            cols[1].mul_add(F32x4::splat(p[1]), cols[2].mul_add(F32x4::splat(p[2]), cols[3])),
+        );
+        if i + 1 < v {
+            // Four lanes into three slots: the fourth lands on the next vertex's x, rewritten next.
+            r.write_to_slice(&mut out[i * 3..i * 3 + 4]);
+        } else {
+            out[i * 3..i * 3 + 3].copy_from_slice(&r.to_array()[..3]);
         }
     }
-    Ok(())
 }
 
 #[cfg(test)]

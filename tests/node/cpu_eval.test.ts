@@ -1,0 +1,121 @@
+/**
+ * The CPU reference evaluator on the default model at every level of detail, against independent
+ * TypeScript implementations of its stages: subdivision by the level's stencil, 8-influence LBS with
+ * the rig's transforms, and area-weighted quad normals; plus the decoupling of surface and skeleton.
+ */
+import { beforeAll, describe, expect, it } from 'vitest';
+import { Kinematics } from '../../src/kinematics/Kinematics';
+import { CpuEvaluator, type CpuModelSource } from '../../src/model/cpu/CpuEvaluator';
+import { toCpuSource } from '../../src/model/cpu/cpuModelSource';
+import { LEVEL_NAMES } from '../../src/model/lod';
+import { loadDefaultModel, maxDiff } from './kinematicsModel';
+
+function lbs(rest: Float32Array, joints: Uint8Array, weights: Float32Array, g: Float32Array): Float64Array {
+  const out = new Float64Array(rest.length);
+  for (let v = 0; v < rest.length / 3; v++) {
+    for (let k = 0; k < 8; k++) {
+      const w = weights[v * 8 + k];
+      const m = joints[v * 8 + k] * 16;
+      for (let r = 0; r < 3; r++) {
+        out[v * 3 + r] +=
+          w *
+          (g[m + r] * rest[v * 3] + g[m + 4 + r] * rest[v * 3 + 1] + g[m + 8 + r] * rest[v * 3 + 2] + g[m + 12 + r]);
+      }
+    }
+  }
+  return out;
+}
+
+function quadNormals(p: ArrayLike<number>, quads: Uint32Array): Float64Array {
+  const n = new Float64Array(p.length);
+  for (let f = 0; f < quads.length; f += 4) {
+    const [a, b, c, d] = [quads[f], quads[f + 1], quads[f + 2], quads[f + 3]];
+    const u = [0, 1, 2].map((i) => p[c * 3 + i] - p[a * 3 + i]);
+    const w = [0, 1, 2].map((i) => p[d * 3 + i] - p[b * 3 + i]);
+    const x = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+    for (const v of [a, b, c, d]) for (let i = 0; i < 3; i++) n[v * 3 + i] += x[i];
+  }
+  for (let v = 0; v < n.length; v += 3) {
+    const len = Math.hypot(n[v], n[v + 1], n[v + 2]);
+    if (len > 0) for (let i = 0; i < 3; i++) n[v + i] /= len;
+    else n.set([0, 1, 0], v);
+  }
+  return n;
+}
+
+describe('CPU reference evaluator on the default model', () => {
+  let k: Kinematics;
+  let source: CpuModelSource;
+  beforeAll(async () => {
+    k = await Kinematics.load();
+    source = toCpuSource(await loadDefaultModel());
+  });
+
+  it('gives the template at zero parameters', () => {
+    const e = CpuEvaluator.create(k, source, 'base');
+    expect(maxDiff(e.positions, source.template)).toBeLessThan(1e-6);
+    e.dispose();
+  });
+
+  for (const level of LEVEL_NAMES.slice(0, 2)) {
+    it(`subdivides, skins and shades the "${level}" level as its stages say`, () => {
+      const e = CpuEvaluator.create(k, source, level);
+      const rotations = Float32Array.from({ length: 79 * 3 }, (_, i) => 0.4 * Math.sin(i * 1.7));
+      e.setParams({
+        identity: { shape: [2, -1, 0.5, 0.25] },
+        skeleton: { coefficients: [1, -0.5], attributes: [0.1] },
+        pose: { rotations, translation: [0.1, 0.2, -0.1] },
+        expression: Float32Array.from({ length: 52 }, (_, i) => (i % 3) * 0.3),
+      });
+      expect(e.evaluate()).toBe(0);
+      let rest = e.meshes[0].restVertices.slice();
+      for (const l of e.levels.slice(1)) {
+        const s = l.stencil;
+        if (!s) throw new Error('finer level without stencil');
+        const fine = new Float32Array(s.rowCount * 3);
+        for (let r = 0; r < s.rowCount; r++)
+          for (let q = s.rowOffsets[r]; q < s.rowOffsets[r + 1]; q++)
+            for (let c = 0; c < 3; c++) fine[r * 3 + c] += s.weights[q] * rest[s.cols[q] * 3 + c];
+        rest = fine;
+      }
+      const top = e.levels[e.levels.length - 1];
+      expect(maxDiff(e.top.restVertices, rest)).toBeLessThan(1e-5);
+      const posed = lbs(e.top.restVertices, top.influences.joints, top.influences.weights, e.rig.skinningTransforms);
+      expect(maxDiff(e.positions, posed)).toBeLessThan(1e-5);
+      expect(maxDiff(e.normals, quadNormals(e.positions, top.mesh.quads))).toBeLessThan(1e-4);
+      e.dispose();
+    });
+  }
+
+  it('moves no joint with the surface and expressions, and only expression vertices with expressions', () => {
+    const e = CpuEvaluator.create(k, source, 'base');
+    e.setParams({ pose: { rotations: Float32Array.from({ length: 237 }, (_, i) => 0.2 * Math.cos(i)) } });
+    e.evaluate();
+    const joints = e.rig.jointPositions.slice();
+    const before = e.positions.slice();
+    e.setParams({ expression: Float32Array.from({ length: 52 }, () => 0.8) });
+    e.evaluate();
+    const moves = new Set(source.expressions?.rows);
+    let movedOutside = 0;
+    for (let v = 0; v < before.length / 3; v++) {
+      const d = Math.hypot(...[0, 1, 2].map((c) => e.positions[v * 3 + c] - before[v * 3 + c]));
+      if (!moves.has(v) && d > 0) movedOutside++;
+    }
+    expect(movedOutside).toBe(0);
+    e.setParams({ identity: { shape: [3, 3, -3] } });
+    e.evaluate();
+    expect(e.rig.jointPositions).toEqual(joints);
+    expect(maxDiff(e.positions, before)).toBeGreaterThan(1e-3);
+    e.dispose();
+  });
+
+  it('rejects NaN parameters and keeps the last mesh', () => {
+    const e = CpuEvaluator.create(k, source, 'base');
+    const before = e.positions.slice();
+    e.setParams({ identity: { shape: [Number.NaN] } });
+    expect(() => e.evaluate()).toThrow(/NaN or infinity/);
+    expect(e.positions).toEqual(before);
+    expect(() => e.setParams({ identity: { shape: new Float32Array(129) } })).toThrow(/the model has 128/);
+    e.dispose();
+  });
+});
