@@ -1,6 +1,6 @@
 import {
   Box3,
-  BufferAttribute,
+  type BufferAttribute,
   BufferGeometry,
   type Material,
   Mesh,
@@ -12,6 +12,7 @@ import { BodyEvaluator } from '../gpu/BodyEvaluator';
 import type { BodyModelGpu } from '../gpu/BodyModelGpu';
 import { bindVertexBuffer } from '../gpu/bindVertexBuffer';
 import type { LevelName } from '../model/lod';
+import { createBodyGeometry } from './bodyGeometry';
 
 /**
  * A body a page adds to its own three.js scene. The GPU evaluates it (blend shapes, subdivision,
@@ -93,8 +94,12 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
     this.geometry.boundingSphere = box.getBoundingSphere(new Sphere());
   }
 
+  /** Called at the start of every {@link BodyMesh.update}, to push pending parameter changes. */
+  beforeUpdate: (() => void) | null = null;
+
   /** Records and submits this body's pending GPU work now (three.js calls it before drawing). */
   update(): void {
+    this.beforeUpdate?.();
     const device = this.model.device;
     const encoder = device.createCommandEncoder({ label: 'body' });
     if (this.evaluator.encode(encoder)) device.queue.submit([encoder.finish()]);
@@ -117,21 +122,10 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
     if (this.surface.length) evaluator.setSurface(this.surface);
     if (this.expressions.length) evaluator.setExpressions(this.expressions);
     if (this.transforms) evaluator.setSkinTransforms(this.transforms);
-    const render = this.model.level(level).level.render;
-    const R = evaluator.renderCount;
-    const geometry = new BufferGeometry();
+    const geometry = createBodyGeometry(this.model.level(level).level, level, this.model.source.parts);
     // The CPU arrays only size the attributes; their contents are never uploaded.
-    const position = new BufferAttribute(new Float32Array(R * 3), 3);
-    const normal = new BufferAttribute(new Float32Array(R * 3), 3);
-    geometry.setAttribute('position', position);
-    geometry.setAttribute('normal', normal);
-    geometry.setAttribute('uv', new BufferAttribute(render.uvs, 2));
-    geometry.setIndex(new BufferAttribute(render.index, 1));
-    // Each part's faces stay contiguous at every level (4^l children per face, 6 indices each).
-    const split = 4 ** ['base', 'high', 'ultra'].indexOf(level) * 6;
-    this.model.source.parts?.forEach((p, i) => {
-      geometry.addGroup(p.faceStart * split, p.faceCount * split, i);
-    });
+    const position = geometry.getAttribute('position') as BufferAttribute;
+    const normal = geometry.getAttribute('normal') as BufferAttribute;
     bindVertexBuffer(this.renderer, position, evaluator.positions);
     bindVertexBuffer(this.renderer, normal, evaluator.normals);
     const box = this.geometry.boundingBox ?? this.restBounds;

@@ -24,7 +24,14 @@ export function App() {
   }, [gpu]);
 
   let body = <p className="status">Starting WebGPU…</p>;
-  if (gpu.status === 'unavailable') body = <GpuUnavailable message={gpu.message} />;
+  if (gpu.status === 'unavailable') {
+    body = (
+      <>
+        <GpuUnavailable message={gpu.message} />
+        <ViewerPanel device={null} onReady={fill} />
+      </>
+    );
+  }
   if (gpu.status === 'ready') {
     body = (
       <>

@@ -16,13 +16,14 @@ import {
 
 /**
  * A three.js scene drawn by `WebGPURenderer` on a device the app already holds, so compute passes
- * and drawing share buffers. One per canvas.
+ * and drawing share buffers; or, where WebGPU is missing, by the same renderer's WebGL 2 backend
+ * (bodies are then evaluated on the CPU). One per canvas.
  */
 export class Viewer {
   /** The renderer, bound to the app's device. */
   readonly renderer: WebGPURenderer;
-  /** The device both the renderer and the app's compute passes use. */
-  readonly device: GPUDevice;
+  /** The device both the renderer and the app's compute passes use; `null` on the WebGL backend. */
+  readonly device: GPUDevice | null;
   /** The scene bodies are added to. */
   readonly scene = new Scene();
   /** Perspective camera, metres. */
@@ -31,7 +32,7 @@ export class Viewer {
   private readonly floor: Mesh;
   private readonly resizeObserver: ResizeObserver | null;
 
-  private constructor(renderer: WebGPURenderer, canvas: HTMLCanvasElement, device: GPUDevice) {
+  private constructor(renderer: WebGPURenderer, canvas: HTMLCanvasElement, device: GPUDevice | null) {
     this.renderer = renderer;
     this.device = device;
     this.scene.background = new Color(0x1d2026);
@@ -63,17 +64,28 @@ export class Viewer {
   /**
    * Creates a viewer on `canvas`, drawing with `device`.
    * @param canvas the canvas to draw into; its CSS size sets the drawing size
-   * @param device the app's WebGPU device
+   * @param device the app's WebGPU device, or `null` to draw with WebGL 2
+   * @throws Error where the renderer cannot start (no WebGL 2 either)
    */
-  static async create(canvas: HTMLCanvasElement, device: GPUDevice): Promise<Viewer> {
-    const renderer = new WebGPURenderer({ canvas, device, antialias: true });
+  static async create(canvas: HTMLCanvasElement, device: GPUDevice | null): Promise<Viewer> {
+    const renderer = device
+      ? new WebGPURenderer({ canvas, device, antialias: true })
+      : new WebGPURenderer({ canvas, antialias: true, forceWebGL: true });
     await renderer.init();
     return new Viewer(renderer, canvas, device);
   }
 
-  /** Points the camera at `object`'s bounding box from the front (+Z) and puts the floor under it. */
-  frameObject(object: Object3D): void {
-    const box = new Box3().setFromObject(object);
+  /** `webgpu`, or `webgl` where WebGPU is missing. */
+  get backend(): 'webgpu' | 'webgl' {
+    return this.device ? 'webgpu' : 'webgl';
+  }
+
+  /**
+   * Points the camera at a box (or an object's bounding box) from the front (+Z) and puts the floor
+   * under it.
+   */
+  frameObject(object: Object3D | Box3): void {
+    const box = object instanceof Box3 ? object : new Box3().setFromObject(object);
     if (box.isEmpty()) return;
     this.floor.position.y = box.min.y;
     const center = box.getCenter(new Vector3());
@@ -103,7 +115,7 @@ export class Viewer {
   /** Draws one frame now and waits until the GPU has finished it. */
   async renderFrame(): Promise<void> {
     this.renderer.render(this.scene, this.camera);
-    await this.device.queue.onSubmittedWorkDone();
+    if (this.device) await this.device.queue.onSubmittedWorkDone();
   }
 
   /** Stops drawing and frees the renderer. */

@@ -1,7 +1,8 @@
 import { BodyModelGpu } from '../gpu/BodyModelGpu';
+import { Kinematics } from '../kinematics/Kinematics';
+import { toCpuSource } from '../model/cpu/cpuModelSource';
 import { loadModel } from '../model/loadModel';
-import { toGpuSource } from '../model/toGpuSource';
-import { BodyMesh } from '../scene/BodyMesh';
+import { Body } from '../scene/Body';
 import { createEyeMaterial } from '../scene/eyeMaterial';
 import { createSkinMaterial, loadSkinMasks } from '../scene/skinMaterial';
 import type { Viewer } from './Viewer';
@@ -9,23 +10,36 @@ import type { Viewer } from './Viewer';
 /** URL of the embedded default model, served from `public/`. */
 export const DEFAULT_MODEL_URL = `${import.meta.env.BASE_URL}models/default/model.json`;
 
+/** What {@link showDefaultModel} put in the scene. */
+export interface ShownBody {
+  /** The body, in its rest pose. */
+  body: Body;
+  /** A status line for the page. */
+  status: string;
+}
+
 /**
- * Loads the embedded default model into `viewer`'s scene as a {@link BodyMesh} in its rest pose.
- * @returns a status line for the page
+ * Loads the embedded default model into `viewer`'s scene as a {@link Body} in its rest pose: on the
+ * GPU where the viewer has WebGPU, else evaluated on the CPU.
  */
-export async function showDefaultModel(viewer: Viewer): Promise<string> {
+export async function showDefaultModel(viewer: Viewer): Promise<ShownBody> {
   const started = performance.now();
-  const [model, masks] = await Promise.all([
+  const [model, masks, kinematics] = await Promise.all([
     loadModel(new URL(DEFAULT_MODEL_URL, globalThis.location.href)),
     loadSkinMasks(),
+    Kinematics.load(),
   ]);
-  const gpuModel = new BodyModelGpu(viewer.device, toGpuSource(model));
-  const body = new BodyMesh(gpuModel, viewer.renderer, [
-    createSkinMaterial({ masks }).material,
-    createEyeMaterial().material,
-  ]);
+  const source = toCpuSource(model);
+  const materials = [createSkinMaterial({ masks }).material, createEyeMaterial().material];
+  const body = viewer.device
+    ? Body.createGpu(model, new BodyModelGpu(viewer.device, source), source, viewer.renderer, kinematics, materials)
+    : Body.createCpu(model, source, kinematics, materials);
   viewer.scene.add(body);
-  viewer.frameObject(body);
+  viewer.frameObject(body.boundingBox);
   const ms = Math.round(performance.now() - started);
-  return `${model.meta.name} model: ${model.counts.V.toLocaleString('en')} vertices, ${model.counts.J} joints, loaded in ${ms} ms`;
+  const where = body.backend === 'webgpu' ? 'WebGPU' : 'CPU (wasm) + WebGL';
+  return {
+    body,
+    status: `${model.meta.name} model: ${model.counts.V.toLocaleString('en')} vertices, ${model.counts.J} joints, loaded in ${ms} ms, evaluated on ${where}`,
+  };
 }

@@ -119,10 +119,13 @@ def run(config, log=print):
     expr_idx, expr_basis = expression_basis(root, model_to_full)
     template = template.reshape(-1, 3)
     joints_rest = rest_world(rig)[:, :3, 3]
-    geometry = kp.Geometry(template, mh.BODY_VERTEX_COUNT,
+    # The rules pick vertices by argmax; on the float32 values the files store, so that float64 noise
+    # of the summations (thread-dependent) cannot flip a near tie between two runs.
+    as_stored = lambda a: np.asarray(a, dtype=np.float32).astype(np.float64)
+    geometry = kp.Geometry(as_stored(template), mh.BODY_VERTEX_COUNT,
                            {"L": (eye_start, eye_count), "R": (eye_start + eye_count, eye_count)},
-                           dense / dense.sum(1, keepdims=True), names, parents, joints_rest,
-                           expr_idx, expr_basis, EXPRESSION_NAMES)
+                           as_stored(dense / dense.sum(1, keepdims=True)), names, parents, as_stored(joints_rest),
+                           expr_idx, as_stored(expr_basis), EXPRESSION_NAMES)
     log(f"  done in {time.time() - start:.0f} s")
     return dict(
         config=config, names=names, parents=parents, table=table, rig=rig, base=base,

@@ -4,7 +4,6 @@ import json
 from pathlib import Path
 
 import numpy as np
-from safetensors.numpy import save_file
 
 from . import makehuman as mh
 from .keypoints import to_csr
@@ -109,6 +108,23 @@ def model_json(b, tensors, files, provenance, lods):
     }
 
 
+def save_safetensors(tensors, path, metadata):
+    """Write ``tensors`` (name -> little-endian array) as safetensors, byte for byte the same on every
+    run: names sorted, header keys sorted (safetensors' own writer orders its metadata by hash)."""
+    header, offset = {"__metadata__": dict(sorted(metadata.items()))}, 0
+    for name in sorted(tensors):
+        a = tensors[name]
+        header[name] = {"dtype": _CODES[a.dtype], "shape": list(a.shape), "data_offsets": [offset, offset + a.nbytes]}
+        offset += a.nbytes
+    text = json.dumps(header, sort_keys=True, separators=(",", ":")).encode()
+    text += b" " * (-len(text) % 8)
+    with open(path, "wb") as f:
+        f.write(len(text).to_bytes(8, "little"))
+        f.write(text)
+        for name in sorted(tensors):
+            f.write(np.ascontiguousarray(tensors[name]).astype(tensors[name].dtype.newbyteorder("<"), copy=False).tobytes())
+
+
 def write(b, out_dir, provenance, lods):
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -116,7 +132,7 @@ def write(b, out_dir, provenance, lods):
     files = {}
     for file in (CORE_FILE, BASES_FILE):
         chosen = {k: np.ascontiguousarray(a) for k, (a, f) in tensors.items() if f == file}
-        save_file(chosen, str(out_dir / file), metadata={"format": "atlas-web-model", "version": str(FORMAT_VERSION)})
+        save_safetensors(chosen, out_dir / file, metadata={"format": "atlas-web-model", "version": str(FORMAT_VERSION)})
         (out_dir / file).chmod(0o644)
         data = (out_dir / file).read_bytes()
         files[file] = {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}

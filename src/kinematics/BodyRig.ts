@@ -1,0 +1,74 @@
+import type { BodyParameters } from '../model/BodyParameters';
+import type { Kinematics } from './Kinematics';
+import type { Rig, SkeletonDescription } from './Rig';
+
+/** What a body's rig is made from: the model's skeleton and its limits. */
+export interface RigSource {
+  /** Template skeleton, attributes and skeleton PCA. */
+  skeleton: SkeletonDescription;
+  /** `[A]` lower attribute limits (the sliders' ranges); unlimited when absent. */
+  attributeMin?: Float32Array;
+  /** `[A]` upper attribute limits. */
+  attributeMax?: Float32Array;
+  /** `[J,3]` lower pose limits, radians; unlimited when absent. */
+  rotationMin?: Float32Array;
+  /** `[J,3]` upper pose limits, radians. */
+  rotationMax?: Float32Array;
+}
+
+/**
+ * A body's wasm rig, kept in step with its {@link BodyParameters}: {@link BodyRig.sync} reruns forward
+ * kinematics only when the skeleton or pose changed. Out-of-range values are clamped (the rig's
+ * default policy), so the skinning transforms always come from values inside the limits.
+ */
+export class BodyRig {
+  /** The wasm rig: read `skinningTransforms`, `jointPositions`, `attributes` after a sync. */
+  readonly rig: Rig;
+  /** `[J,3]` joint positions of the template skeleton (zero parameters), metres. */
+  readonly restJointPositions: Float32Array;
+  private revision = -1;
+  private clampedCount = 0;
+
+  private constructor(rig: Rig) {
+    this.rig = rig;
+    rig.update();
+    this.restJointPositions = rig.jointPositions.slice();
+  }
+
+  /** Creates the rig in wasm memory with the source's limits. */
+  static create(kinematics: Kinematics, source: RigSource): BodyRig {
+    const rig = kinematics.createRig(source.skeleton);
+    if (source.attributeMin) rig.attributeMin.set(source.attributeMin);
+    if (source.attributeMax) rig.attributeMax.set(source.attributeMax);
+    if (source.rotationMin) rig.rotationMin.set(source.rotationMin);
+    if (source.rotationMax) rig.rotationMax.set(source.rotationMax);
+    return new BodyRig(rig);
+  }
+
+  /** How many angles and attributes the last sync clamped to their limits. */
+  get clamped(): number {
+    return this.clampedCount;
+  }
+
+  /**
+   * Copies skeleton and pose from `params` and updates the rig, when they changed since the last sync.
+   * @returns whether the rig's outputs changed
+   * @throws KinematicsError where the rig rejects the values; its outputs then keep the last good pose
+   */
+  sync(params: BodyParameters): boolean {
+    if (params.revisions.rig === this.revision) return false;
+    const r = this.rig;
+    r.skeletonCoefficients.set(params.skeleton);
+    r.attributeOffsets.set(params.attributes);
+    r.rotations.set(params.rotations);
+    r.translation.set(params.translation);
+    this.clampedCount = r.update();
+    this.revision = params.revisions.rig;
+    return true;
+  }
+
+  /** Frees the wasm rig. */
+  dispose(): void {
+    this.rig.dispose();
+  }
+}

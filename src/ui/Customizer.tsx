@@ -1,0 +1,138 @@
+import { useState } from 'react';
+import type { LevelName } from '../model/lod';
+import type { Body } from '../scene/Body';
+import { ParameterSlider } from './ParameterSlider';
+import { PoseControls } from './PoseControls';
+
+/** Props of {@link Customizer}. */
+export interface CustomizerProps {
+  /** The body the sliders drive. */
+  body: Body;
+  /** Skeletal attribute metadata, in the model's order. */
+  attributes: readonly { name: string; kind: 'scale' | 'boneLength'; min: number; max: number }[];
+}
+
+const PCA_RANGE = 3;
+
+/**
+ * The avatar customizer: a slider for every parameter of the body — skeleton PCA components, each of
+ * the 76 skeletal attributes, surface components, expressions — plus the pose of any joint, the level
+ * of detail and the skeleton overlay. Moves take effect on the next frame.
+ */
+export function Customizer({ body, attributes }: CustomizerProps) {
+  const [generation, setGeneration] = useState(0);
+  const [level, setLevel] = useState<LevelName>(body.level);
+  const [skeleton, setSkeleton] = useState(body.skeleton.visible);
+  const [error, setError] = useState<string | null>(null);
+  const p = body.params;
+  const n = p.names;
+  return (
+    <aside className="customizer" data-testid="customizer" key={generation}>
+      <section className="customizer-view">
+        <label>
+          Detail{' '}
+          <select
+            value={level}
+            aria-label="level of detail"
+            onChange={(e) => {
+              const next = e.target.value as LevelName;
+              try {
+                body.setLevel(next);
+                setLevel(next);
+                setError(null);
+              } catch (err) {
+                setError(`Could not switch to ${next}: ${err instanceof Error ? err.message : String(err)}`);
+              }
+            }}
+          >
+            <option value="base">base (13,380)</option>
+            <option value="high">high (53,514)</option>
+            <option value="ultra">ultra (214,050)</option>
+          </select>
+        </label>
+        <label>
+          <input
+            type="checkbox"
+            checked={skeleton}
+            onChange={(e) => {
+              body.showSkeleton(e.target.checked);
+              setSkeleton(e.target.checked);
+            }}
+          />{' '}
+          skeleton
+        </label>
+        <button
+          type="button"
+          onClick={() => {
+            p.reset();
+            setGeneration((g) => g + 1);
+          }}
+        >
+          Reset
+        </button>
+      </section>
+      {error && (
+        <p className="customizer-error" role="alert">
+          {error}
+        </p>
+      )}
+      <details open>
+        <summary>Skeleton components ({n.skeleton.length})</summary>
+        {n.skeleton.map((name, i) => (
+          <ParameterSlider
+            key={name}
+            label={`component ${i + 1}`}
+            min={-PCA_RANGE}
+            max={PCA_RANGE}
+            initial={p.skeleton[i]}
+            onChange={(v) => p.setSkeleton(i, v)}
+          />
+        ))}
+      </details>
+      <details>
+        <summary>Skeletal attributes ({attributes.length})</summary>
+        {attributes.map((a, i) => (
+          <ParameterSlider
+            key={a.name}
+            label={a.name}
+            min={a.min}
+            max={a.max}
+            units={a.kind === 'scale' ? 'log2' : 'm'}
+            initial={p.attributes[i]}
+            onChange={(v) => p.setAttribute(i, v)}
+          />
+        ))}
+      </details>
+      <details>
+        <summary>Surface components ({n.surface.length})</summary>
+        {n.surface.map((name, i) => (
+          <ParameterSlider
+            key={name}
+            label={`component ${i + 1}`}
+            min={-PCA_RANGE}
+            max={PCA_RANGE}
+            initial={p.surface[i]}
+            onChange={(v) => p.setSurface(i, v)}
+          />
+        ))}
+      </details>
+      <details>
+        <summary>Expressions ({n.expression.length})</summary>
+        {n.expression.map((name, i) => (
+          <ParameterSlider
+            key={name}
+            label={name}
+            min={0}
+            max={1}
+            initial={p.expression[i]}
+            onChange={(v) => p.setExpression(i, v)}
+          />
+        ))}
+      </details>
+      <details>
+        <summary>Pose</summary>
+        <PoseControls params={p} />
+      </details>
+    </aside>
+  );
+}

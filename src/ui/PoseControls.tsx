@@ -1,0 +1,46 @@
+import { useState } from 'react';
+import type { BodyParameters } from '../model/BodyParameters';
+import { ParameterSlider } from './ParameterSlider';
+
+/** Props of {@link PoseControls}. */
+export interface PoseControlsProps {
+  /** The body's parameters. */
+  params: BodyParameters;
+}
+
+const AXES = ['x', 'y', 'z'] as const;
+
+/** A joint picker and its three Euler angles (XYZ, degrees on the sliders, radians in the model). */
+export function PoseControls({ params }: PoseControlsProps) {
+  const joints = params.names.joint;
+  const [joint, setJoint] = useState(Math.max(0, joints.indexOf('upperarm01.L')));
+  return (
+    <div className="pose">
+      <label>
+        Joint{' '}
+        <select value={joint} aria-label="joint" onChange={(e) => setJoint(Number(e.target.value))}>
+          {joints.map((name, j) => (
+            <option key={name} value={j}>
+              {name}
+            </option>
+          ))}
+        </select>
+      </label>
+      {AXES.map((axis, k) => (
+        <ParameterSlider
+          key={`${joint}-${axis}`}
+          label={`${axis} angle`}
+          min={-180}
+          max={180}
+          units="°"
+          initial={(params.rotations[joint * 3 + k] * 180) / Math.PI}
+          onChange={(deg) => {
+            const e = Array.from(params.rotations.subarray(joint * 3, joint * 3 + 3));
+            e[k] = (deg * Math.PI) / 180;
+            params.setJointRotation(joint, e);
+          }}
+        />
+      ))}
+    </div>
+  );
+}
