@@ -2,12 +2,14 @@
 // prints a table and writes bench/results/<date>-<host>.json.
 //   node bench/run.mjs                  SwiftShader (works without a GPU)
 //   node bench/run.mjs --hardware-gpu   the machine's own GPU through Vulkan
+//   node bench/run.mjs --suites=body --frames=5   a subset, fewer frames
 import { execFileSync } from 'node:child_process';
-import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { cpus, hostname, release, tmpdir, totalmem } from 'node:os';
 import { join } from 'node:path';
+import { gzipSync } from 'node:zlib';
 import { chromium } from 'playwright-core';
-import { createServer } from 'vite';
+import { build, createServer } from 'vite';
 import { baseArgs, chromeMissingHint, chromePath, hasChromium, webgpuArgs } from '../tests/support/chromium.mjs';
 
 const root = new URL('..', import.meta.url).pathname;
@@ -30,7 +32,13 @@ const server = await createServer({
   logLevel: 'error',
 });
 await server.listen();
-const url = `${server.resolvedUrls.local[0]}bench/index.html`;
+// --suites=skinning,body and --frames=N pass through to the page (bench/main.ts).
+const query = new URLSearchParams();
+for (const a of process.argv.slice(2)) {
+  const m = /^--(suites|frames)=(.+)$/.exec(a);
+  if (m) query.set(m[1], m[2]);
+}
+const url = `${server.resolvedUrls.local[0]}bench/index.html?${query}`;
 const profile = mkdtempSync(join(tmpdir(), 'atlas-bench-'));
 const context = await chromium.launchPersistentContext(profile, { executablePath: chromePath, headless: true, args });
 let outcome;
@@ -55,18 +63,60 @@ if (!outcome.ok) {
 }
 
 const { adapter, suites } = outcome.result;
-// The same Rust code and synthetic bodies built natively, measured in this run beside the wasm figures.
-console.log('Timing the native build of the kinematics benchmarks (cargo --release)…');
-const native = execFileSync(
-  'cargo',
-  ['run', '--quiet', '--release', '--features', 'synthetic', '--example', 'bench_native'],
-  { cwd: join(root, 'wasm'), encoding: 'utf8', stdio: ['ignore', 'pipe', 'inherit'] },
-);
+if (suites.some((s) => s.name === 'kinematics')) {
+  // The same Rust code and synthetic bodies built natively, measured in this run beside the wasm figures.
+  console.log('Timing the native build of the kinematics benchmarks (cargo --release)…');
+  const native = execFileSync(
+    'cargo',
+    ['run', '--quiet', '--release', '--features', 'synthetic', '--example', 'bench_native'],
+    { cwd: join(root, 'wasm'), encoding: 'utf8', stdio: ['ignore', 'pipe', 'inherit'] },
+  );
+  suites.push({
+    name: 'kinematics (native)',
+    method:
+      'wasm/examples/bench_native.rs: the kinematics suite on the same synthetic bodies, native x86_64 (SSE2), one thread.',
+    rows: JSON.parse(native).rows,
+  });
+}
+// Everything the viewer downloads: the production build (code, wasm, styles) and public/ (model,
+// textures), as files and gzip-compressed as a server would send them.
+console.log('Measuring the download size of the production build (vite build)…');
+const dist = mkdtempSync(join(tmpdir(), 'atlas-dist-'));
+await build({
+  configFile: join(root, 'vite.config.ts'),
+  logLevel: 'error',
+  build: { outDir: dist, emptyOutDir: true },
+});
+const sizes = { code: [0, 0], model: [0, 0], assets: [0, 0] };
+const walk = (dir) => {
+  for (const name of readdirSync(dir)) {
+    const path = join(dir, name);
+    if (statSync(path).isDirectory()) {
+      walk(path);
+      continue;
+    }
+    const bytes = readFileSync(path);
+    const kind = path.includes('/models/') ? 'model' : path.includes('/assets/skin/') ? 'assets' : 'code';
+    sizes[kind][0] += bytes.length;
+    sizes[kind][1] += gzipSync(bytes, { level: 6 }).length;
+  }
+};
+walk(dist);
+rmSync(dist, { recursive: true, force: true });
+const mib = (b) => b / 2 ** 20;
 suites.push({
-  name: 'kinematics (native)',
-  method:
-    'wasm/examples/bench_native.rs: the kinematics suite on the same synthetic bodies, native x86_64 (SSE2), one thread.',
-  rows: JSON.parse(native).rows,
+  name: 'download',
+  method: 'Files of `vite build` (index.html, JS, CSS, wasm) and of public/ that it copies; gzip level 6 for the wire.',
+  rows: [],
+  facts: Object.entries(sizes)
+    .flatMap(([kind, [raw, gz]]) => [
+      { label: `${kind}, files`, value: mib(raw), unit: 'MiB' },
+      { label: `${kind}, gzip`, value: mib(gz), unit: 'MiB' },
+    ])
+    .concat([
+      { label: 'total, files', value: mib(Object.values(sizes).reduce((a, [r]) => a + r, 0)), unit: 'MiB' },
+      { label: 'total, gzip', value: mib(Object.values(sizes).reduce((a, [, g]) => a + g, 0)), unit: 'MiB' },
+    ]),
 });
 const report = {
   date: new Date().toISOString(),
@@ -97,6 +147,10 @@ for (const suite of suites) {
     console.log(
       `${r.label.padEnd(48)} ${String(r.vertices ?? '').padStart(9)} ${fmt(r.medianMs).padStart(10)} ${fmt(r.gpuMedianMs).padStart(9)} ${String(r.runs).padStart(5)}`,
     );
+  }
+  for (const f of suite.facts ?? []) {
+    const value = Math.abs(f.value) < 1e-3 && f.value !== 0 ? f.value.toExponential(1) : fmt(f.value);
+    console.log(`  ${f.label.padEnd(58)} ${value.padStart(9)} ${f.unit.padEnd(4)}${f.goal ? ` goal ${f.goal}` : ''}`);
   }
 }
 const dir = join(root, 'bench', 'results');

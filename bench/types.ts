@@ -12,6 +12,18 @@ export interface BenchRow {
   runs: number;
 }
 
+/** A derived or non-timing figure of a suite: a ratio, a memory size, an accuracy. */
+export interface BenchFact {
+  /** What it is. */
+  label: string;
+  /** The figure. */
+  value: number;
+  /** Its unit (`×`, `MiB`, `m`, …). */
+  unit: string;
+  /** The goal it is held to, in words, where there is one. */
+  goal?: string;
+}
+
 /** A suite's results. */
 export interface BenchSuite {
   /** Suite name. */
@@ -20,6 +32,8 @@ export interface BenchSuite {
   method: string;
   /** Measured rows. */
   rows: BenchRow[];
+  /** Derived figures (ratios, memory, accuracy), where the suite has them. */
+  facts?: BenchFact[];
 }
 
 /** What the bench page hands to `bench/run.mjs`. */

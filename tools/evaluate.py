@@ -17,7 +17,7 @@ from tools.atlas_build.pca import pca
 from tools.atlas_build.sources import CACHE_DIR
 from tools.atlas_ref import forward as fw
 from tools.atlas_ref.io import load_model
-from tools.model_card import write_card
+from tools.model_card import FIGURES, write_card
 
 REPO = Path(__file__).resolve().parent.parent
 MODEL_DIR = REPO / "public" / "models" / "default"
@@ -136,7 +136,9 @@ def main():
         "float16": float16_error(model),
         "files": {p.name: p.stat().st_size for p in sorted(MODEL_DIR.iterdir()) if p.is_file()},
         "seconds": round(time.time() - start),
+        "buildSeconds": round(float(samples["build_seconds"])),
     }
+    FIGURES.write_text(json.dumps(figures, indent=1) + "\n")
     write_card(model, figures)
     print(json.dumps({k: v for k, v in figures.items() if k != "curve"}, indent=1))
 

@@ -1,5 +1,6 @@
 """Write docs/model-card.md from the figures ``tools/evaluate.py`` measured (no number in the
 card is typed by hand)."""
+import json
 from pathlib import Path
 
 import numpy as np
@@ -8,6 +9,8 @@ from PIL import Image, ImageDraw
 REPO = Path(__file__).resolve().parent.parent
 CARD = REPO / "docs" / "model-card.md"
 IMG = REPO / "docs" / "img" / "model"
+# What tools.evaluate measured, committed, so that the card can be rewritten without refitting.
+FIGURES = REPO / "docs" / "model-figures.json"
 COMMAND = "tools/.venv/bin/python -m tools.evaluate"
 
 
@@ -76,7 +79,7 @@ attributes and a rest-pose correction to them on the template skeleton, un-posed
 onto the template skeleton by inverse LBS, and took the residual as soft tissue. PCA of the attributes and
 of the residuals (training bodies and their mirror images) gives the two bases. The template is the mean
 residual; the template skeleton is re-centred until the fitted attributes average to zero (largest mean
-attribute left: {ev['skeletonMeanMaxAbs']:.1e}). The build took {build['seconds']} s on the 2-core build machine.
+attribute left: {ev['skeletonMeanMaxAbs']:.1e}). The build took {f['buildSeconds']} s on the 2-core build machine.
 
 Intended use: avatars in the viewer and customizer, and a shape/skeleton prior for photo fitting.
 Limits: the bodies are synthetic MakeHuman shapes, not scans; adults only; A-pose rest shape without
@@ -165,3 +168,14 @@ See `public/models/default/LICENSE.md`.
 """
     CARD.parent.mkdir(parents=True, exist_ok=True)
     CARD.write_text(text)
+
+
+def main():
+    """Rewrite the card from the committed figures, without refitting (``python -m tools.model_card``)."""
+    from tools.atlas_ref.io import load_model
+
+    write_card(load_model(REPO / "public" / "models" / "default"), json.loads(FIGURES.read_text()))
+
+
+if __name__ == "__main__":
+    main()

@@ -52,10 +52,11 @@ def main():
     b["eye_lod_vertices"] = eye_counts
     lods = [{"name": n, "subdivisions": l, "vertices": int(counts[l][0]), "faces": int(counts[l][1]),
              "bodyVertices": int(counts[l][0] - eye_counts[l]), "stored": False} for n, l in LOD_NAMES.items()]
-    meta = write(b, args.out, provenance(config, b["seconds"]), lods)
+    meta = write(b, args.out, provenance(config), lods)
     cache = CACHE_DIR / "build"
     cache.mkdir(parents=True, exist_ok=True)
-    np.savez(cache / "samples.npz", posed=b["posed"], heads=b["heads"], bodies=config.bodies,
+    # The wall time stays out of model.json, which must come out byte for byte the same every run.
+    np.savez(cache / "samples.npz", build_seconds=b["seconds"], posed=b["posed"], heads=b["heads"], bodies=config.bodies,
              train_ell=b["train_fit"][0], test_ell=b["test_fit"][0],
              train_theta=b["train_fit"][1], test_theta=b["test_fit"][1],
              train_tau=b["train_fit"][2], test_tau=b["test_fit"][2],

@@ -7,7 +7,7 @@ import scipy
 from .sources import WHEEL_NAME, WHEEL_SHA256
 
 
-def provenance(config, seconds):
+def provenance(config):
     return {
         "sources": [
             {"what": "hm08 base mesh, UVs, rig.default.json, macro and local shape targets, hm08.mirror",
@@ -33,6 +33,5 @@ def provenance(config, seconds):
             "command": "tools/build_model.sh",
             "bodies": config.bodies, "testBodies": config.test_bodies, "seed": config.seed,
             "python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__,
-            "seconds": round(seconds),
         },
     }

@@ -1,0 +1,68 @@
+/** Parameters by name: lookups, validation before any change, revisions per stage, whole groups. */
+import { describe, expect, it } from 'vitest';
+import { BodyParameters, ParameterError } from '../../src/model/BodyParameters';
+import type { ModelMeta } from '../../src/model/modelMeta';
+import { loadDefaultModel } from './kinematicsModel';
+
+describe('BodyParameters', async () => {
+  const meta: ModelMeta = (await loadDefaultModel()).meta;
+
+  it('names every parameter of the model, in its order', () => {
+    const p = new BodyParameters(meta);
+    expect(p.names.attribute).toEqual(meta.skeletalAttributes.map((a) => a.name));
+    expect(p.names.expression).toEqual(meta.expressions);
+    expect(p.names.joint).toEqual(meta.joints.map((j) => j.name));
+    expect(p.surface.length).toBe(meta.shapeComponents);
+    expect(p.skeleton.length).toBe(meta.skeletonComponents);
+    expect(p.rotations.length).toBe(meta.joints.length * 3);
+  });
+
+  it('sets by name or index and bumps only the stage the change reaches', () => {
+    const p = new BodyParameters(meta);
+    const a = meta.skeletalAttributes[20];
+    p.setAttribute(a.name, 0.01);
+    expect(p.attributes[20]).toBeCloseTo(0.01, 7);
+    expect(p.revisions).toEqual({ surface: 0, expression: 0, rig: 1 });
+    p.setExpression('jawOpen', 0.5);
+    expect(p.expression[meta.expressions.indexOf('jawOpen')]).toBe(0.5);
+    p.setSurface(3, -1);
+    p.setSurface('surface.4', 2);
+    expect(Array.from(p.surface.subarray(3, 5))).toEqual([-1, 2]);
+    p.setJointRotation('lowerarm01.L', [0, 0, 1]);
+    const j = meta.joints.findIndex((x) => x.name === 'lowerarm01.L');
+    expect(Array.from(p.rotations.subarray(j * 3, j * 3 + 3))).toEqual([0, 0, 1]);
+    expect(p.revisions).toEqual({ surface: 2, expression: 1, rig: 2 });
+  });
+
+  it('rejects NaN, infinities, unknown names and wrong lengths, and changes nothing', () => {
+    const p = new BodyParameters(meta);
+    p.setSkeleton(0, 1.5);
+    const before = JSON.stringify(p.getParams());
+    const revisions = { ...p.revisions };
+    expect(() => p.setSkeleton(0, Number.NaN)).toThrow(ParameterError);
+    expect(() => p.setAttribute('no.such.attribute', 0)).toThrow(/no such attribute/);
+    expect(() => p.setExpression(52, 0)).toThrow(/no such expression/);
+    expect(() => p.setJointRotation('head', [0, 1])).toThrow(/needs 3 angles/);
+    expect(() => p.setTranslation([0, Number.POSITIVE_INFINITY, 0])).toThrow(/not a finite number/);
+    // A bad value in the last group given must not let the earlier groups through.
+    expect(() => p.setParams({ identity: { shape: [1, 2] }, expression: [0, Number.NaN] })).toThrow(
+      /expression coefficients\[1\]/,
+    );
+    expect(() => p.setParams({ skeleton: { coefficients: new Array(17).fill(0) } })).toThrow(/17 values/);
+    expect(JSON.stringify(p.getParams())).toBe(before);
+    expect(p.revisions).toEqual(revisions);
+  });
+
+  it('takes whole groups (shorter arrays zero the rest) and gives them back; reset returns to the template', () => {
+    const p = new BodyParameters(meta);
+    p.setSurface(10, 3);
+    p.setParams({ identity: { shape: [0.5, -0.5] }, pose: { translation: [0, 0.1, 0] } });
+    expect(p.surface[0]).toBe(0.5);
+    expect(p.surface[10]).toBe(0);
+    const copy = new BodyParameters(meta);
+    copy.setParams(p.getParams());
+    expect(copy.getParams()).toEqual(p.getParams());
+    p.reset();
+    expect(p.surface.every((v) => v === 0) && p.translation.every((v) => v === 0)).toBe(true);
+  });
+});
