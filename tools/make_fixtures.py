@@ -3,6 +3,8 @@ against, computed by the numpy reference from the committed default model:
 
   tests/fixtures/model/forward.json       random parameters -> joints, skinning transforms,
                                           rest and posed vertices of a vertex subset, keypoints
+                                          (with the pose correctives when the model has them;
+                                          poses inside its joint limits)
   tests/fixtures/model/subdivision.json   Catmull-Clark stencils, faces, UVs and LOD skin
                                           weights (small meshes in full, the template sampled)
 
@@ -49,6 +51,8 @@ def cases(model, rng):
     skeleton = rng.normal(size=meta["skeletonComponents"])
     attributes = rng.normal(0, 0.1, 76) * np.array([0.3 if a["kind"] == "scale" else 0.1 for a in meta["skeletalAttributes"]])
     rotations = rng.normal(0, 0.3, (joints, 3))
+    if "jointLimits.lower" in model.t:  # the CPU evaluator clamps to the limits, the reference does not
+        rotations = np.clip(rotations, model.t["jointLimits.lower"], model.t["jointLimits.upper"])
     translation = rng.normal(0, 0.2, 3)
     expression = rng.uniform(0, 1, len(meta["expressions"]))
     return {

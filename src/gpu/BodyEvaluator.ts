@@ -7,7 +7,9 @@ import type { NormalsBindings } from './NormalsPass';
  *
  *   identity  = X̄ + Σ β^s_n S_n             (surface; on shape change)
  *   expressed = identity + Σ β^f_n F_n        (expressions; on expression change)
- *   rest_l    = stencil_l × rest_{l−1}        (subdivision to the level; after either)
+ *   corrected = expressed + Σ_j P_j h_j(θ)    (pose correctives, where the model has them; h from
+ *                                              the wasm MLP stage; after either or a pose change)
+ *   rest_l    = stencil_l × rest_{l−1}        (subdivision to the level; after any of these)
  *   skinned   = LBS(rest_L, G)                 (skinning; on pose change)
  *   drawn     = positions and normals per render vertex (after skinning)
  *
@@ -29,6 +31,9 @@ export class BodyEvaluator {
   private readonly transforms: GPUBuffer;
   private readonly identity: GPUBuffer;
   private readonly expressed: GPUBuffer;
+  /** `[V,3]` X̃ with correctives; the same buffer as `expressed` where the model has none. */
+  private readonly corrected: GPUBuffer;
+  private readonly correctiveOutputs: GPUBuffer | null;
   private readonly levelRest: GPUBuffer[];
   private readonly skinned: GPUBuffer;
   private readonly owned: GPUBuffer[];
@@ -36,12 +41,14 @@ export class BodyEvaluator {
     surface: [GPUBindGroup, GPUBindGroup];
     expressions: [GPUBindGroup, GPUBindGroup] | null;
     subdivide: [GPUBindGroup, GPUBindGroup][];
+    correctives: [GPUBindGroup, GPUBindGroup] | null;
     skin: [GPUBindGroup, GPUBindGroup];
     normals: NormalsBindings;
   };
   private shapeDirty = true;
   private expressionDirty = true;
   private poseDirty = true;
+  private correctiveDirty = true;
 
   /**
    * Allocates a body's buffers. Its shape, expression and pose start at zero/identity until set.
@@ -76,10 +83,15 @@ export class BodyEvaluator {
     const copy = GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST;
     this.identity = buffer('identity', V * 3, storage | copy);
     this.expressed = buffer('expressed', V * 3, storage | copy);
+    const corr = model.correctives;
+    this.corrected = corr ? buffer('corrected', V * 3, storage | copy) : this.expressed;
+    this.correctiveOutputs = corr
+      ? buffer('correctiveOutputs', corr.groupCount * corr.outputWidth, storage | GPUBufferUsage.COPY_DST)
+      : null;
     this.levelRest = this.levels
       .slice(1)
       .map((l) => buffer(`rest-${l.level.name}`, l.level.mesh.vertexCount * 3, storage));
-    const rest = this.levelRest.length ? this.levelRest[this.levelRest.length - 1] : this.expressed;
+    const rest = this.levelRest.length ? this.levelRest[this.levelRest.length - 1] : this.corrected;
     this.skinned = buffer('skinned', top.level.mesh.vertexCount * 3, storage);
     const drawn = storage | GPUBufferUsage.VERTEX | vertexUsage;
     this.positions = buffer('positions', top.topology.renderCount * 3, drawn);
@@ -90,16 +102,21 @@ export class BodyEvaluator {
       this.transforms,
       this.identity,
       this.expressed,
+      ...(corr && this.correctiveOutputs ? [this.corrected, this.correctiveOutputs] : []),
       ...this.levelRest,
       this.skinned,
     ];
-    const chain = [this.expressed, ...this.levelRest];
+    const chain = [this.corrected, ...this.levelRest];
     this.bindings = {
       surface: model.blend.bindBuffers(this.surfaceCoefficients, this.identity),
       expressions: this.expressionCoefficients
         ? model.blend.bindBuffers(this.expressionCoefficients, this.expressed)
         : null,
       subdivide: this.levelRest.map((fine, i) => model.subdivide.bindBuffers(chain[i], fine)),
+      correctives:
+        corr && this.correctiveOutputs
+          ? corr.bindBuffers(this.correctiveOutputs, this.expressed, this.corrected)
+          : null,
       skin: model.skin.bindBuffers(rest, this.transforms, this.skinned),
       normals: model.normals.bindBuffers(top.topology, this.skinned, this.positions, this.normals),
     };
@@ -112,7 +129,18 @@ export class BodyEvaluator {
 
   /** Whether {@link BodyEvaluator.encode} has work to record. */
   get dirty(): boolean {
-    return this.shapeDirty || this.expressionDirty || this.poseDirty;
+    return this.shapeDirty || this.expressionDirty || this.poseDirty || this.correctiveDirty;
+  }
+
+  /**
+   * Sets the pose correctives' MLP outputs h `[G,C]` for the current pose (`CorrectiveMlp.outputs`);
+   * ignored where the model has no correctives.
+   */
+  setCorrectiveOutputs(h: Float32Array): void {
+    const corr = this.model.correctives;
+    if (!corr || !this.correctiveOutputs) return;
+    this.write(this.correctiveOutputs, h, corr.groupCount * corr.outputWidth, 'corrective output');
+    this.correctiveDirty = true;
   }
 
   /** Sets surface coefficients β^s `[N_s]` (shorter arrays leave the rest at zero). */
@@ -160,8 +188,16 @@ export class BodyEvaluator {
         pass.end();
       }
     }
+    const corr = m.correctives;
+    const restDirty = this.expressionDirty || (corr !== null && this.correctiveDirty);
+    if (corr && this.bindings.correctives && restDirty) {
+      encoder.copyBufferToBuffer(this.expressed, 0, this.corrected, 0, bytes);
+      const pass = encoder.beginComputePass({ label: 'body/correctives' });
+      corr.encode(pass, this.bindings.correctives);
+      pass.end();
+    }
     const pass = encoder.beginComputePass({ label: 'body/pose' });
-    if (this.expressionDirty) {
+    if (restDirty) {
       this.levels.slice(1).forEach((l, i) => {
         if (l.stencil) m.subdivide.encode(pass, l.stencil, this.bindings.subdivide[i]);
       });
@@ -173,6 +209,7 @@ export class BodyEvaluator {
     this.shapeDirty = false;
     this.expressionDirty = false;
     this.poseDirty = false;
+    this.correctiveDirty = false;
     return true;
   }
 

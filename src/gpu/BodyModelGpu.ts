@@ -1,7 +1,9 @@
 import type { QuadMesh } from '../model/catmullClark';
+import type { CorrectiveSet } from '../model/cpu/CpuEvaluator';
 import { buildDetailLevels, type DetailLevel, LEVEL_NAMES, type LevelName } from '../model/lod';
 import { type BlendBasis, BlendPass, type GpuBlendBasis } from './BlendPass';
 import { uploadBuffer } from './ComputeKernel';
+import { CorrectivePass } from './CorrectivePass';
 import { type GpuQuadTopology, NormalsPass } from './NormalsPass';
 import { type GpuSkinInfluences, type SkinInfluences, SkinningPass } from './SkinningPass';
 import { type GpuStencil, SubdivisionPass } from './SubdivisionPass';
@@ -22,6 +24,8 @@ export interface GpuModelSource {
   influences: SkinInfluences;
   /** Contiguous face ranges at base resolution drawn with their own material (e.g. body, eyes). */
   parts?: { name: string; faceStart: number; faceCount: number }[];
+  /** Pose correctives added at base resolution before subdivision; none when absent. */
+  correctives?: CorrectiveSet;
 }
 
 /** A level of detail on the GPU. */
@@ -59,6 +63,8 @@ export class BodyModelGpu {
   readonly surface: GpuBlendBasis;
   /** The expression basis, if any. */
   readonly expressions: GpuBlendBasis | null;
+  /** The pose correctives' sparse stage, if the model has correctives. */
+  readonly correctives: CorrectivePass | null;
   private readonly levels = new Map<LevelName, GpuDetailLevel>();
   private cpuLevels: DetailLevel[] = [];
 
@@ -78,6 +84,7 @@ export class BodyModelGpu {
     );
     this.surface = this.blend.uploadBasis(source.surface);
     this.expressions = source.expressions ? this.blend.uploadBasis(source.expressions) : null;
+    this.correctives = source.correctives ? new CorrectivePass(device, source.correctives, this.vertexCount) : null;
   }
 
   /** Base vertex count V. */
@@ -109,6 +116,7 @@ export class BodyModelGpu {
     this.template.destroy();
     this.surface.destroy();
     this.expressions?.destroy();
+    this.correctives?.destroy();
     for (const l of this.levels.values()) {
       l.stencil?.destroy();
       l.influences.destroy();

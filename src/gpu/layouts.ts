@@ -64,3 +64,13 @@ export function packFaceNormalsParams(p: { faceCount: number }): ArrayBuffer {
   new Uint32Array(bytes)[0] = p.faceCount;
   return bytes;
 }
+
+/** Byte size of WGSL `CorrectiveParams` (`shaders/corrective_add.wgsl`). */
+export const CORRECTIVE_PARAMS_BYTES = 16;
+
+/** Packs WGSL `CorrectiveParams`: touched vertex count T and MLP output width C. */
+export function packCorrectiveParams(p: { touchedCount: number; outputWidth: number }): ArrayBuffer {
+  const bytes = new ArrayBuffer(CORRECTIVE_PARAMS_BYTES);
+  new Uint32Array(bytes).set([p.touchedCount, p.outputWidth]);
+  return bytes;
+}

@@ -1,4 +1,6 @@
 import type { BodyParameters } from '../model/BodyParameters';
+import type { CorrectiveSet } from '../model/cpu/CpuEvaluator';
+import type { CorrectiveMlp } from './CorrectiveMlp';
 import type { Kinematics } from './Kinematics';
 import type { Rig, SkeletonDescription } from './Rig';
 
@@ -14,23 +16,28 @@ export interface RigSource {
   rotationMin?: Float32Array;
   /** `[J,3]` upper pose limits, radians. */
   rotationMax?: Float32Array;
+  /** Pose correctives, whose MLP stage the rig runs after each pose change. */
+  correctives?: CorrectiveSet;
 }
 
 /**
  * A body's wasm rig, kept in step with its {@link BodyParameters}: {@link BodyRig.sync} reruns forward
  * kinematics only when the skeleton or pose changed. Out-of-range values are clamped (the rig's
- * default policy), so the skinning transforms always come from values inside the limits.
+ * default policy), so the skinning transforms always come from values inside the limits. Where the
+ * model has pose correctives, each sync also runs their MLP stage on the new pose features.
  */
 export class BodyRig {
   /** The wasm rig: read `skinningTransforms`, `jointPositions`, `attributes` after a sync. */
   readonly rig: Rig;
   /** `[J,3]` joint positions of the template skeleton (zero parameters), metres. */
   readonly restJointPositions: Float32Array;
+  private readonly mlp: CorrectiveMlp | null;
   private revision = -1;
   private clampedCount = 0;
 
-  private constructor(rig: Rig) {
+  private constructor(rig: Rig, mlp: CorrectiveMlp | null) {
     this.rig = rig;
+    this.mlp = mlp;
     rig.update();
     this.restJointPositions = rig.jointPositions.slice();
   }
@@ -42,7 +49,19 @@ export class BodyRig {
     if (source.attributeMax) rig.attributeMax.set(source.attributeMax);
     if (source.rotationMin) rig.rotationMin.set(source.rotationMin);
     if (source.rotationMax) rig.rotationMax.set(source.rotationMax);
-    return new BodyRig(rig);
+    let mlp: CorrectiveMlp | null = null;
+    try {
+      mlp = source.correctives ? kinematics.createCorrectiveMlp(source.correctives) : null;
+    } catch (error) {
+      rig.dispose();
+      throw error;
+    }
+    return new BodyRig(rig, mlp);
+  }
+
+  /** `[G,C]` the correctives' MLP outputs h at the last sync, or `null` where the model has none. */
+  get correctiveOutputs(): Float32Array | null {
+    return this.mlp ? this.mlp.outputs : null;
   }
 
   /** How many angles and attributes the last sync clamped to their limits. */
@@ -63,12 +82,14 @@ export class BodyRig {
     r.rotations.set(params.rotations);
     r.translation.set(params.translation);
     this.clampedCount = r.update();
+    this.mlp?.evaluate(r);
     this.revision = params.revisions.rig;
     return true;
   }
 
-  /** Frees the wasm rig. */
+  /** Frees the wasm rig and corrective MLP. */
   dispose(): void {
+    this.mlp?.dispose();
     this.rig.dispose();
   }
 }

@@ -1,3 +1,5 @@
+import type { CorrectiveSet } from '../model/cpu/CpuEvaluator';
+import { CorrectiveMlp } from './CorrectiveMlp';
 import { CpuMesh, type MeshSizes } from './CpuMesh';
 import { ABI_VERSION, check, KinematicsError, type KinematicsExports, MeshBufferId } from './exports';
 import { type KeypointDefinition, KeypointEvaluator } from './KeypointEvaluator';
@@ -137,6 +139,28 @@ export class Kinematics {
       this.exports.atlas_rig_new(J, p[0], p[1], p[2], A, p[3], p[4], p[5], K, p[6], p[7], status),
     );
     return new Rig(this.exports, handle);
+  }
+
+  /** Copies a model's pose correctives into wasm for their MLP stage (the GPU path's). */
+  createCorrectiveMlp(set: CorrectiveSet): CorrectiveMlp {
+    const s = set.sizes;
+    const handle = this.withCopies('createCorrectiveMlp', [], [], (_, status) =>
+      this.exports.atlas_correctives_new(
+        s.groupCount,
+        s.neighbourCount,
+        s.hiddenWidth,
+        s.outputWidth,
+        s.vertexEntryCount,
+        set.activation === 'relu' ? 0 : 1,
+        status,
+      ),
+    );
+    try {
+      return new CorrectiveMlp(this.exports, handle, set);
+    } catch (error) {
+      this.exports.atlas_correctives_free(handle);
+      throw error;
+    }
   }
 
   /** Creates a zero-filled level of detail; fill its data arrays, then `validate()` it. */

@@ -97,6 +97,8 @@ export const MeshBufferId = {
   groupVertexStart: 18,
   groupVertices: 19,
   p: 20,
+  /** In a standalone corrective set only (`atlas_correctives_*`): the `[G,C]` MLP outputs. */
+  correctiveOutputs: 21,
   stencilRowOffsets: 21,
   stencilCols: 22,
   stencilWeights: 23,
@@ -173,6 +175,19 @@ export interface KinematicsExports {
     vertexEntryCount: number,
     activation: number,
   ): number;
+  atlas_correctives_new(
+    groupCount: number,
+    neighbourCount: number,
+    hiddenWidth: number,
+    outputWidth: number,
+    vertexEntryCount: number,
+    activation: number,
+    status: number,
+  ): number;
+  atlas_correctives_free(set: number): void;
+  atlas_correctives_buffer(set: number, id: number): number;
+  atlas_correctives_buffer_len(set: number, id: number): number;
+  atlas_correctives_evaluate_mlp(set: number, rig: number): number;
   atlas_mesh_buffer(mesh: number, id: number): number;
   atlas_mesh_buffer_len(mesh: number, id: number): number;
   atlas_mesh_validate(mesh: number): number;

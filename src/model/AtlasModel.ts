@@ -67,18 +67,22 @@ export class AtlasModel {
   /** Counts the tensors were checked against. */
   readonly counts: ModelCounts;
   private readonly values = new Map<string, ReturnType<typeof tensorValues>>();
+  private readonly others: Map<string, ArrayBuffer>;
 
-  private constructor(meta: ModelMeta, counts: ModelCounts) {
+  private constructor(meta: ModelMeta, counts: ModelCounts, others: Map<string, ArrayBuffer>) {
     this.meta = meta;
     this.counts = counts;
+    this.others = others;
   }
 
   /**
    * Validates `meta`'s tensors in the given files and builds the model.
-   * @param files every safetensors file `meta.files` lists, by name, as bytes
+   * @param files every file `meta.files` lists, by name, as bytes: `.safetensors` files are parsed and
+   *   checked, the others (ONNX graphs) are kept as they are for {@link AtlasModel.file}
    */
   static fromFiles(meta: ModelMeta, files: Map<string, ArrayBuffer>): AtlasModel {
     const parsed = new Map<string, Map<string, RawTensor>>();
+    const others = new Map<string, ArrayBuffer>();
     for (const [name, info] of Object.entries(meta.files)) {
       const bytes = files.get(name);
       if (!bytes) throw new ModelFormatError(name, '(file)', 'is missing');
@@ -89,7 +93,8 @@ export class AtlasModel {
           `is ${bytes.byteLength} bytes, model.json says ${info.bytes} (truncated or replaced?)`,
         );
       }
-      parsed.set(name, parseSafetensors(name, bytes));
+      if (name.endsWith('.safetensors')) parsed.set(name, parseSafetensors(name, bytes));
+      else others.set(name, bytes);
     }
     const raw = (name: string): RawTensor => {
       const where = meta.tensors[name];
@@ -116,7 +121,7 @@ export class AtlasModel {
       E: meta.expressions.length,
       Ve: raw('expression.vertexIndices').shape[0] ?? 0,
     };
-    const model = new AtlasModel(meta, counts);
+    const model = new AtlasModel(meta, counts, others);
     for (const [name, spec] of Object.entries(TENSORS)) model.check(name, raw(name), spec.dtype, spec.shape(counts));
     for (const [set, k] of Object.entries(meta.keypoints)) {
       const indptr = model.check(`keypoints.${set}.indptr`, raw(`keypoints.${set}.indptr`), 'I32', [k.count + 1]);
@@ -125,7 +130,15 @@ export class AtlasModel {
       model.check(`keypoints.${set}.weights`, raw(`keypoints.${set}.weights`), F32, [nnz]);
     }
     model.checkRanges();
+    model.checkLearned(raw);
     return model;
+  }
+
+  /** The bytes of a listed file that is not safetensors (an ONNX graph of the learned parts). */
+  file(name: string): ArrayBuffer {
+    const bytes = this.others.get(name);
+    if (!bytes) throw new Error(`AtlasModel: no file ${name}`);
+    return bytes;
   }
 
   /** A tensor's values, typed by its dtype (F16 widened to F32). */
@@ -180,20 +193,83 @@ export class AtlasModel {
     return values;
   }
 
-  private checkRanges(): void {
-    const { V, J, NUV } = this.counts;
-    const below = (name: string, limit: number, from = 0) => {
-      const v = this.tensor(name);
-      for (let i = 0; i < v.length; i++) {
-        if (v[i] < from || v[i] >= limit) {
-          throw new ModelFormatError(
-            this.meta.tensors[name]?.file ?? '?',
-            name,
-            `element ${i} = ${v[i]} is outside [${from}, ${limit})`,
-          );
+  private below(name: string, limit: number, from = 0): void {
+    const v = this.tensor(name);
+    for (let i = 0; i < v.length; i++) {
+      if (v[i] < from || v[i] >= limit) {
+        throw new ModelFormatError(
+          this.meta.tensors[name]?.file ?? '?',
+          name,
+          `element ${i} = ${v[i]} is outside [${from}, ${limit})`,
+        );
+      }
+    }
+  }
+
+  /** A `[G+1]` start table: 0 first, non-decreasing, `total` last. */
+  private monotone(name: string, total: number): void {
+    const v = this.tensor(name);
+    for (let i = 0; i + 1 < v.length; i++) {
+      if (v[0] !== 0 || v[i + 1] < v[i] || v[v.length - 1] !== total) {
+        const file = this.meta.tensors[name]?.file ?? '?';
+        throw new ModelFormatError(file, name, `must rise from 0 to ${total} (entry ${i + 1} = ${v[i + 1]})`);
+      }
+    }
+  }
+
+  /** Shapes, dtypes, finite values and index ranges of the learned parts present in `model.json`. */
+  private checkLearned(raw: (name: string) => RawTensor): void {
+    const { V, J } = this.counts;
+    const { poseCorrectives: pc, jointLimits: jl, handPoseSpace: hp } = this.meta.learned;
+    if (pc) {
+      const { groups: G, hiddenWidth: H, outputWidth: C, neighbourEntries: N, vertexEntries: E } = pc;
+      const specs: [string, TensorDtype, number[]][] = [
+        ['groupJointStart', 'U32', [G + 1]],
+        ['groupJoints', 'U32', [N]],
+        ['w1', F32, [H * 6 * N]],
+        ['b1', F32, [G, H]],
+        ['w2', F32, [G, C, H]],
+        ['b2', F32, [G, C]],
+        ['groupVertexStart', 'U32', [G + 1]],
+        ['groupVertices', 'U32', [E]],
+        ['P', F32, [E, 3, C]],
+      ];
+      for (const [n, dtype, shape] of specs)
+        this.check(`poseCorrectives.${n}`, raw(`poseCorrectives.${n}`), dtype, shape);
+      this.below('poseCorrectives.groupJoints', J);
+      this.below('poseCorrectives.groupVertices', V);
+      this.monotone('poseCorrectives.groupJointStart', N);
+      this.monotone('poseCorrectives.groupVertexStart', E);
+      const start = this.tensor('poseCorrectives.groupJointStart');
+      const gj = this.tensor('poseCorrectives.groupJoints');
+      pc.joints.forEach((j, g) => {
+        if (start[g + 1] === start[g] || gj[start[g]] !== j) {
+          const file = this.meta.tensors['poseCorrectives.groupJoints']?.file ?? '?';
+          throw new ModelFormatError(file, 'poseCorrectives.groupJoints', `group ${g} must start with joint ${j}`);
+        }
+      });
+    }
+    if (jl) {
+      const lower = this.check(jl.lower, raw(jl.lower), F32, [J, 3]);
+      const upper = this.check(jl.upper, raw(jl.upper), F32, [J, 3]);
+      for (let i = 0; i < lower.length; i++) {
+        if (!(lower[i] <= upper[i])) {
+          const file = this.meta.tensors[jl.lower]?.file ?? '?';
+          throw new ModelFormatError(file, jl.lower, `element ${i} = ${lower[i]} is above the upper limit ${upper[i]}`);
         }
       }
-    };
+    }
+    if (hp) {
+      const n = 6 * hp.joints.length;
+      this.check('handPose.mean', raw('handPose.mean'), F32, [n]);
+      this.check('handPose.components', raw('handPose.components'), F32, [hp.components, n]);
+      this.check('handPose.std', raw('handPose.std'), F32, [hp.components]);
+    }
+  }
+
+  private checkRanges(): void {
+    const { V, J, NUV } = this.counts;
+    const below = (name: string, limit: number) => this.below(name, limit);
     below('mesh.faces', V);
     below('mesh.faceUvs', NUV);
     below('mesh.mirror', V);

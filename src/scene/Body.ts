@@ -180,6 +180,8 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
     const rig = this.gpuRig as BodyRig;
     if (rig.sync(p)) {
       this.mesh.setSkinTransforms(rig.rig.skinningTransforms);
+      const h = rig.correctiveOutputs;
+      if (h) this.mesh.setCorrectiveOutputs(h);
       changed = true;
     }
     return changed;

@@ -28,6 +28,7 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
   private surface = new Float32Array(0);
   private expressions = new Float32Array(0);
   private transforms: Float32Array | null = null;
+  private correctiveOutputs: Float32Array | null = null;
   private readonly restBounds: Box3;
 
   /**
@@ -85,6 +86,12 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
     this.transforms = transforms.slice();
   }
 
+  /** Sets the pose correctives' MLP outputs h `[G,C]` (ignored where the model has none). */
+  setCorrectiveOutputs(h: Float32Array): void {
+    this.evaluator.setCorrectiveOutputs(h);
+    this.correctiveOutputs = h.slice();
+  }
+
   /**
    * Sets the bounds used to frame the body; the GPU holds the vertices, so the caller (which knows
    * the posed joints) provides them. They start as the template's rest-pose bounds.
@@ -122,6 +129,7 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
     if (this.surface.length) evaluator.setSurface(this.surface);
     if (this.expressions.length) evaluator.setExpressions(this.expressions);
     if (this.transforms) evaluator.setSkinTransforms(this.transforms);
+    if (this.correctiveOutputs) evaluator.setCorrectiveOutputs(this.correctiveOutputs);
     const geometry = createBodyGeometry(this.model.level(level).level, level, this.model.source.parts);
     // The CPU arrays only size the attributes; their contents are never uploaded.
     const position = geometry.getAttribute('position') as BufferAttribute;

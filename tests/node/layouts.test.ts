@@ -1,14 +1,17 @@
 import { describe, expect, it } from 'vitest';
 import blendShader from '../../shaders/blend_add.wgsl?raw';
+import correctiveShader from '../../shaders/corrective_add.wgsl?raw';
 import faceNormalsShader from '../../shaders/face_normals.wgsl?raw';
 import normalsShader from '../../shaders/quad_normals.wgsl?raw';
 import skinShader from '../../shaders/skin_lbs.wgsl?raw';
 import subdivideShader from '../../shaders/subdivide.wgsl?raw';
 import {
   BLEND_PARAMS_BYTES,
+  CORRECTIVE_PARAMS_BYTES,
   FACE_NORMALS_PARAMS_BYTES,
   NORMALS_PARAMS_BYTES,
   packBlendParams,
+  packCorrectiveParams,
   packFaceNormalsParams,
   packNormalsParams,
   packSkinParams,
@@ -41,6 +44,12 @@ describe('WGSL struct layouts', () => {
     expect(wgslStructSize(normalsShader, 'NormalsParams')).toBe(NORMALS_PARAMS_BYTES);
     expect(new Uint32Array(packNormalsParams({ renderCount: 13380 }))[0]).toBe(13380);
     expect(packNormalsParams({ renderCount: 1 }).byteLength).toBe(NORMALS_PARAMS_BYTES);
+  });
+
+  it('CorrectiveParams packs to its WGSL size', () => {
+    expect(wgslStructSize(correctiveShader, 'CorrectiveParams')).toBe(CORRECTIVE_PARAMS_BYTES);
+    const words = new Uint32Array(packCorrectiveParams({ touchedCount: 9000, outputWidth: 24 }));
+    expect(Array.from(words)).toEqual([9000, 24, 0, 0]);
   });
 
   it('BlendParams packs to its WGSL size', () => {

@@ -63,6 +63,8 @@ export async function compareGpuWithCpu(
     body.setSurface(params.surface);
     body.setExpressions(params.expression);
     body.setSkinTransforms(rig.rig.skinningTransforms);
+    const h = rig.correctiveOutputs;
+    if (h) body.setCorrectiveOutputs(h);
     const encoder = device.createCommandEncoder();
     body.encode(encoder);
     device.queue.submit([encoder.finish()]);

@@ -1,6 +1,7 @@
 """The forward model as pure stages, one per equation (paper eq. 1-2, supplement §C).
 
-    X̃ = X̄ + Σ β^s_n S_n + Σ β^f_n F_n                       (eq. 1; B^p is not yet learned)
+    X̃ = X̄ + Σ β^s_n S_n + Σ β^f_n F_n + B^p(θ)              (eq. 1; B^p when the model has it)
+    B^p = Σ_g φ(A_j) ⊙ (P_j h_g),  h_g = W2 relu(W1 x_g + b1) + b2   (paper §3.3, sparse non-linear)
     ℓ = σ ⊕ t = Σ β^k_n K_n + δℓ                             (skeleton blend shape + direct edits)
     L_a = [ 2^σ(a) R(θ_a) R(θ̄_a) | Σ_e t_e d_e + t̄_a (+ τ at the root) ]
     T_j = Π_{a ∈ K(j)} L_a        G_j = T_j(θ, ℓ) · T_j(0, 0)^-1
@@ -35,6 +36,32 @@ def rest_vertices(model, shape, expression):
     idx = t["expression.vertexIndices"].astype(np.int64)
     x[idx] += np.tensordot(expression, t["expression.basis"], axes=1)
     return x
+
+
+def pose_features(rotations):
+    """[J,6] R_6d(θ_j) − R_6d(0): first two columns of R(θ_j) (R00, R10, R20, R01, R11, R21) minus I's."""
+    r = euler_xyz_to_matrix(rotations)
+    return np.concatenate([r[:, :, 0], r[:, :, 1]], axis=1) - np.array([1.0, 0, 0, 0, 1, 0])
+
+
+def pose_correctives(model, rotations):
+    """[V,3] B^p(θ) from the ``poseCorrectives.*`` tensors (layout: docs/model-format.md); zeros when the
+    model has none. Loops over the groups literally, as the formula reads."""
+    t = model.t
+    out = np.zeros_like(t["template.vertices"])
+    if "poseCorrectives.P" not in t:
+        return out
+    feats = pose_features(rotations)
+    js, gj = t["poseCorrectives.groupJointStart"].astype(np.int64), t["poseCorrectives.groupJoints"].astype(np.int64)
+    vs, gv = t["poseCorrectives.groupVertexStart"].astype(np.int64), t["poseCorrectives.groupVertices"].astype(np.int64)
+    b1, w2, b2, p = t["poseCorrectives.b1"], t["poseCorrectives.w2"], t["poseCorrectives.b2"], t["poseCorrectives.P"]
+    hidden = b1.shape[1]
+    for g in range(len(b1)):
+        x = feats[gj[js[g]:js[g + 1]]].reshape(-1)
+        w1 = t["poseCorrectives.w1"][hidden * 6 * js[g]: hidden * 6 * js[g + 1]].reshape(hidden, -1)
+        h = w2[g] @ np.maximum(w1 @ x + b1[g], 0.0) + b2[g]
+        out[gv[vs[g]:vs[g + 1]]] += p[vs[g]:vs[g + 1]] @ h
+    return out
 
 
 def skeletal_attributes(model, skeleton, attributes):
@@ -96,7 +123,7 @@ def keypoints(model, name, joints, vertices):
 def forward(model, params):
     """Chain the stages. Returns posed vertices [V,3], joint world transforms [J,4,4] and
     skinning transforms [J,4,4]."""
-    x_rest = rest_vertices(model, params["shape"], params["expression"])
+    x_rest = rest_vertices(model, params["shape"], params["expression"]) + pose_correctives(model, params["rotations"])
     ell = skeletal_attributes(model, params["skeleton"], params["attributes"])
     joints = len(model.parents)
     rest_world = forward_kinematics(model.parents, local_transforms(model, np.zeros_like(ell), np.zeros((joints, 3)), np.zeros(3)))

@@ -70,6 +70,8 @@ pub enum CorrectiveBuffer {
     GroupVertices,
     /// `[Σ V_g,3,C]` f32 (20).
     P,
+    /// `[G,C]` f32 (21), output: each group's MLP output h_g after [`Correctives::evaluate_mlp`].
+    Outputs,
 }
 
 impl CorrectiveBuffer {
@@ -79,7 +81,7 @@ impl CorrectiveBuffer {
     /// Decodes a boundary id.
     pub fn from_code(code: u32) -> Option<CorrectiveBuffer> {
         use CorrectiveBuffer::*;
-        const ALL: [CorrectiveBuffer; 9] = [
+        const ALL: [CorrectiveBuffer; 10] = [
             GroupJointStart,
             GroupJoints,
             W1,
@@ -89,6 +91,7 @@ impl CorrectiveBuffer {
             GroupVertexStart,
             GroupVertices,
             P,
+            Outputs,
         ];
         ALL.get(code.checked_sub(Self::FIRST_CODE)? as usize).copied()
     }
@@ -112,6 +115,8 @@ pub struct Correctives {
     input: Vec<f32>,
     hidden: Vec<f32>,
     output: Vec<f32>,
+    /// `[G,C]` every group's h_g, for a caller that applies P itself (the GPU).
+    outputs: Vec<f32>,
 }
 
 impl Correctives {
@@ -139,6 +144,7 @@ impl Correctives {
             input: vec![0.0; 6 * n],
             hidden: vec![0.0; h],
             output: vec![0.0; c],
+            outputs: vec![0.0; g * c],
         }
     }
 
@@ -160,6 +166,7 @@ impl Correctives {
             GroupVertexStart => Err(&mut self.group_vertex_start),
             GroupVertices => Err(&mut self.group_vertices),
             P => Ok(&mut self.p),
+            Outputs => Ok(&mut self.outputs),
         }
     }
 
@@ -191,31 +198,9 @@ impl Correctives {
 
     /// Adds B^p(θ) at the rig's last update to `rest` (`[V,3]`). Call [`Correctives::check`] first.
     pub fn apply(&mut self, rig: &Rig, rest: &mut [f32]) {
-        let features = rig.buffer(RigBuffer::PoseFeatures);
-        let (h, c) = (self.sizes.hidden_width, self.sizes.output_width);
+        let c = self.sizes.output_width;
         for g in 0..self.sizes.group_count {
-            let (j0, j1) = (
-                self.group_joint_start[g] as usize,
-                self.group_joint_start[g + 1] as usize,
-            );
-            let inputs = 6 * (j1 - j0);
-            for (k, &joint) in self.group_joints[j0..j1].iter().enumerate() {
-                let j = joint as usize;
-                self.input[k * 6..k * 6 + 6].copy_from_slice(&features[j * 6..j * 6 + 6]);
-            }
-            let w1 = &self.w1[h * 6 * j0..h * 6 * j1];
-            for (r, out) in self.hidden.iter_mut().enumerate() {
-                let row = &w1[r * inputs..(r + 1) * inputs];
-                let z = self.b1[g * h + r] + dot(row, &self.input[..inputs]);
-                *out = match self.activation {
-                    Activation::Relu => z.max(0.0),
-                    Activation::Tanh => z.tanh(),
-                };
-            }
-            for (r, out) in self.output.iter_mut().enumerate() {
-                let row = &self.w2[(g * c + r) * h..(g * c + r + 1) * h];
-                *out = self.b2[g * c + r] + dot(row, &self.hidden);
-            }
+            self.group_output(rig, g);
             let (v0, v1) = (
                 self.group_vertex_start[g] as usize,
                 self.group_vertex_start[g + 1] as usize,
@@ -227,6 +212,49 @@ impl Correctives {
                     rest[v * 3 + axis] += dot(row, &self.output);
                 }
             }
+        }
+    }
+
+    /// The MLP stage alone: every group's h_g at the rig's last update into the `[G,C]` outputs, for
+    /// a caller that applies the sparse P itself (the GPU pass).
+    ///
+    /// # Errors
+    /// As [`Correctives::check`] for the joint tables (vertex indices are the caller's to check).
+    pub fn evaluate_mlp(&mut self, rig: &Rig) -> Result<(), KinematicsError> {
+        self.check(rig, usize::MAX)?;
+        let c = self.sizes.output_width;
+        for g in 0..self.sizes.group_count {
+            self.group_output(rig, g);
+            self.outputs[g * c..(g + 1) * c].copy_from_slice(&self.output);
+        }
+        Ok(())
+    }
+
+    /// h_g = W2_g · act(W1_g · x_g + b1_g) + b2_g into `self.output`.
+    fn group_output(&mut self, rig: &Rig, g: usize) {
+        let features = rig.buffer(RigBuffer::PoseFeatures);
+        let (h, c) = (self.sizes.hidden_width, self.sizes.output_width);
+        let (j0, j1) = (
+            self.group_joint_start[g] as usize,
+            self.group_joint_start[g + 1] as usize,
+        );
+        let inputs = 6 * (j1 - j0);
+        for (k, &joint) in self.group_joints[j0..j1].iter().enumerate() {
+            let j = joint as usize;
+            self.input[k * 6..k * 6 + 6].copy_from_slice(&features[j * 6..j * 6 + 6]);
+        }
+        let w1 = &self.w1[h * 6 * j0..h * 6 * j1];
+        for (r, out) in self.hidden.iter_mut().enumerate() {
+            let row = &w1[r * inputs..(r + 1) * inputs];
+            let z = self.b1[g * h + r] + dot(row, &self.input[..inputs]);
+            *out = match self.activation {
+                Activation::Relu => z.max(0.0),
+                Activation::Tanh => z.tanh(),
+            };
+        }
+        for (r, out) in self.output.iter_mut().enumerate() {
+            let row = &self.w2[(g * c + r) * h..(g * c + r + 1) * h];
+            *out = self.b2[g * c + r] + dot(row, &self.hidden);
         }
     }
 }

@@ -10,7 +10,9 @@
 
 use crate::correctives::{Activation, CorrectiveSizes, Correctives};
 use crate::error::KinematicsError;
-use crate::ffi_support::{free_handle, handle, into_handle, mesh_buffer, slice, slice_mut, status};
+use crate::ffi_support::{
+    correctives_buffer, free_handle, handle, into_handle, mesh_buffer, slice, slice_mut, status,
+};
 use crate::keypoints::{KeypointSet, VertexSkin};
 use crate::mesh::{Mesh, MeshSizes, Stages};
 use crate::rig::{LimitMode, Rig, RigBuffer};
@@ -355,6 +357,72 @@ pub unsafe extern "C" fn atlas_mesh_add_correctives(
         handle(mesh)?.correctives = Some(Correctives::new(sizes, activation));
         Ok(())
     })())
+}
+
+/// A standalone corrective set (`correctives` module for the layout; `activation` 0 ReLU, 1 tanh)
+/// whose MLP stage the GPU path runs here and whose sparse stage it runs in WGSL; buffers ids 12–21.
+///
+/// # Safety
+/// See the module docs.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_correctives_new(
+    group_count: usize,
+    neighbour_count: usize,
+    hidden_width: usize,
+    output_width: usize,
+    vertex_entry_count: usize,
+    activation: u32,
+    status: *mut i32,
+) -> *mut Correctives {
+    let made = Activation::from_code(activation)
+        .ok_or(KinematicsError::InvalidArgument)
+        .map(|activation| {
+            let sizes = CorrectiveSizes {
+                group_count,
+                neighbour_count,
+                hidden_width,
+                output_width,
+                vertex_entry_count,
+            };
+            Correctives::new(sizes, activation)
+        });
+    into_handle(made, status)
+}
+
+/// Frees a corrective set; null is ignored.
+///
+/// # Safety
+/// See the module docs.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_correctives_free(set: *mut Correctives) {
+    free_handle(set);
+}
+
+/// Address of corrective buffer `id` (12–21, `correctives::CorrectiveBuffer`), or null.
+///
+/// # Safety
+/// See the module docs.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_correctives_buffer(set: *mut Correctives, id: u32) -> *mut u8 {
+    correctives_buffer(set, id).0
+}
+
+/// Element count of corrective buffer `id`, or 0.
+///
+/// # Safety
+/// See the module docs.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_correctives_buffer_len(set: *mut Correctives, id: u32) -> usize {
+    correctives_buffer(set, id).1
+}
+
+/// Every group's MLP output h_g at the rig's last update into buffer 21 (`Correctives::evaluate_mlp`).
+///
+/// # Safety
+/// See the module docs.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_correctives_evaluate_mlp(set: *mut Correctives, rig: *mut Rig) -> i32 {
+    status((|| handle(set)?.evaluate_mlp(handle(rig)?))())
 }
 
 /// Address of mesh buffer `id` (element type per id in `mesh::MeshBuffer`), or null.

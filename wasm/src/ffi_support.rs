@@ -1,6 +1,6 @@
 //! Pointer-to-slice and handle plumbing for `ffi` (which holds every export).
 
-use crate::correctives::CorrectiveBuffer;
+use crate::correctives::{CorrectiveBuffer, Correctives};
 use crate::error::KinematicsError;
 use crate::mesh::{BufferMut, Mesh, MeshBuffer};
 
@@ -65,7 +65,7 @@ pub(crate) unsafe fn free_handle<T>(h: *mut T) {
 }
 
 /// `(address, element count)` of mesh buffer `id` (`mesh::MeshBuffer` codes 0–11, corrective codes
-/// 12–20); null and 0 for an unknown id.
+/// 12–21); null and 0 for an unknown id.
 pub(crate) unsafe fn mesh_buffer(mesh: *mut Mesh, id: u32) -> (*mut u8, usize) {
     let Some(m) = mesh.as_mut() else {
         return (core::ptr::null_mut(), 0);
@@ -78,11 +78,19 @@ pub(crate) unsafe fn mesh_buffer(mesh: *mut Mesh, id: u32) -> (*mut u8, usize) {
     if let Some(b) = MeshBuffer::from_code(id) {
         return raw(m.buffer_mut(b));
     }
-    match (CorrectiveBuffer::from_code(id), m.correctives.as_mut()) {
-        (Some(b), Some(c)) => raw(match c.buffer_mut(b) {
-            Ok(f) => BufferMut::F32(f),
-            Err(u) => BufferMut::U32(u),
-        }),
+    match m.correctives.as_mut() {
+        Some(c) => correctives_buffer(c, id),
+        None => (core::ptr::null_mut(), 0),
+    }
+}
+
+/// `(address, element count)` of corrective buffer `id` (codes 12–21); null and 0 for an unknown id.
+pub(crate) unsafe fn correctives_buffer(set: *mut Correctives, id: u32) -> (*mut u8, usize) {
+    match (CorrectiveBuffer::from_code(id), set.as_mut()) {
+        (Some(b), Some(c)) => match c.buffer_mut(b) {
+            Ok(f) => (f.as_mut_ptr() as *mut u8, f.len()),
+            Err(u) => (u.as_mut_ptr() as *mut u8, u.len()),
+        },
         _ => (core::ptr::null_mut(), 0),
     }
 }

@@ -1,8 +1,37 @@
 import type { GpuModelSource } from '../../gpu/BodyModelGpu';
-import type { CpuMesh } from '../../kinematics/CpuMesh';
+import type { CorrectiveSizes, CpuMesh } from '../../kinematics/CpuMesh';
 import type { Kinematics } from '../../kinematics/Kinematics';
 import type { Rig, SkeletonDescription } from '../../kinematics/Rig';
 import { buildDetailLevels, type DetailLevel, type LevelName } from '../lod';
+
+/**
+ * Sparse non-linear pose correctives in the crate's layout (docs/kinematics.md, "Pose correctives"):
+ * G groups, hidden width H, output width C, Σn_g neighbour and ΣV_g vertex entries.
+ */
+export interface CorrectiveSet {
+  /** The five sizes. */
+  sizes: CorrectiveSizes;
+  /** Hidden layer activation. */
+  activation: 'relu' | 'tanh';
+  /** `[G+1]` start of each group's neighbours in `groupJoints`. */
+  groupJointStart: Uint32Array;
+  /** `[Σn_g]` neighbour joints. */
+  groupJoints: Uint32Array;
+  /** `[Σ H·6·n_g]` group g's `[H, 6·n_g]` row-major block at `H·6·groupJointStart[g]`. */
+  w1: Float32Array;
+  /** `[G,H]` */
+  b1: Float32Array;
+  /** `[G,C,H]` */
+  w2: Float32Array;
+  /** `[G,C]` */
+  b2: Float32Array;
+  /** `[G+1]` start of each group's vertices in `groupVertices`. */
+  groupVertexStart: Uint32Array;
+  /** `[ΣV_g]` the vertices each group moves. */
+  groupVertices: Uint32Array;
+  /** `[ΣV_g,3,C]` P_j with the mask φ(A_j) folded in. */
+  p: Float32Array;
+}
 
 /** What the CPU evaluator needs of a model: the GPU path's source plus the skeleton. */
 export interface CpuModelSource extends GpuModelSource {
@@ -12,7 +41,25 @@ export interface CpuModelSource extends GpuModelSource {
   attributeMin?: Float32Array;
   /** `[A]` upper attribute limits. */
   attributeMax?: Float32Array;
+  /** `[J,3]` lower rotation limits, radians (the model's `learned.jointLimits`); unlimited when absent. */
+  rotationMin?: Float32Array;
+  /** `[J,3]` upper rotation limits. */
+  rotationMax?: Float32Array;
+  /** Pose correctives added to the base level's X̃; none when absent. */
+  correctives?: CorrectiveSet;
 }
+
+const CORRECTIVE_ARRAYS = [
+  'groupJointStart',
+  'groupJoints',
+  'w1',
+  'b1',
+  'w2',
+  'b2',
+  'groupVertexStart',
+  'groupVertices',
+  'p',
+] as const;
 
 /**
  * One body's parameters, grouped as MHR groups them. Arrays may be shorter than the model's sizes
@@ -70,6 +117,8 @@ export class CpuEvaluator {
     const rig = kinematics.createRig(source.skeleton);
     if (source.attributeMin) rig.attributeMin.set(source.attributeMin);
     if (source.attributeMax) rig.attributeMax.set(source.attributeMax);
+    if (source.rotationMin) rig.rotationMin.set(source.rotationMin);
+    if (source.rotationMax) rig.rotationMax.set(source.rotationMax);
     const levels = buildDetailLevels(source.baseMesh, source.influences, levelName);
     const meshes: CpuMesh[] = [];
     try {
@@ -84,6 +133,11 @@ export class CpuEvaluator {
           stencilEntryCount: level.stencil?.cols.length ?? 0,
         });
         meshes.push(mesh);
+        const correctives = l === 0 ? source.correctives : undefined;
+        if (correctives) {
+          mesh.addCorrectives(correctives.sizes, correctives.activation);
+          for (const name of CORRECTIVE_ARRAYS) mesh.correctiveBuffer(name).set(correctives[name]);
+        }
         if (l === 0) {
           mesh.template.set(source.template);
           mesh.shapeBasis.set(source.surface.basis);

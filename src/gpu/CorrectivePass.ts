@@ -1,0 +1,100 @@
+import correctiveShader from '../../shaders/corrective_add.wgsl?raw';
+import type { CorrectiveSet } from '../model/cpu/CpuEvaluator';
+import { ComputeKernel, uploadBuffer } from './ComputeKernel';
+import { packCorrectiveParams } from './layouts';
+
+/**
+ * The sparse stage of the pose correctives on the GPU (`shaders/corrective_add.wgsl`): X̃ = expressed
+ * + Σ P_j h_j at base resolution, h from the MLP stage (wasm, `CorrectiveMlp`). The model's group-major
+ * tables are turned vertex-major once at load so that each invocation owns one vertex. One per model
+ * and device.
+ */
+export class CorrectivePass {
+  /** Groups G. */
+  readonly groupCount: number;
+  /** MLP output width C. */
+  readonly outputWidth: number;
+  /** Vertices some corrective may move. */
+  readonly touchedCount: number;
+  private readonly kernel: ComputeKernel;
+  private readonly tables: GPUBindGroup;
+  private readonly buffers: GPUBuffer[];
+
+  /**
+   * Uploads the tables.
+   * @param device the model's device
+   * @param set the model's correctives (`correctivesOf(model)`)
+   * @param vertexCount base vertex count V, to check the vertex indices against
+   */
+  constructor(device: GPUDevice, set: CorrectiveSet, vertexCount: number) {
+    this.kernel = new ComputeKernel(device, 'correctives', correctiveShader, [
+      ['read-only-storage', 'read-only-storage', 'read-only-storage', 'read-only-storage', 'uniform'],
+      ['read-only-storage', 'read-only-storage'],
+      ['storage'],
+    ]);
+    const { groupCount: G, outputWidth: C } = set.sizes;
+    this.groupCount = G;
+    this.outputWidth = C;
+    const start = set.groupVertexStart;
+    const E = set.groupVertices.length;
+    if (start.length !== G + 1 || start[G] !== E || set.p.length !== E * 3 * C) {
+      throw new Error('CorrectivePass: corrective tables disagree on their sizes');
+    }
+    // Counting sort of the entries by vertex: [touched, entryStart, (row, group)].
+    const perVertex = new Uint32Array(vertexCount + 1);
+    for (const v of set.groupVertices) {
+      if (v >= vertexCount) throw new Error(`CorrectivePass: vertex ${v} is past the mesh's ${vertexCount}`);
+      perVertex[v + 1]++;
+    }
+    for (let v = 0; v < vertexCount; v++) perVertex[v + 1] += perVertex[v];
+    const entries = new Uint32Array(E * 2);
+    const fill = perVertex.slice(0, vertexCount);
+    for (let g = 0; g < G; g++) {
+      for (let e = start[g]; e < start[g + 1]; e++) {
+        const slot = fill[set.groupVertices[e]]++;
+        entries[slot * 2] = e;
+        entries[slot * 2 + 1] = g;
+      }
+    }
+    const touched: number[] = [];
+    const entryStart: number[] = [0];
+    for (let v = 0; v < vertexCount; v++) {
+      if (perVertex[v + 1] === perVertex[v]) continue;
+      touched.push(v);
+      entryStart.push(perVertex[v + 1]);
+    }
+    this.touchedCount = touched.length;
+    const storage = GPUBufferUsage.STORAGE;
+    this.buffers = [
+      uploadBuffer(device, 'correctives/touched', Uint32Array.from(touched), storage),
+      uploadBuffer(device, 'correctives/entryStart', Uint32Array.from(entryStart), storage),
+      uploadBuffer(device, 'correctives/entries', entries, storage),
+      uploadBuffer(device, 'correctives/p', set.p, storage),
+      uploadBuffer(
+        device,
+        'correctives/params',
+        packCorrectiveParams({ touchedCount: touched.length, outputWidth: C }),
+        GPUBufferUsage.UNIFORM,
+      ),
+    ];
+    this.tables = this.kernel.bind(0, this.buffers);
+  }
+
+  /**
+   * Binds one body's `[G,C]` MLP outputs, its `[V,3]` expressed rest shape and its `[V,3]` output.
+   * @returns bind groups 1 and 2
+   */
+  bindBuffers(h: GPUBuffer, expressed: GPUBuffer, corrected: GPUBuffer): [GPUBindGroup, GPUBindGroup] {
+    return [this.kernel.bind(1, [h, expressed]), this.kernel.bind(2, [corrected])];
+  }
+
+  /** Records corrected = expressed + B^p on the touched vertices (copy the rest first). */
+  encode(pass: GPUComputePassEncoder, io: readonly [GPUBindGroup, GPUBindGroup]): void {
+    this.kernel.encode(pass, [this.tables, ...io], this.touchedCount);
+  }
+
+  /** Frees the tables. */
+  destroy(): void {
+    for (const b of this.buffers) b.destroy();
+  }
+}

@@ -1,0 +1,141 @@
+"""The learned parts' figures (docs/learned-figures.json) and their section of docs/model-card.md.
+
+The pipeline writes the JSON and replaces the section between the markers; tools/model_card.py calls
+:func:`card_section` when it regenerates the card, so a re-run of ``python -m tools.evaluate`` keeps it."""
+import json
+from pathlib import Path
+
+import numpy as np
+
+from tools.atlas_ref import forward as fw
+from tools.atlas_build.render import frame_box, render, side_by_side
+
+from . import measure, prior
+
+REPO = Path(__file__).resolve().parents[2]
+FIGURES = REPO / "docs" / "learned-figures.json"
+CARD = REPO / "docs" / "model-card.md"
+PICTURE = REPO / "docs" / "img" / "model" / "prior-samples.png"
+BEGIN, END = "<!-- learned parts: begin (tools/atlas_learn) -->", "<!-- learned parts: end -->"
+COMMAND = "tools/.venv/bin/python -m tools.atlas_learn"
+
+
+def prior_figures(model, vae, joints, held_features, lower, upper, rng, picture=PICTURE, count=8):
+    """Prior metrics and a picture of ``count`` decoded random samples."""
+    enc = lambda x: prior.encode(vae, x)[0]  # noqa: E731
+    dec = lambda z: prior.decode(vae, z)[0]  # noqa: E731
+    metrics, theta = measure.prior_metrics(dec, enc, held_features, joints, lower, upper, rng)
+    faces = model.t["mesh.faces"].astype(np.int64)
+    images = []
+    for k in range(count):
+        p = fw.identity_params(model)
+        p["rotations"][joints] = theta[k]
+        x = fw.forward(model, p)["vertices"]
+        images.append(render(x, faces, "front", box=frame_box(x, "front"), size=220))
+    picture.parent.mkdir(parents=True, exist_ok=True)
+    side_by_side(images, [f"z ~ N(0, I) #{k + 1}" for k in range(count)]).save(picture)
+    return metrics
+
+
+def _rows(d):
+    return "\n".join(f"| `{k}` | {v:,} |" for k, v in d.items())
+
+
+def card_section(figures=None):
+    """The markdown section from the figures (read from FIGURES when not given); '' when absent."""
+    if figures is None:
+        if not FIGURES.exists():
+            return ""
+        figures = json.loads(FIGURES.read_text())
+    e, a, p, t = figures["heldOutError"], figures["artefacts"], figures["prior"], figures["timings"]
+    masks = sorted(figures["maskCounts"].items(), key=lambda kv: -kv[1])
+    mask_rows = "\n".join(f"| {n} | {figures['maskInitialCounts'][n]:,} | {c:,} |" for n, c in masks)
+    timing_rows = "\n".join(f"| {k} | {v} |" for k, v in t.items())
+    art = lambda r: f"{r['lbs']:+.1f} % | {r['correctives']:+.1f} % | {r['dqs']:+.1f} %"  # noqa: E731
+    return f"""{BEGIN}
+## Learned parts
+
+Written by `{COMMAND}` (figures in `docs/learned-figures.json`; method in [training.md](training.md)).
+Corrective targets are dual-quaternion skinning of the model's own skeleton and weights (no posed scans
+are at hand), mapped into the rest pose; poses are retargeted CMU frames with random hand poses
+({figures['trainPoses']:,} training poses with the random ones) and poses drawn uniformly within 0.6x the
+joint limits. Held out: {figures['heldOutPoses']} poses from the CMU clips {', '.join(figures['config'].get('heldOut', ['01_09', '02_05', '03_02']))}
+and unseen random poses.
+
+### Pose correctives: held-out error against the targets
+Mean vertex distance over the 13,380 body vertices, posed (the paper's linear vs non-linear
+comparison, its 1.82 → 1.61 mm on real scans):
+
+| correctives | held-out error (mm) |
+|---|---|
+| none (plain LBS) | {e['none']:.2f} |
+| sparse linear (STAR-style, same mask init and L1) | {e['linear']:.2f} |
+| sparse non-linear (ours, shipped) | {e['nonLinear']:.2f} |
+
+Training error of the shipped correctives on 200 training poses: {figures['trainError']['nonLinear']:.2f} mm.
+
+### LBS artefacts with and without correctives
+Relative to the rest pose. Volume: the body's volume inside a sphere about the joint (radius
+{a['elbow']['radius'] * 100:.0f} cm elbow, {a['knee']['radius'] * 100:.0f} cm knee; grid of 3 mm, inside by ray parity, so
+interpenetration counts as lost volume) at 120° anatomical flexion of the left elbow / knee.
+Cross-section: the smallest of 15 slices across the left forearm (15 %-85 % from elbow to wrist) at a
+90° twist of the forearm's twist joint, relative to the same slice at rest.
+
+| measure | LBS | LBS + correctives | DQS target |
+|---|---|---|---|
+| elbow volume change, 120° | {art(a['elbow'])} |
+| knee volume change, 120° | {art(a['knee'])} |
+| smallest forearm cross-section, 90° twist | {a['forearmTwist']['lbs']:.1f} % | {a['forearmTwist']['correctives']:.1f} % | {a['forearmTwist']['dqs']:.1f} % |
+
+### Sparsity
+Each joint's corrective moves only the vertices of its mask; φ(A_j) is folded into `poseCorrectives.P`
+and only non-zero rows are stored ({sum(figures['maskCounts'].values()):,} vertex entries of
+{sum(figures['maskInitialCounts'].values()):,} in the initial masks; the linear baseline kept
+{figures['linearMaskEntries']:,}). Vertices outside a mask receive exactly zero
+(`tests/node/learned_correctives.test.ts`, `tools/tests/test_learn.py`).
+
+| joint | initial mask | trained mask (stored) |
+|---|---|---|
+{mask_rows}
+
+### Pose prior and hands
+VAE with a 32-dim latent over the 6D features of {len(figures.get('priorJoints', [])) or 37} body joints, trained on
+{figures['priorTrainFrames']:,} retargeted CMU frames (with mirror images; clamped to the joint limits, which
+{figures['clampedShare'] * 100:.1f} % of the retargeted joint values needed), {figures['priorHeldFrames']:,} held-out frames.
+
+- Held-out reconstruction error: **{p['heldOutErrorDegrees']:.2f}°** mean geodesic angle per joint (encoder mean, decoded).
+- Decoded random latents z ~ N(0, I): {p['samplesInsideLimits'] * 100:.1f} % of {p['samples']:,} samples have every joint inside the
+  joint limits; {p['valuesInsideLimits'] * 100:.1f} % of all their joint values are inside.
+- Hand pose space: {figures['hands']['components']} PCA components over {figures['hands']['poses']:,} hand poses explain
+  {figures['hands']['explained'] * 100:.2f} % of their variance.
+
+Random samples of the prior (decoded z ~ N(0, I), template body):
+
+![prior samples](img/model/prior-samples.png)
+
+### Training time and files
+On the 2-core build machine (shared), {figures['trainingSeconds']} s for the whole learned part
+(target: under an hour); per stage, seconds:
+
+| stage | s |
+|---|---|
+{timing_rows}
+
+| file | bytes |
+|---|---|
+{_rows(figures['files'])}
+| total | {sum(figures['files'].values()):,} |
+{END}
+"""
+
+
+def write_figures(figures):
+    """Writes docs/learned-figures.json and the card's section (replaced in place, or appended)."""
+    FIGURES.write_text(json.dumps(figures, indent=1) + "\n")
+    text = CARD.read_text() if CARD.exists() else ""
+    section = card_section(figures)
+    if BEGIN in text and END in text:
+        text = text[: text.index(BEGIN)] + section.strip() + text[text.index(END) + len(END):]
+    else:
+        text = text.rstrip() + "\n\n" + section
+    CARD.write_text(text)
