@@ -3,6 +3,7 @@
 The pipeline writes the JSON and replaces the section between the markers; tools/model_card.py calls
 :func:`card_section` when it regenerates the card, so a re-run of ``python -m tools.evaluate`` keeps it."""
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -131,7 +132,8 @@ On the 2-core build machine (shared), {figures['trainingSeconds']} s for the who
 
 def write_figures(figures):
     """Writes docs/learned-figures.json and the card's section (replaced in place, or appended)."""
-    FIGURES.write_text(json.dumps(figures, indent=1) + "\n")
+    # biome formats docs/: two-space indent, exponents without leading zeros
+    FIGURES.write_text(re.sub(r"e([-+])0*(\d)", r"e\1\2", json.dumps(figures, indent=2)).replace("e+", "e") + "\n")
     text = CARD.read_text() if CARD.exists() else ""
     section = card_section(figures)
     if BEGIN in text and END in text:
