@@ -173,7 +173,8 @@ export async function benchBody(device: GPUDevice, frames: number): Promise<Benc
     method:
       `Default model, ${WIDTH}×${HEIGHT} canvas, whole frames (parameter change, wasm FK, GPU evaluation, draw, ` +
       `onSubmittedWorkDone). Full update: all ${model.counts.S} surface + ${model.counts.E} expression ` +
-      'coefficients + a new pose; pose-only: a new pose. No pose correctives in the model yet. Both sides draw ' +
+      'coefficients + a new pose; pose-only: a new pose. Both include the pose correctives (wasm MLP stage, WGSL ' +
+      'sparse stage, then subdivision again). Both sides draw ' +
       'MeshStandardMaterial under one light. Baseline: three.js SkinnedMesh, 64 morph targets, 4 influences, ' +
       'same render mesh, new pose and morph weights every frame.',
     rows,
