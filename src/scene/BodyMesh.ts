@@ -5,7 +5,6 @@ import {
   type Material,
   Mesh,
   Sphere,
-  Vector3,
   type WebGPURenderer,
 } from 'three/webgpu';
 import { BodyEvaluator } from '../gpu/BodyEvaluator';

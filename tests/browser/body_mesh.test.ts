@@ -1,12 +1,4 @@
-import {
-  Color,
-  DirectionalLight,
-  OrthographicCamera,
-  RenderTarget,
-  Scene,
-  Vector3,
-  WebGPURenderer,
-} from 'three/webgpu';
+import { Color, DirectionalLight, OrthographicCamera, RenderTarget, Scene, WebGPURenderer } from 'three/webgpu';
 import { describe, expect, it } from 'vitest';
 import { BodyModelGpu } from '../../src/gpu/BodyModelGpu';
 import { requestGpuDevice } from '../../src/gpu/requestGpuDevice';
