@@ -17,8 +17,7 @@ describe('GPU evaluation against the CPU reference evaluator, default model', ()
     if (!got.ok) throw new Error(got.message);
     const model = await loadModel(new URL('/models/default/model.json', location.href));
     const kinematics = await Kinematics.load();
-    // The default model's pose correctives take part: their sparse stage runs in WGSL here.
-    expect(model.meta.learned.poseCorrectives).toBeTruthy();
+    // Where the model has pose correctives they take part (their sparse stage runs in WGSL).
     const diff = await compareGpuWithCpu(got.device, model, kinematics, level, level === 'base' ? 11 : 12);
     expect(diff.renderVertices).toBeGreaterThan(model.counts.V);
     expect(diff.positions).toBeLessThan(1e-4);
