@@ -48,7 +48,8 @@ describe('CPU reference evaluator on the default model', () => {
   let source: CpuModelSource;
   beforeAll(async () => {
     k = await Kinematics.load();
-    source = toCpuSource(await loadDefaultModel());
+    // The stage checks use angles beyond the model's joint limits (tested in learned_correctives.test.ts).
+    source = { ...toCpuSource(await loadDefaultModel()), rotationMin: undefined, rotationMax: undefined };
   });
 
   it('gives the template at zero parameters', () => {

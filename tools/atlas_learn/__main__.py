@@ -18,17 +18,24 @@ from . import onnx_export as ox
 from . import card
 from .fixtures import write_fixtures
 from .nn import pose_features
+from .symmetry import symmetric_export
+from tools.atlas_ref import forward as fw
 
 REPO = Path(__file__).resolve().parents[2]
 MODEL_DIR = REPO / "public" / "models" / "default"
 CMU_DIR = REPO.parent / "shared" / "data" / "cmu-mocap"
 SEED = 5
 CONFIG = {"stride": 4, "trainPoses": 1800, "randomPoses": 600, "heldOutPoses": 300, "heldOutRandom": 100,
-          "hidden": 32, "output": 24, "epochs": 30, "batch": 32, "lr": 3e-3, "l1": 0.05,
-          "linearEpochs": 30, "priorEpochs": 40, "priorBatch": 512, "priorLr": 5e-3, "priorBeta": 0.02,
+          "hidden": 32, "output": 24, "epochs": 20, "batch": 32, "lr": 3e-3, "l1": 0.05,
+          "linearEpochs": 20, "priorEpochs": 40, "priorBatch": 512, "priorLr": 5e-3, "priorBeta": 0.02,
           "handComponents": 16}
 QUICK = {"stride": 16, "trainPoses": 200, "randomPoses": 60, "heldOutPoses": 40, "heldOutRandom": 20,
          "epochs": 3, "linearEpochs": 3, "priorEpochs": 5}
+
+
+def shipped_mm(model, poses_, body):
+    """[N,V',3] offsets (mm) of the shipped (symmetrised, float32) correctives, by the reference."""
+    return np.stack([fw.pose_correctives(model, theta)[:body] for theta in poses_]) * 1000.0
 
 
 def stage(name, timings):
@@ -101,7 +108,8 @@ def main():
     h_mean, h_comp, h_std, h_ratio = hands.hand_pca(hand_set, left, cfg["handComponents"])
 
     stage("export", timings)
-    tensors = corr.export(ours, group_list, init_masks, cfg["hidden"], cfg["output"])
+    tensors = symmetric_export(ours, group_list, init_masks, cfg["hidden"], cfg["output"], mirror,
+                               model.t["mesh.mirror"].astype(np.int64))
     tensors.update({"jointLimits.lower": lower.astype(np.float32), "jointLimits.upper": upper.astype(np.float32),
                     "handPose.mean": h_mean.astype(np.float32), "handPose.components": h_comp.astype(np.float32),
                     "handPose.std": h_std.astype(np.float32)})
@@ -111,7 +119,7 @@ def main():
     learned = {
         "poseCorrectives": {
             "form": "sparse non-linear (paper §3.3)", "activation": "relu", "groups": len(group_list),
-            "hiddenWidth": cfg["hidden"], "outputWidth": cfg["output"],
+            "hiddenWidth": 2 * cfg["hidden"], "outputWidth": 2 * cfg["output"], "symmetrised": True,
             "neighbourEntries": int(len(tensors["poseCorrectives.groupJoints"])),
             "vertexEntries": int(len(tensors["poseCorrectives.groupVertices"])),
             "joints": [int(j) for j, _ in group_list], "mlp": "pose_correctives.onnx",
@@ -141,10 +149,11 @@ def main():
             "none": measure.posed_error_mm(full, held_poses, np.zeros_like(held_targets), held_targets, body),
             "linear": measure.posed_error_mm(full, held_poses, corr.predict(linear, group_list, init_masks, f_held, body),
                                              held_targets, body),
-            "nonLinear": measure.posed_error_mm(full, held_poses, corr.predict(ours, group_list, init_masks, f_held, body),
-                                                held_targets, body)},
-        "trainError": {"nonLinear": measure.posed_error_mm(full, train_poses[:200], corr.predict(
-            ours, group_list, init_masks, f_train[:200], body), train_targets[:200], body)},
+            "nonLinearTrained": measure.posed_error_mm(
+                full, held_poses, corr.predict(ours, group_list, init_masks, f_held, body), held_targets, body),
+            "nonLinear": measure.posed_error_mm(full, held_poses, shipped_mm(full, held_poses, body), held_targets, body)},
+        "trainError": {"nonLinear": measure.posed_error_mm(full, train_poses[:200], shipped_mm(
+            full, train_poses[:200], body), train_targets[:200], body)},
         "artefacts": measure.artefacts(full, names, hinges, faces, body),
         "maskCounts": {names[j]: int(n) for (j, _), n in zip(group_list, np.diff(tensors["poseCorrectives.groupVertexStart"]))},
         "maskInitialCounts": {names[j]: int(len(v)) for (j, _), (v, _) in zip(group_list, init_masks)},

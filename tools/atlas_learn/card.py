@@ -4,6 +4,7 @@ The pipeline writes the JSON and replaces the section between the markers; tools
 :func:`card_section` when it regenerates the card, so a re-run of ``python -m tools.evaluate`` keeps it."""
 import json
 import re
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +13,7 @@ from tools.atlas_ref import forward as fw
 from tools.atlas_build.render import frame_box, render, side_by_side
 
 from . import measure, prior
+from .poses import HELD_OUT_CLIPS
 
 REPO = Path(__file__).resolve().parents[2]
 FIGURES = REPO / "docs" / "learned-figures.json"
@@ -60,7 +62,7 @@ Written by `{COMMAND}` (figures in `docs/learned-figures.json`; method in [train
 Corrective targets are dual-quaternion skinning of the model's own skeleton and weights (no posed scans
 are at hand), mapped into the rest pose; poses are retargeted CMU frames with random hand poses
 ({figures['trainPoses']:,} training poses with the random ones) and poses drawn uniformly within 0.6x the
-joint limits. Held out: {figures['heldOutPoses']} poses from the CMU clips {', '.join(figures['config'].get('heldOut', ['01_09', '02_05', '03_02']))}
+joint limits. Held out: {figures['heldOutPoses']} poses, from the CMU clips {', '.join(HELD_OUT_CLIPS)} (with mirrors)
 and unseen random poses.
 
 ### Pose correctives: held-out error against the targets
@@ -71,7 +73,8 @@ comparison, its 1.82 → 1.61 mm on real scans):
 |---|---|
 | none (plain LBS) | {e['none']:.2f} |
 | sparse linear (STAR-style, same mask init and L1) | {e['linear']:.2f} |
-| sparse non-linear (ours, shipped) | {e['nonLinear']:.2f} |
+| sparse non-linear (ours, shipped: symmetrised, float32) | {e['nonLinear']:.2f} |
+| sparse non-linear, the trained networks before the symmetric export | {e.get('nonLinearTrained', e['nonLinear']):.2f} |
 
 Training error of the shipped correctives on 200 training poses: {figures['trainError']['nonLinear']:.2f} mm.
 
@@ -93,14 +96,14 @@ Each joint's corrective moves only the vertices of its mask; φ(A_j) is folded i
 and only non-zero rows are stored ({sum(figures['maskCounts'].values()):,} vertex entries of
 {sum(figures['maskInitialCounts'].values()):,} in the initial masks; the linear baseline kept
 {figures['linearMaskEntries']:,}). Vertices outside a mask receive exactly zero
-(`tests/node/learned_correctives.test.ts`, `tools/tests/test_learn.py`).
+(`tests/node/learned_correctives.test.ts`, `tools/tests/test_learn_model.py`, `tools/tests/test_learn_units.py`).
 
 | joint | initial mask | trained mask (stored) |
 |---|---|---|
 {mask_rows}
 
 ### Pose prior and hands
-VAE with a 32-dim latent over the 6D features of {len(figures.get('priorJoints', [])) or 37} body joints, trained on
+VAE with a 32-dim latent over the 6D features of {len(figures['priorJoints'])} body joints, trained on
 {figures['priorTrainFrames']:,} retargeted CMU frames (with mirror images; clamped to the joint limits, which
 {figures['clampedShare'] * 100:.1f} % of the retargeted joint values needed), {figures['priorHeldFrames']:,} held-out frames.
 
@@ -141,3 +144,6 @@ def write_figures(figures):
     else:
         text = text.rstrip() + "\n\n" + section
     CARD.write_text(text)
+    biome = REPO / "node_modules" / ".bin" / "biome"
+    if biome.exists():  # docs/ is linted by biome (npm test); format what was written, as it would
+        subprocess.run([str(biome), "format", "--write", str(CARD), str(FIGURES)], cwd=REPO, capture_output=True)

@@ -190,3 +190,33 @@ def test_masks_start_inside_the_segment_and_never_on_the_eyes(model):
 def test_six_d_round_trip():
     theta = np.random.default_rng(6).uniform(-1.2, 1.2, (50, 3))
     assert np.abs(matrices_from_6d(pose_features(theta)) - euler_xyz_to_matrix(theta)).max() < 1e-12
+
+
+def test_symmetric_export_gives_exactly_mirrored_offsets():
+    from tools.atlas_learn.fixtures import reference_mlp
+    from tools.atlas_learn.symmetry import symmetric_export
+    rng = np.random.default_rng(7)
+    # joints: 0 midline root-like, 1 midline, 2 left, 3 right (children of 1); vertices mirror in pairs
+    joint_mirror = np.array([0, 1, 3, 2])
+    vertex_mirror = np.array([1, 0, 3, 2, 4])
+    groups = [(1, [1, 2, 3]), (2, [2, 1]), (3, [3, 1])]
+    mk = [(np.array([0, 1, 4]), np.array([0.9, 0.4, 0.7])), (np.array([0, 2]), np.array([0.8, 0.5])),
+          (np.array([1, 3, 4]), np.array([0.6, 0.5, 0.2]))]
+    params = corr.init_params(groups, mk, 4, 3, False, rng)
+    for p in params:
+        p["P"] = rng.normal(size=p["P"].shape)
+    t = symmetric_export(params, groups, mk, 4, 3, joint_mirror, vertex_mirror)
+
+    def offsets(theta):
+        h = reference_mlp(t, pose_features(theta)[None])[0]
+        out = np.zeros((5, 3))
+        for g in range(len(groups)):
+            s, e = t["poseCorrectives.groupVertexStart"][g:g + 2]
+            np.add.at(out, t["poseCorrectives.groupVertices"][s:e], t["poseCorrectives.P"][s:e] @ h[g])
+        return out
+
+    theta = rng.normal(0, 0.5, (4, 3))
+    mirrored = retarget.mirror_poses(theta[None], joint_mirror)[0]
+    a, b = offsets(theta), offsets(mirrored)
+    assert np.abs(a).max() > 1e-4  # offsets are in metres (P in mm / 1000)
+    assert np.abs(b[vertex_mirror] * [-1, 1, 1] - a).max() < 1e-6

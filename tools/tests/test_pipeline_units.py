@@ -34,10 +34,11 @@ def test_batched_kinematics_match_the_reference(model):
     world = world_matrices(rig.parents, local_matrices(rig, p["attributes"][None], p["rotations"][None], p["translation"][None]))[0]
     assert np.abs(world - ref["world"]).max() < 1e-12
     g = skinning_transforms(rig, p["attributes"][None], p["rotations"][None], p["translation"][None])
-    posed = skin(t["skin.indices"], t["skin.weights"], g, t["template.vertices"])[0]
+    # the reference's rest surface X̃ (with the pose correctives when the model has them), skinned here
+    posed = skin(t["skin.indices"], t["skin.weights"], g, ref["restVertices"])[0]
     assert np.abs(posed - ref["vertices"]).max() < 1e-12
     back = unskin(t["skin.indices"], t["skin.weights"], g, posed[None])[0]
-    assert np.abs(back - t["template.vertices"]).max() < 1e-9
+    assert np.abs(back - ref["restVertices"]).max() < 1e-9
 
 
 def test_interpolation_coefficients_are_hat_functions():

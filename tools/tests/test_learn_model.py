@@ -1,0 +1,91 @@
+"""Invariants of the committed model's learned parts (public/models/default): layout, the reference
+corrective term, the ONNX graphs against numpy, limits, hand space, file budget and fixtures."""
+import hashlib
+import json
+from pathlib import Path
+
+import numpy as np
+import onnx
+import pytest
+
+from tools.atlas_learn import dqs, limits
+from tools.atlas_learn import onnx_export as ox
+from tools.atlas_learn.fixtures import reference_mlp
+from tools.atlas_learn.nn import pose_features
+from tools.atlas_ref import forward as fw
+
+MODEL_DIR = Path(__file__).resolve().parents[2] / "public" / "models" / "default"
+FIXTURES = Path(__file__).resolve().parents[2] / "tests" / "fixtures" / "learned"
+
+
+@pytest.fixture(scope="module")
+def learned(model):
+    if model.meta["learned"]["poseCorrectives"] is None:
+        pytest.fail("the committed model has no learned parts: run python -m tools.atlas_learn")
+    return model.meta["learned"]
+
+
+def test_layout_agrees_with_model_json(model, learned):
+    pc, t = learned["poseCorrectives"], model.t
+    start = t["poseCorrectives.groupJointStart"].astype(np.int64)
+    assert len(start) == pc["groups"] + 1 and start[-1] == pc["neighbourEntries"]
+    assert t["poseCorrectives.groupJoints"][start[:-1]].tolist() == pc["joints"]
+    vs = t["poseCorrectives.groupVertexStart"].astype(np.int64)
+    assert vs[-1] == pc["vertexEntries"] and np.all(np.diff(vs) >= 0)
+    assert t["poseCorrectives.P"].shape == (pc["vertexEntries"], 3, pc["outputWidth"])
+    for g in range(pc["groups"]):
+        verts = t["poseCorrectives.groupVertices"][vs[g]:vs[g + 1]]
+        assert len(np.unique(verts)) == len(verts) and verts.max(initial=0) < model.meta["mesh"]["parts"][0]["vertexCount"]
+
+
+def test_correctives_vanish_at_rest_and_outside_every_mask(model, learned):
+    assert np.abs(fw.pose_correctives(model, np.zeros((len(model.parents), 3)))).max() < 1e-6
+    theta = np.random.default_rng(0).uniform(0.5 * model.t["jointLimits.lower"], 0.5 * model.t["jointLimits.upper"])
+    offsets = fw.pose_correctives(model, theta)
+    covered = np.zeros(len(offsets), bool)
+    covered[model.t["poseCorrectives.groupVertices"].astype(np.int64)] = True
+    assert np.all(offsets[~covered] == 0) and np.abs(offsets[covered]).max() > 1e-4
+
+
+def test_onnx_graphs_agree_with_numpy(model, learned):
+    rng = np.random.default_rng(1)
+    theta = rng.uniform(0.5 * model.t["jointLimits.lower"], 0.5 * model.t["jointLimits.upper"], (3, len(model.parents), 3))
+    feats = pose_features(theta)
+    graph = onnx.load(str(MODEL_DIR / learned["poseCorrectives"]["mlp"]))
+    assert graph.opset_import[0].version >= 17
+    tensors = {k: v for k, v in model.t.items() if k.startswith("poseCorrectives.")}
+    h = ox.run(graph, {"poseFeatures": feats})["h"]
+    assert np.abs(h - reference_mlp(tensors, feats)).max() < 1e-5
+    pp = learned["posePrior"]
+    enc = ox.run(onnx.load(str(MODEL_DIR / pp["encoder"])), {"features": feats[:, pp["joints"]].reshape(3, -1)})
+    assert enc["mean"].shape == (3, pp["latent"])
+    dec = ox.run(onnx.load(str(MODEL_DIR / pp["decoder"])), {"latent": enc["mean"]})
+    r = dec["rotations"]
+    assert np.abs(np.einsum("nbij,nbik->nbjk", r, r) - np.eye(3)).max() < 1e-5
+
+
+def test_joint_limits_are_the_pipelines_and_ordered(model, learned):
+    names, mirror = model.joint_names, np.array([j["mirror"] for j in model.meta["joints"]])
+    lower, upper = limits.joint_limits(dqs.rest_world(model), names, model.parents, mirror)
+    assert np.abs(model.t["jointLimits.lower"] - lower).max() < 1e-6
+    assert np.abs(model.t["jointLimits.upper"] - upper).max() < 1e-6
+    assert np.all(lower <= upper)
+
+
+def test_hand_space(model, learned):
+    hp = learned["handPoseSpace"]
+    comp = model.t["handPose.components"]
+    assert comp.shape == (hp["components"], 6 * len(hp["joints"]))
+    assert np.abs(comp @ comp.T - np.eye(len(comp))).max() < 1e-5
+    assert [model.meta["joints"][j]["mirror"] for j in hp["joints"]] == hp["mirrorJoints"]
+
+
+def test_files_fit_the_budget_and_fixtures_are_current(model, learned):
+    total = sum(f["bytes"] for f in model.meta["files"].values())
+    assert total <= 40_000_000
+    for name, info in model.meta["files"].items():
+        data = (MODEL_DIR / name).read_bytes()
+        assert len(data) == info["bytes"] and hashlib.sha256(data).hexdigest() == info["sha256"], name
+    for fixture in ("onnx.json", "correctives.json"):
+        files = json.loads((FIXTURES / fixture).read_text())["modelFiles"]
+        assert files == {k: v["sha256"] for k, v in model.meta["files"].items()}, f"{fixture} is stale"
