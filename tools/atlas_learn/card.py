@@ -93,12 +93,13 @@ Cross-section: the smallest of 15 slices across the left forearm (15 %-85 % from
 
 ### Sparsity
 Each joint's corrective moves only the vertices of its mask; φ(A_j) is folded into `poseCorrectives.P`
-and only non-zero rows are stored ({sum(figures['maskCounts'].values()):,} vertex entries of
+and only non-zero rows are stored; with the symmetric export a joint's stored rows are its trained mask
+united with its twin's, mirrored ({sum(figures['maskCounts'].values()):,} vertex entries of
 {sum(figures['maskInitialCounts'].values()):,} in the initial masks; the linear baseline kept
 {figures['linearMaskEntries']:,}). Vertices outside a mask receive exactly zero
 (`tests/node/learned_correctives.test.ts`, `tools/tests/test_learn_model.py`, `tools/tests/test_learn_units.py`).
 
-| joint | initial mask | trained mask (stored) |
+| joint | initial mask | trained mask ∪ mirrored twin's (stored) |
 |---|---|---|
 {mask_rows}
 
@@ -118,8 +119,9 @@ Random samples of the prior (decoded z ~ N(0, I), template body):
 ![prior samples](img/model/prior-samples.png)
 
 ### Training time and files
-On the 2-core build machine (shared), {figures['trainingSeconds']} s for the whole learned part
-(target: under an hour); per stage, seconds:
+On the 2-core build machine (shared with another build), {figures['trainingSeconds']} s to train and export the
+whole learned part ({figures['seconds']} s with the measurements and fixtures; target: under an hour); per
+stage, seconds:
 
 | stage | s |
 |---|---|
