@@ -1,5 +1,6 @@
 import { requestGpuDevice } from '../src/gpu/requestGpuDevice';
 import { benchBody } from './body';
+import { benchCorrectiveMlp } from './correctiveMlp';
 import { benchKinematics } from './kinematics';
 import { benchSkinning } from './skinning';
 import type { BenchPageResult } from './types';
@@ -28,6 +29,7 @@ async function run(): Promise<BenchPageResult> {
     skinning: () => benchSkinning(got.device),
     kinematics: () => benchKinematics(),
     body: () => benchBody(got.device, frames),
+    'correctives-mlp': () => benchCorrectiveMlp(),
   };
   const suites = [];
   for (const [name, run] of Object.entries(all)) if (!wanted || wanted.includes(name)) suites.push(await run());

@@ -93,9 +93,10 @@ residual; the template skeleton is re-centred until the fitted attributes averag
 attribute left: {ev['skeletonMeanMaxAbs']:.1e}). The build took {f['buildSeconds']} s on the 2-core build machine.
 
 Intended use: avatars in the viewer and customizer, and a shape/skeleton prior for photo fitting.
-Limits: the bodies are synthetic MakeHuman shapes, not scans; adults only; A-pose rest shape without
-pose correctives, pose prior, hand pose space or joint limits yet (the format leaves places for them);
-no hair, teeth, tongue or clothing; eyes are rigid.
+Limits: the bodies are synthetic MakeHuman shapes, not scans; adults only; the pose correctives are
+trained on dual-quaternion-skinning targets, not posed scans, and the joint limits are boxes on Euler
+angles (see "Learned parts" below and `docs/training.md`); no hair, teeth, tongue or clothing; eyes are
+rigid.
 
 ## Measured
 All figures below are printed by `{COMMAND}` (it also rewrites this file and the pictures), fitting
