@@ -87,7 +87,8 @@ await build({
   logLevel: 'error',
   build: { outDir: dist, emptyOutDir: true },
 });
-const sizes = { code: [0, 0], model: [0, 0], assets: [0, 0] };
+// The viewer loads model.json and the safetensors; the ONNX graphs are for other runtimes and the fitter.
+const sizes = { code: [0, 0], model: [0, 0], assets: [0, 0], 'model ONNX graphs (not loaded by the viewer)': [0, 0] };
 const walk = (dir) => {
   for (const name of readdirSync(dir)) {
     const path = join(dir, name);
@@ -96,7 +97,13 @@ const walk = (dir) => {
       continue;
     }
     const bytes = readFileSync(path);
-    const kind = path.includes('/models/') ? 'model' : path.includes('/assets/skin/') ? 'assets' : 'code';
+    const kind = path.endsWith('.onnx')
+      ? 'model ONNX graphs (not loaded by the viewer)'
+      : path.includes('/models/')
+        ? 'model'
+        : path.includes('/assets/skin/')
+          ? 'assets'
+          : 'code';
     sizes[kind][0] += bytes.length;
     sizes[kind][1] += gzipSync(bytes, { level: 6 }).length;
   }

@@ -79,11 +79,17 @@ export class AtlasModel {
    * Validates `meta`'s tensors in the given files and builds the model.
    * @param files every file `meta.files` lists, by name, as bytes: `.safetensors` files are parsed and
    *   checked, the others (ONNX graphs) are kept as they are for {@link AtlasModel.file}
+   * @param skipped ONNX graphs deliberately not loaded (`loadModel`'s `graphs: false`)
    */
-  static fromFiles(meta: ModelMeta, files: Map<string, ArrayBuffer>): AtlasModel {
+  static fromFiles(
+    meta: ModelMeta,
+    files: Map<string, ArrayBuffer>,
+    skipped: ReadonlySet<string> = new Set(),
+  ): AtlasModel {
     const parsed = new Map<string, Map<string, RawTensor>>();
     const others = new Map<string, ArrayBuffer>();
     for (const [name, info] of Object.entries(meta.files)) {
+      if (skipped.has(name) && !name.endsWith('.safetensors')) continue;
       const bytes = files.get(name);
       if (!bytes) throw new ModelFormatError(name, '(file)', 'is missing');
       if (bytes.byteLength !== info.bytes) {
@@ -137,7 +143,12 @@ export class AtlasModel {
   /** The bytes of a listed file that is not safetensors (an ONNX graph of the learned parts). */
   file(name: string): ArrayBuffer {
     const bytes = this.others.get(name);
-    if (!bytes) throw new Error(`AtlasModel: no file ${name}`);
+    if (!bytes) {
+      const listed = name in this.meta.files;
+      throw new Error(
+        `AtlasModel: ${listed ? `${name} was not loaded (loadModel with graphs: false)` : `no file ${name}`}`,
+      );
+    }
     return bytes;
   }
 

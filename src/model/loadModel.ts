@@ -11,6 +11,11 @@ export interface LoadModelOptions {
   read?: ModelFileReader;
   /** Also check each file's sha256 against `model.json` (default: true). */
   verifyHashes?: boolean;
+  /**
+   * Also fetch the ONNX graphs of the learned parts (default: true). The viewer does without them: it
+   * runs the correctives' MLP stage in wasm from the tensors, so it saves their download.
+   */
+  graphs?: boolean;
 }
 
 async function fetchBytes(url: URL): Promise<ArrayBuffer> {
@@ -48,8 +53,12 @@ export async function loadModel(modelJsonUrl: URL, options: LoadModelOptions = {
   }
   const meta = parseModelMeta('model.json', raw);
   const files = new Map<string, ArrayBuffer>();
+  const wanted = Object.entries(meta.files).filter(
+    ([name]) => options.graphs !== false || name.endsWith('.safetensors'),
+  );
+  const skipped = new Set(Object.keys(meta.files).filter((name) => !wanted.some(([w]) => w === name)));
   await Promise.all(
-    Object.entries(meta.files).map(async ([name, info]) => {
+    wanted.map(async ([name, info]) => {
       const bytes = await read(new URL(name, modelJsonUrl)).catch((e) => fail(name, e));
       if (bytes.byteLength !== info.bytes) {
         throw new ModelFormatError(
@@ -64,5 +73,5 @@ export async function loadModel(modelJsonUrl: URL, options: LoadModelOptions = {
       files.set(name, bytes);
     }),
   );
-  return AtlasModel.fromFiles(meta, files);
+  return AtlasModel.fromFiles(meta, files, skipped);
 }

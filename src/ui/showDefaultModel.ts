@@ -25,7 +25,7 @@ export interface ShownBody {
 export async function showDefaultModel(viewer: Viewer): Promise<ShownBody> {
   const started = performance.now();
   const [model, masks, kinematics] = await Promise.all([
-    loadModel(new URL(DEFAULT_MODEL_URL, globalThis.location.href)),
+    loadModel(new URL(DEFAULT_MODEL_URL, globalThis.location.href), { graphs: false }),
     loadSkinMasks(),
     Kinematics.load(),
   ]);

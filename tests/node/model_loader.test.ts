@@ -17,6 +17,24 @@ describe('model loader on the default model', () => {
     expect(m.keypointSet('body').names.length).toBe(33);
   });
 
+  it('can leave the ONNX graphs unread (the viewer does), and says so when one is asked for', async () => {
+    const read: string[] = [];
+    const disk = diskReader();
+    const m = await loadModel(DEFAULT_MODEL_JSON, {
+      graphs: false,
+      read: (url) => {
+        read.push(url.pathname.split('/').pop() ?? '');
+        return disk(url);
+      },
+    });
+    const graphs = Object.keys(m.meta.files).filter((f) => f.endsWith('.onnx'));
+    expect(graphs.length).toBeGreaterThan(0);
+    expect(read.filter((f) => f.endsWith('.onnx'))).toEqual([]);
+    expect(m.f32('poseCorrectives.P').length).toBeGreaterThan(0);
+    expect(() => m.file(graphs[0])).toThrow(/was not loaded/);
+    expect((await load()).file(graphs[0]).byteLength).toBe(m.meta.files[graphs[0]].bytes);
+  });
+
   it('names the file and field of a truncated tensor file', async () => {
     const err = await load({ 'model.safetensors': (b) => b.slice(0, b.byteLength - 100) }).catch((e) => e);
     expect(err).toBeInstanceOf(ModelFormatError);
