@@ -131,7 +131,14 @@ export function Customizer({ body, attributes }: CustomizerProps) {
       </details>
       <details>
         <summary>Pose</summary>
-        <PoseControls params={p} />
+        <PoseControls
+          params={p}
+          limits={
+            body.model.meta.learned.jointLimits
+              ? { lower: body.model.f32('jointLimits.lower'), upper: body.model.f32('jointLimits.upper') }
+              : null
+          }
+        />
       </details>
     </aside>
   );

@@ -20,7 +20,8 @@ export interface ParameterSliderProps {
 export function ParameterSlider({ label, min, max, initial, units, onChange }: ParameterSliderProps) {
   const [value, setValue] = useState(initial);
   const [error, setError] = useState<string | null>(null);
-  const step = (max - min) / 200;
+  // A locked degree of freedom (min = max) still gets a valid input.
+  const step = max > min ? (max - min) / 200 : 'any';
   return (
     <label className="slider" title={error ?? label}>
       <span className="slider-label">{label}</span>

@@ -6,12 +6,17 @@ import { ParameterSlider } from './ParameterSlider';
 export interface PoseControlsProps {
   /** The body's parameters. */
   params: BodyParameters;
+  /** `[J,3]` lower and upper angle limits, radians (the model's joint limits); ±180° where absent. */
+  limits: { lower: Float32Array; upper: Float32Array } | null;
 }
 
 const AXES = ['x', 'y', 'z'] as const;
 
-/** A joint picker and its three Euler angles (XYZ, degrees on the sliders, radians in the model). */
-export function PoseControls({ params }: PoseControlsProps) {
+/**
+ * A joint picker and its three Euler angles (XYZ, degrees on the sliders, radians in the model), each
+ * slider spanning the joint's anatomical range.
+ */
+export function PoseControls({ params, limits }: PoseControlsProps) {
   const joints = params.names.joint;
   const [joint, setJoint] = useState(Math.max(0, joints.indexOf('upperarm01.L')));
   return (
@@ -30,8 +35,8 @@ export function PoseControls({ params }: PoseControlsProps) {
         <ParameterSlider
           key={`${joint}-${axis}`}
           label={`${axis} angle`}
-          min={-180}
-          max={180}
+          min={limits ? (limits.lower[joint * 3 + k] * 180) / Math.PI : -180}
+          max={limits ? (limits.upper[joint * 3 + k] * 180) / Math.PI : 180}
           units="°"
           initial={(params.rotations[joint * 3 + k] * 180) / Math.PI}
           onChange={(deg) => {
