@@ -120,10 +120,17 @@ suites.push({
       { label: `${kind}, files`, value: mib(raw), unit: 'MiB' },
       { label: `${kind}, gzip`, value: mib(gz), unit: 'MiB' },
     ])
-    .concat([
-      { label: 'total, files', value: mib(Object.values(sizes).reduce((a, [r]) => a + r, 0)), unit: 'MiB' },
-      { label: 'total, gzip', value: mib(Object.values(sizes).reduce((a, [, g]) => a + g, 0)), unit: 'MiB' },
-    ]),
+    .concat(
+      ['files', 'gzip'].map((form, i) => ({
+        label: `viewer loads, ${form}`,
+        value: mib(
+          Object.entries(sizes)
+            .filter(([kind]) => !kind.includes('not loaded'))
+            .reduce((a, [, pair]) => a + pair[i], 0),
+        ),
+        unit: 'MiB',
+      })),
+    ),
 });
 const report = {
   date: new Date().toISOString(),
