@@ -1,19 +1,7 @@
-import type { CorrectiveSet } from '../model/cpu/CpuEvaluator';
+import { CORRECTIVE_ARRAYS, type CorrectiveSet } from '../model/cpu/CpuEvaluator';
 import { check, type KinematicsExports, MeshBufferId } from './exports';
 import type { Rig } from './Rig';
 import { WasmBuffer } from './WasmBuffer';
-
-const ARRAYS = [
-  'groupJointStart',
-  'groupJoints',
-  'w1',
-  'b1',
-  'w2',
-  'b2',
-  'groupVertexStart',
-  'groupVertices',
-  'p',
-] as const;
 
 /**
  * The MLP stage of the sparse non-linear pose correctives (paper §3.3) in wasm: h_g for every group
@@ -36,7 +24,7 @@ export class CorrectiveMlp {
     this.handle = handle;
     this.groupCount = set.sizes.groupCount;
     this.outputWidth = set.sizes.outputWidth;
-    for (const name of ARRAYS) {
+    for (const name of CORRECTIVE_ARRAYS) {
       const id = MeshBufferId[name];
       const Type = set[name] instanceof Uint32Array ? Uint32Array : Float32Array;
       const len = exports.atlas_correctives_buffer_len(handle, id);

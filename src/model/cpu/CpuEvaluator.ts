@@ -49,7 +49,8 @@ export interface CpuModelSource extends GpuModelSource {
   correctives?: CorrectiveSet;
 }
 
-const CORRECTIVE_ARRAYS = [
+/** The arrays of a {@link CorrectiveSet}, in the crate's buffer order. */
+export const CORRECTIVE_ARRAYS = [
   'groupJointStart',
   'groupJoints',
   'w1',
