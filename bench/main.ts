@@ -2,6 +2,7 @@ import { requestGpuDevice } from '../src/gpu/requestGpuDevice';
 import { benchBody } from './body';
 import { benchCorrectiveMlp } from './correctiveMlp';
 import { benchKinematics } from './kinematics';
+import { benchLoad } from './load';
 import { benchSkinning } from './skinning';
 import type { BenchPageResult } from './types';
 
@@ -30,6 +31,7 @@ async function run(): Promise<BenchPageResult> {
     kinematics: () => benchKinematics(),
     body: () => benchBody(got.device, frames),
     'correctives-mlp': () => benchCorrectiveMlp(),
+    load: () => benchLoad(got.device),
   };
   const suites = [];
   for (const [name, run] of Object.entries(all)) if (!wanted || wanted.includes(name)) suites.push(await run());
