@@ -98,7 +98,7 @@ def float16_error(model):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--eval-bodies", type=int, default=40, help="held-out bodies fitted")
+    parser.add_argument("--eval-bodies", type=int, default=12, help="held-out bodies fitted (12: about 14 min on one core)")
     args = parser.parse_args()
     start = time.time()
     model = load_model(MODEL_DIR)
