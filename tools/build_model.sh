@@ -13,6 +13,4 @@ tools/.venv/bin/python -m tools.atlas_build "$@"
 tools/.venv/bin/python -m tools.atlas_learn
 tools/.venv/bin/python -m tools.evaluate
 tools/.venv/bin/python -m tools.make_fixtures
-# The generated markdown in the project's own format (the repository's lint checks it).
-if [ -x node_modules/.bin/biome ]; then node_modules/.bin/biome format --write docs/model-card.md >/dev/null; fi
 tools/.venv/bin/python -m pytest -q tools/tests

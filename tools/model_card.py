@@ -1,6 +1,7 @@
 """Write docs/model-card.md from the figures ``tools/evaluate.py`` measured (no number in the
 card is typed by hand)."""
 import json
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -181,6 +182,10 @@ See `public/models/default/LICENSE.md`.
 """
     CARD.parent.mkdir(parents=True, exist_ok=True)
     CARD.write_text(text)
+    # In the repository's markdown format, which its lint checks (biome comes with `npm ci`).
+    biome = REPO / "node_modules" / ".bin" / "biome"
+    if biome.exists():
+        subprocess.run([str(biome), "format", "--write", str(CARD)], check=True, capture_output=True)
 
 
 def main():
