@@ -1,23 +1,23 @@
 import type { BodyParameters } from '../model/BodyParameters';
-import type { CorrectiveSet } from '../model/cpu/CpuEvaluator';
+import type { CpuModelSource } from '../model/cpu/CpuEvaluator';
 import type { CorrectiveMlp } from './CorrectiveMlp';
 import type { Kinematics } from './Kinematics';
-import type { Rig, SkeletonDescription } from './Rig';
+import type { Rig } from './Rig';
 
-/** What a body's rig is made from: the model's skeleton and its limits. */
-export interface RigSource {
-  /** Template skeleton, attributes and skeleton PCA. */
-  skeleton: SkeletonDescription;
-  /** `[A]` lower attribute limits (the sliders' ranges); unlimited when absent. */
-  attributeMin?: Float32Array;
-  /** `[A]` upper attribute limits. */
-  attributeMax?: Float32Array;
-  /** `[J,3]` lower pose limits, radians; unlimited when absent. */
-  rotationMin?: Float32Array;
-  /** `[J,3]` upper pose limits, radians. */
-  rotationMax?: Float32Array;
-  /** Pose correctives, whose MLP stage the rig runs after each pose change. */
-  correctives?: CorrectiveSet;
+/** What a body's rig is made from: the model's skeleton, its limits and its pose correctives. */
+export type RigSource = Pick<
+  CpuModelSource,
+  'skeleton' | 'attributeMin' | 'attributeMax' | 'rotationMin' | 'rotationMax' | 'correctives'
+>;
+
+/** A rig in wasm memory with the source's attribute and pose limits set (the CPU evaluator's too). */
+export function createLimitedRig(kinematics: Kinematics, source: RigSource): Rig {
+  const rig = kinematics.createRig(source.skeleton);
+  if (source.attributeMin) rig.attributeMin.set(source.attributeMin);
+  if (source.attributeMax) rig.attributeMax.set(source.attributeMax);
+  if (source.rotationMin) rig.rotationMin.set(source.rotationMin);
+  if (source.rotationMax) rig.rotationMax.set(source.rotationMax);
+  return rig;
 }
 
 /**
@@ -44,11 +44,7 @@ export class BodyRig {
 
   /** Creates the rig in wasm memory with the source's limits. */
   static create(kinematics: Kinematics, source: RigSource): BodyRig {
-    const rig = kinematics.createRig(source.skeleton);
-    if (source.attributeMin) rig.attributeMin.set(source.attributeMin);
-    if (source.attributeMax) rig.attributeMax.set(source.attributeMax);
-    if (source.rotationMin) rig.rotationMin.set(source.rotationMin);
-    if (source.rotationMax) rig.rotationMax.set(source.rotationMax);
+    const rig = createLimitedRig(kinematics, source);
     let mlp: CorrectiveMlp | null = null;
     try {
       mlp = source.correctives ? kinematics.createCorrectiveMlp(source.correctives) : null;

@@ -114,11 +114,8 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
 
   /** Switches the level of detail; parameters carry over. */
   setLevel(level: LevelName): void {
+    // Both meshes carry their last inputs over to the new level themselves.
     this.mesh.setLevel(level);
-    this.seen.surface = -1;
-    this.seen.expression = -1;
-    if (this.gpuRig) (this.mesh as BodyMesh).setSkinTransforms(this.gpuRig.rig.skinningTransforms);
-    this.update();
   }
 
   /** Shows or hides the skeleton overlay. */

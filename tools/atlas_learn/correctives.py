@@ -121,6 +121,11 @@ def export(params, groups, masks, hidden, output):
         gv += verts[keep].tolist()
         gvs.append(len(gv))
         pp.append(folded)
+    return pack_tensors(gjs, gj, w1, b1, w2, b2, gvs, gv, pp)
+
+
+def pack_tensors(gjs, gj, w1, b1, w2, b2, gvs, gv, pp):
+    """Per-group lists -> the model's ``poseCorrectives.*`` tensors (layout in docs/model-format.md)."""
     return {
         "poseCorrectives.groupJointStart": np.array(gjs, np.uint32),
         "poseCorrectives.groupJoints": np.array(gj, np.uint32),
@@ -132,4 +137,3 @@ def export(params, groups, masks, hidden, output):
         "poseCorrectives.groupVertices": np.array(gv, np.uint32),
         "poseCorrectives.P": np.concatenate(pp).astype(np.float32),
     }
-

@@ -10,7 +10,7 @@ on the union of g's mask and the mirror of g''s. Summed over groups, B(θ')_mirr
 Hidden and output widths double (2H, 2C)."""
 import numpy as np
 
-from .correctives import MM
+from .correctives import MM, pack_tensors
 
 SIGNS = np.array([1.0, -1.0, -1.0, -1.0, 1.0, 1.0])
 
@@ -55,14 +55,4 @@ def symmetric_export(params, groups, masks, hidden, output, joint_mirror, vertex
         gv += verts
         gvs.append(len(gv))
         pp.append(rows)
-    return {
-        "poseCorrectives.groupJointStart": np.array(gjs, np.uint32),
-        "poseCorrectives.groupJoints": np.array(gj, np.uint32),
-        "poseCorrectives.w1": np.concatenate(w1).astype(np.float32),
-        "poseCorrectives.b1": np.stack(b1).astype(np.float32),
-        "poseCorrectives.w2": np.stack(w2).astype(np.float32),
-        "poseCorrectives.b2": np.stack(b2).astype(np.float32),
-        "poseCorrectives.groupVertexStart": np.array(gvs, np.uint32),
-        "poseCorrectives.groupVertices": np.array(gv, np.uint32),
-        "poseCorrectives.P": np.concatenate(pp).astype(np.float32),
-    }
+    return pack_tensors(gjs, gj, w1, b1, w2, b2, gvs, gv, pp)

@@ -1,4 +1,5 @@
 import type { GpuModelSource } from '../../gpu/BodyModelGpu';
+import { createLimitedRig } from '../../kinematics/BodyRig';
 import type { CorrectiveSizes, CpuMesh } from '../../kinematics/CpuMesh';
 import type { Kinematics } from '../../kinematics/Kinematics';
 import type { Rig, SkeletonDescription } from '../../kinematics/Rig';
@@ -115,11 +116,7 @@ export class CpuEvaluator {
     if (rows.length !== V || rows.some((r, i) => r !== i)) {
       throw new Error('CpuEvaluator: the surface basis must cover every vertex in order');
     }
-    const rig = kinematics.createRig(source.skeleton);
-    if (source.attributeMin) rig.attributeMin.set(source.attributeMin);
-    if (source.attributeMax) rig.attributeMax.set(source.attributeMax);
-    if (source.rotationMin) rig.rotationMin.set(source.rotationMin);
-    if (source.rotationMax) rig.rotationMax.set(source.rotationMax);
+    const rig = createLimitedRig(kinematics, source);
     const levels = buildDetailLevels(source.baseMesh, source.influences, levelName);
     const meshes: CpuMesh[] = [];
     try {
