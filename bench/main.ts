@@ -1,5 +1,6 @@
 import { requestGpuDevice } from '../src/gpu/requestGpuDevice';
 import { benchBody } from './body';
+import { benchBodyStages } from './bodyStages';
 import { benchCorrectiveMlp } from './correctiveMlp';
 import { benchKinematics } from './kinematics';
 import { benchLoad } from './load';
@@ -30,6 +31,7 @@ async function run(): Promise<BenchPageResult> {
     skinning: () => benchSkinning(got.device),
     kinematics: () => benchKinematics(),
     body: () => benchBody(got.device, frames),
+    'body-stages': () => benchBodyStages(got.device, frames),
     'correctives-mlp': () => benchCorrectiveMlp(),
     load: () => benchLoad(got.device),
   };

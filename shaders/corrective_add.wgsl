@@ -7,8 +7,8 @@
 struct CorrectiveParams {
   // T: vertices with at least one entry.
   touchedCount: u32,
-  // C: MLP output width.
-  outputWidth: u32,
+  // C rounded up to a multiple of 4 (P and h are read as vec4 rows, zero-padded).
+  paddedWidth: u32,
   _pad0: u32,
   _pad1: u32,
 };
@@ -20,12 +20,12 @@ struct CorrectiveParams {
 @group(0) @binding(1) var<storage, read> entryStart: array<u32>;
 // [E] (row of P, group) per entry.
 @group(0) @binding(2) var<storage, read> entries: array<vec2<u32>>;
-// [E,3,C] P rows, row-major.
-@group(0) @binding(3) var<storage, read> p: array<f32>;
+// [E,3,C4/4] P rows, row-major, as vec4.
+@group(0) @binding(3) var<storage, read> p: array<vec4<f32>>;
 @group(0) @binding(4) var<uniform> params: CorrectiveParams;
 
-// Group 1: this body's [G,C] MLP outputs h and its [V,3] expressed rest shape.
-@group(1) @binding(0) var<storage, read> h: array<f32>;
+// Group 1: this body's [G,C4/4] MLP outputs h as vec4 and its [V,3] expressed rest shape.
+@group(1) @binding(0) var<storage, read> h: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read> expressed: array<f32>;
 
 // Group 2: [V,3] corrected rest shape X̃ (its untouched vertices already copied from `expressed`).
@@ -38,14 +38,14 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     return;
   }
   let v = touched[t];
-  let c = params.outputWidth;
+  let q = params.paddedWidth / 4u;
   var acc = vec3<f32>(expressed[3u * v], expressed[3u * v + 1u], expressed[3u * v + 2u]);
   for (var e = entryStart[t]; e < entryStart[t + 1u]; e++) {
-    let row = entries[e].x;
-    let g = entries[e].y;
-    for (var k = 0u; k < c; k++) {
-      let w = h[g * c + k];
-      acc += w * vec3<f32>(p[(row * 3u) * c + k], p[(row * 3u + 1u) * c + k], p[(row * 3u + 2u) * c + k]);
+    let row = entries[e].x * 3u * q;
+    let g = entries[e].y * q;
+    for (var k = 0u; k < q; k++) {
+      let w = h[g + k];
+      acc += vec3<f32>(dot(p[row + k], w), dot(p[row + q + k], w), dot(p[row + 2u * q + k], w));
     }
   }
   corrected[3u * v] = acc.x;

@@ -11,7 +11,7 @@ struct SkinParams {
 // Group 0: skin weights, uploaded once per model and level of detail.
 // [V,8] joint index per influence, one byte each: .x holds influences 0..3, .y 4..7, low byte first.
 @group(0) @binding(0) var<storage, read> influenceJoints: array<vec2<u32>>;
-// [V,8] weights as [V,2] vec4: influences 0..3, then 4..7.
+// [V,8] weights as [V,2] vec4: influences 0..3, then 4..7; largest magnitude first, zeros last.
 @group(0) @binding(1) var<storage, read> influenceWeights: array<vec4<f32>>;
 @group(0) @binding(2) var<uniform> params: SkinParams;
 
@@ -34,17 +34,17 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     return;
   }
   let joints = influenceJoints[i];
-  let w0 = influenceWeights[2u * i];
-  let w1 = influenceWeights[2u * i + 1u];
-  // Blend the matrices once, then transform once: 8 matrix reads, one matrix-vector product.
-  var g = skinTransforms[jointAt(joints.x, 0u)] * w0.x;
-  g += skinTransforms[jointAt(joints.x, 1u)] * w0.y;
-  g += skinTransforms[jointAt(joints.x, 2u)] * w0.z;
-  g += skinTransforms[jointAt(joints.x, 3u)] * w0.w;
-  g += skinTransforms[jointAt(joints.y, 0u)] * w1.x;
-  g += skinTransforms[jointAt(joints.y, 1u)] * w1.y;
-  g += skinTransforms[jointAt(joints.y, 2u)] * w1.z;
-  g += skinTransforms[jointAt(joints.y, 3u)] * w1.w;
+  // Blend the matrices, then transform once. Influences are stored largest weight first with the
+  // zero weights last (SkinningPass.uploadInfluences), and most vertices have one to three, so
+  // the loop stops at the first zero weight.
+  var g = mat4x4<f32>();
+  for (var k = 0u; k < 8u; k++) {
+    let w = influenceWeights[2u * i + k / 4u][k % 4u];
+    if (w == 0.0) {
+      break;
+    }
+    g += skinTransforms[jointAt(select(joints.y, joints.x, k < 4u), k % 4u)] * w;
+  }
   let p = vec4<f32>(restPositions[3u * i], restPositions[3u * i + 1u], restPositions[3u * i + 2u], 1.0);
   let x = g * p;
   skinnedPositions[3u * i] = x.x;

@@ -1,6 +1,7 @@
 import type { LevelName } from '../model/lod';
 import type { BodyModelGpu, GpuDetailLevel } from './BodyModelGpu';
 import type { NormalsBindings } from './NormalsPass';
+import type { StageTimer } from './StageTimer';
 
 /**
  * One body's evaluation on the GPU at one level of detail, as chained stages (paper eq. 1–2):
@@ -86,7 +87,7 @@ export class BodyEvaluator {
     const corr = model.correctives;
     this.corrected = corr ? buffer('corrected', V * 3, storage | copy) : this.expressed;
     this.correctiveOutputs = corr
-      ? buffer('correctiveOutputs', corr.groupCount * corr.outputWidth, storage | GPUBufferUsage.COPY_DST)
+      ? buffer('correctiveOutputs', corr.groupCount * corr.paddedWidth, storage | GPUBufferUsage.COPY_DST)
       : null;
     this.levelRest = this.levels
       .slice(1)
@@ -139,7 +140,7 @@ export class BodyEvaluator {
   setCorrectiveOutputs(h: Float32Array): void {
     const corr = this.model.correctives;
     if (!corr || !this.correctiveOutputs) return;
-    this.write(this.correctiveOutputs, h, corr.groupCount * corr.outputWidth, 'corrective output');
+    this.write(this.correctiveOutputs, corr.padOutputs(h), corr.groupCount * corr.paddedWidth, 'corrective output');
     this.correctiveDirty = true;
   }
 
@@ -168,44 +169,48 @@ export class BodyEvaluator {
     this.poseDirty = true;
   }
 
-  /** Records the stages downstream of what changed since the last call; returns whether it recorded any. */
-  encode(encoder: GPUCommandEncoder): boolean {
+  /**
+   * Records the stages downstream of what changed since the last call, one compute pass each;
+   * returns whether it recorded any.
+   * @param timer where given, times every pass (benchmarks); call its `resolve` before `finish()`
+   */
+  encode(encoder: GPUCommandEncoder, timer?: StageTimer): boolean {
     if (!this.dirty) return false;
     const m = this.model;
     const bytes = m.vertexCount * 12;
+    const stage = (label: string, record: (pass: GPUComputePassEncoder) => void) => {
+      const pass = encoder.beginComputePass({ label: `body/${label}`, timestampWrites: timer?.writes(label) });
+      record(pass);
+      pass.end();
+    };
     if (this.shapeDirty) {
       encoder.copyBufferToBuffer(m.template, 0, this.identity, 0, bytes);
-      const pass = encoder.beginComputePass({ label: 'body/surface' });
-      m.blend.encode(pass, m.surface, this.bindings.surface);
-      pass.end();
+      stage('surface', (pass) => m.blend.encode(pass, m.surface, this.bindings.surface));
       this.expressionDirty = true;
     }
     if (this.expressionDirty) {
       encoder.copyBufferToBuffer(this.identity, 0, this.expressed, 0, bytes);
-      if (m.expressions && this.bindings.expressions) {
-        const pass = encoder.beginComputePass({ label: 'body/expressions' });
-        m.blend.encode(pass, m.expressions, this.bindings.expressions);
-        pass.end();
-      }
+      const expressions = m.expressions;
+      const io = this.bindings.expressions;
+      if (expressions && io) stage('expressions', (pass) => m.blend.encode(pass, expressions, io));
     }
     const corr = m.correctives;
     const restDirty = this.expressionDirty || (corr !== null && this.correctiveDirty);
-    if (corr && this.bindings.correctives && restDirty) {
+    const correctives = this.bindings.correctives;
+    if (corr && correctives && restDirty) {
       encoder.copyBufferToBuffer(this.expressed, 0, this.corrected, 0, bytes);
-      const pass = encoder.beginComputePass({ label: 'body/correctives' });
-      corr.encode(pass, this.bindings.correctives);
-      pass.end();
+      stage('correctives', (pass) => corr.encode(pass, correctives));
     }
-    const pass = encoder.beginComputePass({ label: 'body/pose' });
     if (restDirty) {
       this.levels.slice(1).forEach((l, i) => {
-        if (l.stencil) m.subdivide.encode(pass, l.stencil, this.bindings.subdivide[i]);
+        const stencil = l.stencil;
+        if (stencil)
+          stage(`subdivide-${l.level.name}`, (pass) => m.subdivide.encode(pass, stencil, this.bindings.subdivide[i]));
       });
     }
     const top = this.levels[this.levels.length - 1];
-    m.skin.encode(pass, top.influences, this.bindings.skin);
-    m.normals.encode(pass, top.topology, this.bindings.normals);
-    pass.end();
+    stage('skin', (pass) => m.skin.encode(pass, top.influences, this.bindings.skin));
+    stage('normals', (pass) => m.normals.encode(pass, top.topology, this.bindings.normals));
     this.shapeDirty = false;
     this.expressionDirty = false;
     this.poseDirty = false;

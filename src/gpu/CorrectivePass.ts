@@ -14,6 +14,8 @@ export class CorrectivePass {
   readonly groupCount: number;
   /** MLP output width C. */
   readonly outputWidth: number;
+  /** C rounded up to a multiple of 4: the kernel reads P and h as vec4 rows. */
+  readonly paddedWidth: number;
   /** Vertices some corrective may move. */
   readonly touchedCount: number;
   private readonly kernel: ComputeKernel;
@@ -35,6 +37,8 @@ export class CorrectivePass {
     const { groupCount: G, outputWidth: C } = set.sizes;
     this.groupCount = G;
     this.outputWidth = C;
+    const C4 = Math.ceil(C / 4) * 4;
+    this.paddedWidth = C4;
     const start = set.groupVertexStart;
     const E = set.groupVertices.length;
     if (start.length !== G + 1 || start[G] !== E || set.p.length !== E * 3 * C) {
@@ -69,11 +73,11 @@ export class CorrectivePass {
       uploadBuffer(device, 'correctives/touched', Uint32Array.from(touched), storage),
       uploadBuffer(device, 'correctives/entryStart', Uint32Array.from(entryStart), storage),
       uploadBuffer(device, 'correctives/entries', entries, storage),
-      uploadBuffer(device, 'correctives/p', set.p, storage),
+      uploadBuffer(device, 'correctives/p', padRows(set.p, C, C4), storage),
       uploadBuffer(
         device,
         'correctives/params',
-        packCorrectiveParams({ touchedCount: touched.length, outputWidth: C }),
+        packCorrectiveParams({ touchedCount: touched.length, paddedWidth: C4 }),
         GPUBufferUsage.UNIFORM,
       ),
     ];
@@ -93,8 +97,28 @@ export class CorrectivePass {
     this.kernel.encode(pass, [this.tables, ...io], this.touchedCount);
   }
 
+  /**
+   * MLP outputs h `[G,C]` as the kernel reads them, `[G,C4]` with zeros after each group's C.
+   * @returns `h` itself where C is already a multiple of 4
+   */
+  padOutputs(h: Float32Array): Float32Array {
+    const expected = this.groupCount * this.outputWidth;
+    if (h.length !== expected)
+      throw new Error(`CorrectivePass: expected ${expected} MLP outputs ([G,C]), got ${h.length}`);
+    return padRows(h, this.outputWidth, this.paddedWidth);
+  }
+
   /** Frees the tables. */
   destroy(): void {
     for (const b of this.buffers) b.destroy();
   }
+}
+
+/** Rows of `width` floats copied into rows of `padded` floats, zero-filled; the input itself if equal. */
+function padRows(values: Float32Array, width: number, padded: number): Float32Array {
+  if (width === padded) return values;
+  const rows = values.length / width;
+  const out = new Float32Array(rows * padded);
+  for (let r = 0; r < rows; r++) out.set(values.subarray(r * width, (r + 1) * width), r * padded);
+  return out;
 }

@@ -40,7 +40,10 @@ export class SkinningPass {
     ]);
   }
 
-  /** Uploads skin weights once per model and level of detail. */
+  /**
+   * Uploads skin weights once per model and level of detail, each vertex's influences reordered
+   * largest weight first, zero weights last (the kernel stops at the first zero).
+   */
   uploadInfluences(s: SkinInfluences): GpuSkinInfluences {
     const vertexCount = s.joints.length / 8;
     if (!Number.isInteger(vertexCount) || s.weights.length !== s.joints.length) {
@@ -51,10 +54,11 @@ export class SkinningPass {
     for (const j of s.joints) {
       if (j >= s.jointCount) throw new Error(`SkinningPass: influence names joint ${j} of ${s.jointCount}`);
     }
+    const { joints, weights } = sortInfluences(s);
     const d = this.device;
     const buffers = [
-      uploadBuffer(d, 'skin/joints', s.joints, GPUBufferUsage.STORAGE),
-      uploadBuffer(d, 'skin/weights', s.weights, GPUBufferUsage.STORAGE),
+      uploadBuffer(d, 'skin/joints', joints, GPUBufferUsage.STORAGE),
+      uploadBuffer(d, 'skin/weights', weights, GPUBufferUsage.STORAGE),
       uploadBuffer(d, 'skin/params', packSkinParams({ vertexCount, jointCount: s.jointCount }), GPUBufferUsage.UNIFORM),
     ];
     return {
@@ -82,4 +86,29 @@ export class SkinningPass {
   encode(pass: GPUComputePassEncoder, influences: GpuSkinInfluences, io: readonly [GPUBindGroup, GPUBindGroup]): void {
     this.kernel.encode(pass, [influences.bindGroup, ...io], influences.vertexCount);
   }
+}
+
+/**
+ * Each vertex's influences reordered by decreasing magnitude of weight, so zero weights come last
+ * (ties keep their order).
+ * @returns `[V,8]` joints and weights, new arrays
+ */
+export function sortInfluences(s: SkinInfluences): { joints: Uint8Array; weights: Float32Array } {
+  const joints = s.joints.slice();
+  const weights = s.weights.slice();
+  for (let v = 0; v < joints.length; v += 8) {
+    // Insertion sort: eight entries, usually already in order.
+    for (let k = v + 1; k < v + 8; k++) {
+      const w = weights[k];
+      const j = joints[k];
+      let m = k - 1;
+      for (; m >= v && Math.abs(weights[m]) < Math.abs(w); m--) {
+        weights[m + 1] = weights[m];
+        joints[m + 1] = joints[m];
+      }
+      weights[m + 1] = w;
+      joints[m + 1] = j;
+    }
+  }
+  return { joints, weights };
 }

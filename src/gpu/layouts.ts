@@ -68,9 +68,13 @@ export function packFaceNormalsParams(p: { faceCount: number }): ArrayBuffer {
 /** Byte size of WGSL `CorrectiveParams` (`shaders/corrective_add.wgsl`). */
 export const CORRECTIVE_PARAMS_BYTES = 16;
 
-/** Packs WGSL `CorrectiveParams`: touched vertex count T and MLP output width C. */
-export function packCorrectiveParams(p: { touchedCount: number; outputWidth: number }): ArrayBuffer {
+/**
+ * Packs WGSL `CorrectiveParams`: touched vertex count T and the MLP output width padded to a
+ * multiple of 4 (the kernel reads vec4 rows).
+ */
+export function packCorrectiveParams(p: { touchedCount: number; paddedWidth: number }): ArrayBuffer {
+  if (p.paddedWidth % 4 !== 0) throw new Error(`packCorrectiveParams: width ${p.paddedWidth} is not a multiple of 4`);
   const bytes = new ArrayBuffer(CORRECTIVE_PARAMS_BYTES);
-  new Uint32Array(bytes).set([p.touchedCount, p.outputWidth]);
+  new Uint32Array(bytes).set([p.touchedCount, p.paddedWidth]);
   return bytes;
 }

@@ -48,8 +48,9 @@ describe('WGSL struct layouts', () => {
 
   it('CorrectiveParams packs to its WGSL size', () => {
     expect(wgslStructSize(correctiveShader, 'CorrectiveParams')).toBe(CORRECTIVE_PARAMS_BYTES);
-    const words = new Uint32Array(packCorrectiveParams({ touchedCount: 9000, outputWidth: 24 }));
+    const words = new Uint32Array(packCorrectiveParams({ touchedCount: 9000, paddedWidth: 24 }));
     expect(Array.from(words)).toEqual([9000, 24, 0, 0]);
+    expect(() => packCorrectiveParams({ touchedCount: 1, paddedWidth: 6 })).toThrow(/multiple of 4/);
   });
 
   it('BlendParams packs to its WGSL size', () => {
