@@ -18,6 +18,8 @@ export interface GpuBlendBasis {
   readonly rowCount: number;
   /** Component count N. */
   readonly componentCount: number;
+  /** N rounded up to a multiple of 4: the floats a coefficient buffer holds (the kernel reads vec4s). */
+  readonly coefficientSlots: number;
   /** Group 0 of the kernel. */
   readonly bindGroup: GPUBindGroup;
   /** Frees the basis buffers. */
@@ -37,26 +39,33 @@ export class BlendPass {
     ]);
   }
 
-  /** Uploads a basis once; it serves every body of the model. */
+  /**
+   * Uploads a basis once; it serves every body of the model. It is stored vertex-major, `[K,3,N4]`
+   * with N4 = N rounded up to 4 and zeros after N, so that each invocation reads its row's offsets
+   * as vec4s against four coefficients at a time.
+   */
   uploadBasis(b: BlendBasis): GpuBlendBasis {
     const rowCount = b.rows.length;
-    if (b.basis.length !== b.componentCount * rowCount * 3) {
-      throw new Error(`BlendPass: basis holds ${b.basis.length} floats, not ${b.componentCount}×${rowCount}×3`);
+    const N = b.componentCount;
+    if (b.basis.length !== N * rowCount * 3) {
+      throw new Error(`BlendPass: basis holds ${b.basis.length} floats, not ${N}×${rowCount}×3`);
+    }
+    const slots = Math.ceil(N / 4) * 4;
+    const vertexMajor = new Float32Array(rowCount * 3 * slots);
+    for (let n = 0; n < N; n++) {
+      const from = n * rowCount * 3;
+      for (let i = 0; i < rowCount * 3; i++) vertexMajor[i * slots + n] = b.basis[from + i];
     }
     const d = this.kernel.device;
     const buffers = [
-      uploadBuffer(d, 'blend/basis', b.basis, GPUBufferUsage.STORAGE),
+      uploadBuffer(d, 'blend/basis', vertexMajor, GPUBufferUsage.STORAGE),
       uploadBuffer(d, 'blend/rows', b.rows, GPUBufferUsage.STORAGE),
-      uploadBuffer(
-        d,
-        'blend/params',
-        packBlendParams({ rowCount, componentCount: b.componentCount }),
-        GPUBufferUsage.UNIFORM,
-      ),
+      uploadBuffer(d, 'blend/params', packBlendParams({ rowCount, coefficientSlots: slots }), GPUBufferUsage.UNIFORM),
     ];
     return {
       rowCount,
-      componentCount: b.componentCount,
+      componentCount: N,
+      coefficientSlots: slots,
       bindGroup: this.kernel.bind(0, buffers),
       destroy: () => {
         for (const buffer of buffers) buffer.destroy();
@@ -64,7 +73,10 @@ export class BlendPass {
     };
   }
 
-  /** Binds `[N]` coefficients and the `[V,3]` vertices to update; returns bind groups 1 and 2. */
+  /**
+   * Binds the coefficients (`coefficientSlots` floats: N values, then zeros) and the `[V,3]`
+   * vertices to update; returns bind groups 1 and 2.
+   */
   bindBuffers(coefficients: GPUBuffer, vertices: GPUBuffer): [GPUBindGroup, GPUBindGroup] {
     return [this.kernel.bind(1, [coefficients]), this.kernel.bind(2, [vertices])];
   }

@@ -71,11 +71,11 @@ export class BodyEvaluator {
     const J = model.source.jointCount;
     this.surfaceCoefficients = buffer(
       'surfaceCoefficients',
-      model.surface.componentCount,
+      model.surface.coefficientSlots,
       storage | GPUBufferUsage.COPY_DST,
     );
     this.expressionCoefficients = model.expressions
-      ? buffer('expressionCoefficients', model.expressions.componentCount, storage | GPUBufferUsage.COPY_DST)
+      ? buffer('expressionCoefficients', model.expressions.coefficientSlots, storage | GPUBufferUsage.COPY_DST)
       : null;
     this.transforms = buffer('transforms', J * 16, storage | GPUBufferUsage.COPY_DST);
     const identityTransforms = new Float32Array(J * 16);

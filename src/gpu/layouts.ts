@@ -46,12 +46,14 @@ export function packNormalsParams(p: { renderCount: number }): ArrayBuffer {
 /** Byte size of WGSL `BlendParams` (`shaders/blend_add.wgsl`). */
 export const BLEND_PARAMS_BYTES = 16;
 
-/** Packs WGSL `BlendParams`: rows K the basis touches and its component count N. */
-export function packBlendParams(p: { rowCount: number; componentCount: number }): ArrayBuffer {
+/** Packs WGSL `BlendParams`: rows K the basis touches and its component count rounded up to 4. */
+export function packBlendParams(p: { rowCount: number; coefficientSlots: number }): ArrayBuffer {
+  if (p.coefficientSlots % 4 !== 0)
+    throw new Error(`packBlendParams: ${p.coefficientSlots} coefficient slots is not a multiple of 4`);
   const bytes = new ArrayBuffer(BLEND_PARAMS_BYTES);
   const u32 = new Uint32Array(bytes);
   u32[0] = p.rowCount;
-  u32[1] = p.componentCount;
+  u32[1] = p.coefficientSlots;
   return bytes;
 }
 

@@ -41,8 +41,15 @@ describe('blend shapes kernel in Chromium', () => {
     const storage = GPUBufferUsage.STORAGE;
     const encoder = device.createCommandEncoder();
     const compute = encoder.beginComputePass();
-    pass.encode(compute, denseGpu, pass.bindBuffers(uploadBuffer(device, 'c', cDense, storage), vertices));
-    pass.encode(compute, sparseGpu, pass.bindBuffers(uploadBuffer(device, 'c', cSparse, storage), vertices));
+    // Coefficient buffers hold N rounded up to 4 floats, zeros past N (7 → 8 for the sparse basis).
+    const slots = (c: Float32Array, n: number) => {
+      const padded = new Float32Array(n);
+      padded.set(c);
+      return uploadBuffer(device, 'c', padded, storage);
+    };
+    expect(sparseGpu.coefficientSlots).toBe(8);
+    pass.encode(compute, denseGpu, pass.bindBuffers(slots(cDense, denseGpu.coefficientSlots), vertices));
+    pass.encode(compute, sparseGpu, pass.bindBuffers(slots(cSparse, sparseGpu.coefficientSlots), vertices));
     compute.end();
     device.queue.submit([encoder.finish()]);
     expect(maxAbsDiff(await readFloats(device, vertices, V * 3), want)).toBeLessThan(1e-6);

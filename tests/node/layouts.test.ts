@@ -55,9 +55,10 @@ describe('WGSL struct layouts', () => {
 
   it('BlendParams packs to its WGSL size', () => {
     expect(wgslStructSize(blendShader, 'BlendParams')).toBe(BLEND_PARAMS_BYTES);
-    const bytes = packBlendParams({ rowCount: 13380, componentCount: 128 });
+    const bytes = packBlendParams({ rowCount: 13380, coefficientSlots: 128 });
     expect(bytes.byteLength).toBe(BLEND_PARAMS_BYTES);
     expect(Array.from(new Uint32Array(bytes))).toEqual([13380, 128, 0, 0]);
+    expect(() => packBlendParams({ rowCount: 1, coefficientSlots: 7 })).toThrow(/multiple of 4/);
   });
 
   it('FaceNormalsParams packs to its WGSL size', () => {
