@@ -1,4 +1,11 @@
-import { DirectionalLight, MeshStandardNodeMaterial, PerspectiveCamera, Scene, WebGPURenderer } from 'three/webgpu';
+import {
+  DirectionalLight,
+  DirectRenderPipeline,
+  MeshStandardNodeMaterial,
+  PerspectiveCamera,
+  Scene,
+  WebGPURenderer,
+} from 'three/webgpu';
 import { BodyModelGpu } from '../src/gpu/BodyModelGpu';
 import { Kinematics } from '../src/kinematics/Kinematics';
 import type { AtlasModel } from '../src/model/AtlasModel';
@@ -17,6 +24,8 @@ const HEIGHT = 480;
 
 interface Setup {
   renderer: WebGPURenderer;
+  /** Draws as the viewer does: output conversion in the material shaders, no output pass. */
+  pipeline: DirectRenderPipeline;
   scene: Scene;
   camera: PerspectiveCamera;
 }
@@ -34,7 +43,7 @@ async function setupRenderer(device: GPUDevice): Promise<Setup> {
   scene.add(light);
   const camera = new PerspectiveCamera(35, WIDTH / HEIGHT, 0.01, 100);
   camera.position.set(0, 0.9, 3.5);
-  return { renderer, scene, camera };
+  return { renderer, pipeline: new DirectRenderPipeline(renderer), scene, camera };
 }
 
 /** Times whole frames: parameter changes, wasm FK, evaluation, draw, GPU done. */
@@ -43,7 +52,7 @@ async function timeFrames(s: Setup, device: GPUDevice, frames: number, step: () 
   for (let f = -2; f < frames; f++) {
     const t0 = performance.now();
     step();
-    s.renderer.render(s.scene, s.camera);
+    s.pipeline.render(s.scene, s.camera);
     await device.queue.onSubmittedWorkDone();
     if (f >= 0) times.push(performance.now() - t0);
   }
@@ -112,7 +121,7 @@ export async function benchBody(device: GPUDevice, frames: number): Promise<Benc
     const bodyBytes = await countBufferBytes(device, () => {
       body = Body.createGpu(model, shared, source, s.renderer, kinematics, material, level as LevelName);
       s.scene.add(body);
-      s.renderer.render(s.scene, s.camera);
+      s.pipeline.render(s.scene, s.camera);
     });
     if (!body) throw new Error('no body');
     const b: Body = body;

@@ -1,5 +1,12 @@
 import * as THREE from 'three';
-import { DirectionalLight, MeshStandardNodeMaterial, PerspectiveCamera, Scene, WebGPURenderer } from 'three/webgpu';
+import {
+  DirectionalLight,
+  DirectRenderPipeline,
+  MeshStandardNodeMaterial,
+  PerspectiveCamera,
+  Scene,
+  WebGPURenderer,
+} from 'three/webgpu';
 import { BodyEvaluator } from '../src/gpu/BodyEvaluator';
 import { BodyModelGpu } from '../src/gpu/BodyModelGpu';
 import { StageTimer } from '../src/gpu/StageTimer';
@@ -32,7 +39,7 @@ async function frameFloors(device: GPUDevice, frames: number): Promise<BenchRow[
     if (f >= 0) wait.push(performance.now() - t0);
   }
   rows.push({ label: 'empty submit + onSubmittedWorkDone', medianMs: median(wait), runs: frames });
-  for (const api of ['webgl', 'webgpu'] as const) {
+  for (const api of ['webgl', 'webgpu', 'webgpu-direct'] as const) {
     const canvas = document.createElement('canvas');
     canvas.width = WIDTH;
     canvas.height = HEIGHT;
@@ -54,19 +61,21 @@ async function frameFloors(device: GPUDevice, frames: number): Promise<BenchRow[
     } else {
       const renderer = new WebGPURenderer({ canvas, device, antialias: false });
       await renderer.init();
+      const pipeline = api === 'webgpu-direct' ? new DirectRenderPipeline(renderer) : renderer;
       for (let f = -2; f < frames; f++) {
         const t0 = performance.now();
-        renderer.render(scene, camera);
+        pipeline.render(scene, camera);
         await device.queue.onSubmittedWorkDone();
         if (f >= 0) times.push(performance.now() - t0);
       }
       renderer.dispose();
     }
-    rows.push({
-      label: `empty scene frame, ${api === 'webgl' ? 'WebGLRenderer' : 'WebGPURenderer'}`,
-      medianMs: median(times),
-      runs: frames,
-    });
+    const what = {
+      webgl: 'WebGLRenderer',
+      webgpu: 'WebGPURenderer (output pass)',
+      'webgpu-direct': 'WebGPURenderer, DirectRenderPipeline',
+    }[api];
+    rows.push({ label: `empty scene frame, ${what}`, medianMs: median(times), runs: frames });
   }
   return rows;
 }
@@ -90,32 +99,34 @@ async function drawTimes(
   const camera = new PerspectiveCamera(35, WIDTH / HEIGHT, 0.01, 100);
   camera.position.set(0, 0.9, 3.5);
   const rows: BenchRow[] = [];
+  const pipelines = { 'output pass': renderer, DirectRenderPipeline: new DirectRenderPipeline(renderer) };
   for (const level of LEVEL_NAMES) {
     const body = make(renderer, level);
     scene.add(body);
-    const wall: number[] = [];
-    const gpu: number[] = [];
-    for (let f = -2; f < frames; f++) {
-      const t0 = performance.now();
-      renderer.render(scene, camera);
-      await device.queue.onSubmittedWorkDone();
-      const t1 = performance.now();
-      const ms = await renderer.resolveTimestampsAsync('render');
-      if (f >= 0) {
-        wall.push(t1 - t0);
-        if (ms !== undefined) gpu.push(ms);
+    for (const [name, pipeline] of Object.entries(pipelines)) {
+      const wall: number[] = [];
+      const gpu: number[] = [];
+      for (let f = -2; f < frames; f++) {
+        const t0 = performance.now();
+        pipeline.render(scene, camera);
+        await device.queue.onSubmittedWorkDone();
+        const t1 = performance.now();
+        const ms = await renderer.resolveTimestampsAsync('render');
+        if (f >= 0) {
+          wall.push(t1 - t0);
+          if (ms !== undefined) gpu.push(ms);
+        }
       }
+      rows.push({
+        label: `draw only, ${name} (${level})`,
+        vertices: shared.level(level).topology.renderCount,
+        medianMs: median(wall),
+        ...(gpu.length ? { gpuMedianMs: median(gpu) } : {}),
+        runs: frames,
+      });
     }
     scene.remove(body);
     body.dispose();
-    const vertices = shared.level(level).topology.renderCount;
-    rows.push({
-      label: `draw only, render pass (${level})`,
-      vertices,
-      medianMs: median(wall),
-      ...(gpu.length ? { gpuMedianMs: median(gpu) } : {}),
-      runs: frames,
-    });
   }
   renderer.dispose();
   return rows;
@@ -200,8 +211,9 @@ export async function benchBodyStages(device: GPUDevice, frames: number): Promis
     name: 'body-stages',
     method:
       'GPU time per evaluation stage (timestamp queries around one compute pass per stage, median), wall time of a ' +
-      "pose-only evaluation without drawing, GPU time of the body's render pass (three.js trackTimestamp), and whole " +
-      `frames of an empty ${WIDTH}×${HEIGHT} scene in WebGLRenderer (readPixels) and WebGPURenderer (onSubmittedWorkDone).`,
+      "pose-only evaluation without drawing, GPU time of the body's render passes (three.js trackTimestamp) with " +
+      "three.js's default output pass and with DirectRenderPipeline, and whole frames of an empty " +
+      `${WIDTH}×${HEIGHT} scene in WebGLRenderer (readPixels) and WebGPURenderer (onSubmittedWorkDone).`,
     rows,
   };
 }

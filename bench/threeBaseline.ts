@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { MeshStandardNodeMaterial, WebGPURenderer } from 'three/webgpu';
+import { DirectRenderPipeline, MeshStandardNodeMaterial, WebGPURenderer } from 'three/webgpu';
 import { makeRandom } from '../tests/support/syntheticSkin';
 import { type BenchRow, median } from './types';
 
@@ -135,12 +135,14 @@ export async function benchThreeBaseline(mesh: BaselineMesh, device: GPUDevice, 
     canvas.height = 480;
     const renderer = new WebGPURenderer({ canvas, device, antialias: false });
     await renderer.init();
+    // As the body side draws: the colour-space conversion in the material shaders, as WebGL does it.
+    const pipeline = new DirectRenderPipeline(renderer);
     const s = buildScene(mesh, 'webgpu');
     const times: number[] = [];
     for (let f = -2; f < frames; f++) {
       const t0 = performance.now();
       animate(s, f);
-      renderer.render(s.scene, s.camera);
+      pipeline.render(s.scene, s.camera);
       await device.queue.onSubmittedWorkDone();
       if (f >= 0) times.push(performance.now() - t0);
     }

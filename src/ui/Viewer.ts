@@ -4,6 +4,7 @@ import {
   CircleGeometry,
   Color,
   DirectionalLight,
+  DirectRenderPipeline,
   HemisphereLight,
   Mesh,
   MeshStandardNodeMaterial,
@@ -29,12 +30,19 @@ export class Viewer {
   /** Perspective camera, metres. */
   readonly camera = new PerspectiveCamera(35, 1, 0.01, 100);
   private readonly controls: OrbitControls;
+  /** Draws on WebGPU with the colour-space conversion in the material shaders; `null` on WebGL. */
+  private readonly pipeline: DirectRenderPipeline | null;
   private readonly floor: Mesh;
   private readonly resizeObserver: ResizeObserver | null;
 
   private constructor(renderer: WebGPURenderer, canvas: HTMLCanvasElement, device: GPUDevice | null) {
     this.renderer = renderer;
     this.device = device;
+    // three.js's default path renders into a half-float target and converts it to the canvas in a
+    // full-screen pass each frame; converting in the material shaders instead, as WebGLRenderer does,
+    // spares that pass (nothing here samples the framebuffer). On the WebGL backend that path would
+    // lose MSAA, so it keeps the default.
+    this.pipeline = device ? new DirectRenderPipeline(renderer) : null;
     this.scene.background = new Color(0x1d2026);
     this.scene.add(new HemisphereLight(0xf4f0ea, 0x3a3430, 1.4));
     const key = new DirectionalLight(0xffffff, 2.2);
@@ -109,13 +117,19 @@ export class Viewer {
 
   /** Starts redrawing every animation frame. */
   start(): void {
-    this.renderer.setAnimationLoop(() => this.renderer.render(this.scene, this.camera));
+    this.renderer.setAnimationLoop(() => this.draw());
   }
 
   /** Draws one frame now and waits until the GPU has finished it. */
   async renderFrame(): Promise<void> {
-    this.renderer.render(this.scene, this.camera);
+    this.draw();
     if (this.device) await this.device.queue.onSubmittedWorkDone();
+  }
+
+  /** Draws the scene once, on the WebGPU backend without three.js's output pass. */
+  draw(): void {
+    if (this.pipeline) this.pipeline.render(this.scene, this.camera);
+    else this.renderer.render(this.scene, this.camera);
   }
 
   /** Stops drawing and frees the renderer. */
@@ -123,6 +137,7 @@ export class Viewer {
     this.renderer.setAnimationLoop(null);
     this.resizeObserver?.disconnect();
     this.controls.dispose();
+    this.pipeline?.dispose();
     this.renderer.dispose();
   }
 }
