@@ -22,7 +22,8 @@ import { type BenchFact, type BenchRow, type BenchSuite, median } from './types'
 const WIDTH = 640;
 const HEIGHT = 480;
 
-interface Setup {
+/** A renderer on the bench's canvas with the baseline's scene. */
+export interface Setup {
   renderer: WebGPURenderer;
   /** Draws as the viewer does: output conversion in the material shaders, no output pass. */
   pipeline: DirectRenderPipeline;
@@ -30,12 +31,15 @@ interface Setup {
   camera: PerspectiveCamera;
 }
 
-/** The baseline's scene: one directional light, the same camera, canvas and material. */
-async function setupRenderer(device: GPUDevice): Promise<Setup> {
+/**
+ * The baseline's scene: one directional light, the same camera, canvas and material.
+ * @param trackTimestamp whether three.js times its render passes (`renderer.resolveTimestampsAsync`)
+ */
+export async function setupRenderer(device: GPUDevice, trackTimestamp = false): Promise<Setup> {
   const canvas = document.createElement('canvas');
   canvas.width = WIDTH;
   canvas.height = HEIGHT;
-  const renderer = new WebGPURenderer({ canvas, device, antialias: false });
+  const renderer = new WebGPURenderer({ canvas, device, antialias: false, trackTimestamp });
   await renderer.init();
   const scene = new Scene();
   const light = new DirectionalLight(0xffffff, 2);

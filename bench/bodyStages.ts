@@ -1,12 +1,5 @@
 import * as THREE from 'three';
-import {
-  DirectionalLight,
-  DirectRenderPipeline,
-  MeshStandardNodeMaterial,
-  PerspectiveCamera,
-  Scene,
-  WebGPURenderer,
-} from 'three/webgpu';
+import { DirectRenderPipeline, MeshStandardNodeMaterial, WebGPURenderer } from 'three/webgpu';
 import { BodyEvaluator } from '../src/gpu/BodyEvaluator';
 import { BodyModelGpu } from '../src/gpu/BodyModelGpu';
 import { StageTimer } from '../src/gpu/StageTimer';
@@ -16,6 +9,7 @@ import { loadModel } from '../src/model/loadModel';
 import { LEVEL_NAMES, type LevelName } from '../src/model/lod';
 import { Body } from '../src/scene/Body';
 import { makeRandom } from '../tests/support/syntheticSkin';
+import { setupRenderer } from './body';
 import { type BenchRow, type BenchSuite, median } from './types';
 
 const WIDTH = 640;
@@ -87,19 +81,9 @@ async function drawTimes(
   shared: BodyModelGpu,
   make: (renderer: WebGPURenderer, level: LevelName) => Body,
 ): Promise<BenchRow[]> {
-  const canvas = document.createElement('canvas');
-  canvas.width = WIDTH;
-  canvas.height = HEIGHT;
-  const renderer = new WebGPURenderer({ canvas, device, antialias: false, trackTimestamp: true });
-  await renderer.init();
-  const scene = new Scene();
-  const light = new DirectionalLight(0xffffff, 2);
-  light.position.set(1, 2, 3);
-  scene.add(light);
-  const camera = new PerspectiveCamera(35, WIDTH / HEIGHT, 0.01, 100);
-  camera.position.set(0, 0.9, 3.5);
+  const { renderer, pipeline: direct, scene, camera } = await setupRenderer(device, true);
   const rows: BenchRow[] = [];
-  const pipelines = { 'output pass': renderer, DirectRenderPipeline: new DirectRenderPipeline(renderer) };
+  const pipelines = { 'output pass': renderer, DirectRenderPipeline: direct };
   for (const level of LEVEL_NAMES) {
     const body = make(renderer, level);
     scene.add(body);

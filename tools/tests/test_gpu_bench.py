@@ -1,0 +1,58 @@
+"""tools/gpu_bench: the viewer's WGSL kernels run by wgpu-native (SwiftShader's Vulkan here, the
+card's on a GPU machine) against the float64 formulas, and its port of the viewer's level data."""
+import json
+
+import numpy as np
+import pytest
+
+from tools.gpu_bench.levels import build_levels, corrective_tables, refine_uv_quads, render_vertices
+
+
+def test_render_vertices_split_only_where_uvs_differ(model):
+    levels = build_levels(model, "high")
+    for level in levels:
+        r = level.render_vertices
+        assert len(r) >= level.vertex_count and np.array_equal(np.unique(r), np.arange(level.vertex_count))
+    # The base level's split, directly: one render vertex per distinct (vertex, uv) corner.
+    quads, uvq = model.t["mesh.faces"], model.t["mesh.faceUvs"]
+    assert len(levels[0].render_vertices) == len({(int(v), int(u)) for v, u in zip(quads.ravel(), uvq.ravel())})
+
+
+def test_refined_uvs_share_an_edge_midpoint_only_across_a_shared_uv_edge():
+    # Two quads sharing the edge 1-2 in uv space too, a third meeting them across a seam.
+    uvq = np.array([[0, 1, 2, 3], [1, 4, 5, 2], [6, 7, 8, 9]])
+    fine, count = refine_uv_quads(uvq, 10)
+    mids = fine.reshape(3, 4, 4)[:, :, 1]
+    assert mids[0, 1] == mids[1, 3]  # edge 1→2 of face 0 and 2→1 of face 1
+    assert len(set(mids.ravel())) == 11 and count == 10 + 11 + 3
+    assert len(render_vertices(np.arange(12).reshape(3, 4), uvq, 10)) == 12
+
+
+def test_corrective_tables_keep_every_entry_once():
+    start = np.array([0, 3, 5])
+    vertices = np.array([4, 1, 7, 1, 4])
+    p = np.arange(5 * 3 * 2, dtype=float)
+    touched, entry_start, entries, padded = corrective_tables(start, vertices, p, 2, 4)
+    assert touched.tolist() == [1, 4, 7] and entry_start.tolist() == [0, 2, 4, 5]
+    assert sorted(map(tuple, entries.tolist())) == [(0, 0), (1, 0), (2, 0), (3, 1), (4, 1)]
+    assert np.all(vertices[entries[:, 0]] == np.repeat(touched, np.diff(entry_start)))
+    assert padded.shape == (5, 3, 4) and np.all(padded[:, :, 2:] == 0) and padded[1, 2, 1] == p[11]
+
+
+def test_wgsl_kernels_match_the_formulas_and_are_timed(tmp_path):
+    from tools.gpu_bench.__main__ import main
+    from tools.gpu_bench.pipeline import Gpu
+
+    try:
+        Gpu()
+    except RuntimeError as e:
+        pytest.skip(str(e))
+    out = tmp_path / "figures.json"
+    assert main(["--levels", "base,high", "--runs", "2", "--out", str(out)]) == 0
+    figures = json.loads(out.read_text())
+    for name, entry in figures["levels"].items():
+        assert entry["maxPositionError"] < 1e-4 and entry["maxNormalError"] < 1e-4
+        full, pose = entry["full"]["stagesGpuMs"], entry["pose-only"]["stagesGpuMs"]
+        assert {"surface", "expressions", "correctives", "skin"} <= set(full)
+        assert "surface" not in pose and ("subdivide-high" in pose) == (name == "high")
+        assert all(ms > 0 for ms in [*full.values(), *pose.values(), entry["full"]["wallMs"]])
