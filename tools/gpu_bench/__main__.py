@@ -1,6 +1,7 @@
 """python -m tools.gpu_bench: the viewer's WGSL evaluation timed outside the browser (wgpu-native),
 for machines with a GPU but no Chromium. Per level: GPU ms of every stage (timestamp queries, one
-compute pass per stage), GPU and wall ms of a full and of a pose-only update, and the result checked
+compute pass per stage); of a full and of a pose-only update, the GPU ms from the first pass's start
+to the last one's end and the wall ms from the upload to the queue being done; and the result checked
 against the float64 formulas. Prints a table; --out writes the figures as JSON.
 
   python -m tools.gpu_bench                       every level, 20 runs
@@ -50,9 +51,9 @@ def random_parameters(rng, shared, full):
 
 def time_updates(gpu, body, rng, full, runs, timed):
     """Median ms of `runs` updates (after 2 warm-ups): wall time from upload to the queue being done,
-    and with `timed` the GPU ms per stage from timestamp queries."""
+    and with `timed` the GPU ms per stage and of the whole update from timestamp queries."""
     timer = Timer(gpu.device) if timed else None
-    wall, stages = [], []
+    wall, stages, spans = [], [], []
     for r in range(-2, runs):
         params = random_parameters(rng, body.shared, full)
         t0 = time.perf_counter()
@@ -65,13 +66,14 @@ def time_updates(gpu, body, rng, full, runs, timed):
         gpu.wait()
         t1 = time.perf_counter()
         if timer:
-            times = timer.read()
+            times, span = timer.read()
             if r >= 0:
                 stages.append(times)
+                spans.append(span)
         if r >= 0:
             wall.append((t1 - t0) * 1e3)
     medians = {label: float(np.median([s[label] for s in stages])) for label in (stages[0] if stages else {})}
-    return float(np.median(wall)), medians
+    return float(np.median(wall)), medians, float(np.median(spans)) if spans else None
 
 
 def check(model, levels, gpu, shared, name, rng):
@@ -112,13 +114,13 @@ def main(argv=None):
         body = Body(shared, name)
         entry = {"vertices": body.top.vertex_count, "renderVertices": body.render_count}
         for kind, full in (("full", True), ("pose-only", False)):
-            _, stages = time_updates(gpu, body, rng, full, args.runs, gpu.timestamps)
-            wall, _ = time_updates(gpu, body, rng, full, args.runs, False)
-            total = sum(stages.values()) if stages else None
-            entry[kind] = {"wallMs": wall, "gpuMs": total, "stagesGpuMs": stages}
+            _, stages, span = time_updates(gpu, body, rng, full, args.runs, gpu.timestamps)
+            wall, _, _ = time_updates(gpu, body, rng, full, args.runs, False)
+            entry[kind] = {"wallMs": wall, "gpuSpanMs": span, "stagesGpuMs": stages}
             for label, ms in stages.items():
                 print(f"{name:6} {kind:10} {label:22} {ms:9.4f} {'':>9}")
-            print(f"{name:6} {kind:10} {'total':22} {total if total is not None else float('nan'):9.4f} {wall:9.4f}")
+            shown = span if span is not None else float("nan")
+            print(f"{name:6} {kind:10} {'whole update':22} {shown:9.4f} {wall:9.4f}")
         entry["maxPositionError"], entry["maxNormalError"] = check(model, levels, gpu, shared, name, rng)
         print(f"{name:6} check: max |GPU − float64| position {entry['maxPositionError']:.2g} m, "
               f"normal {entry['maxNormalError']:.2g} (goal ≤ 1e-4)")

@@ -78,12 +78,14 @@ class Timer:
             encoder.resolve_query_set(self.query_set, 0, 2 * len(self.labels), self.resolved, 0)
 
     def read(self):
-        """Each label's GPU ms since the last read; wgpu reports timestamps in nanoseconds."""
+        """Each label's GPU ms since the last read, and the span from the first pass's start to the
+        last one's end (gaps between passes included); wgpu reports timestamps in nanoseconds."""
         labels, self.labels = self.labels, []
         if not labels:
-            return {}
+            return {}, 0.0
         ticks = np.frombuffer(self.device.queue.read_buffer(self.resolved, 0, 16 * len(labels)), dtype=np.uint64)
-        return {label: float(ticks[2 * i + 1] - ticks[2 * i]) / 1e6 for i, label in enumerate(labels)}
+        stages = {label: float(ticks[2 * i + 1] - ticks[2 * i]) / 1e6 for i, label in enumerate(labels)}
+        return stages, float(ticks[-1] - ticks[0]) / 1e6
 
 
 class Gpu:

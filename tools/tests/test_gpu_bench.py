@@ -56,3 +56,4 @@ def test_wgsl_kernels_match_the_formulas_and_are_timed(tmp_path):
         assert {"surface", "expressions", "correctives", "skin"} <= set(full)
         assert "surface" not in pose and ("subdivide-high" in pose) == (name == "high")
         assert all(ms > 0 for ms in [*full.values(), *pose.values(), entry["full"]["wallMs"]])
+        assert entry["full"]["gpuSpanMs"] >= sum(full.values()) * 0.999
