@@ -194,9 +194,10 @@ export async function benchBodyStages(device: GPUDevice, frames: number): Promis
   return {
     name: 'body-stages',
     method:
-      'GPU time per evaluation stage (timestamp queries around one compute pass per stage, median), wall time of a ' +
-      "pose-only evaluation without drawing, GPU time of the body's render passes (three.js trackTimestamp) with " +
-      "three.js's default output pass and with DirectRenderPipeline, and whole frames of an empty " +
+      'GPU time per evaluation stage (timestamp queries around one compute pass per stage, median; stage rows give ' +
+      'it in both columns), wall time of a pose-only evaluation without drawing (its GPU figure: the sum of the ' +
+      "stages' medians), GPU time of the body's render passes (three.js trackTimestamp) with three.js's default " +
+      'output pass and with DirectRenderPipeline, and whole frames of an empty ' +
       `${WIDTH}×${HEIGHT} scene in WebGLRenderer (readPixels) and WebGPURenderer (onSubmittedWorkDone).`,
     rows,
   };

@@ -1,4 +1,4 @@
-// Adds a linear blend shape basis to the vertices it touches (paper eq. 1 terms B^s, B^f, B^p):
+// Adds a linear blend shape basis to the vertices it touches (paper eq. 1 terms B^s and B^f):
 // out_{rows[k]} += Σ_n c_n · basis_n[k]. A dense basis lists every vertex in `rows`; a sparse one
 // (expressions: the face only) lists its own. Rows are distinct, so threads never write the same
 // vertex. One invocation per row.

@@ -7,6 +7,10 @@ against, computed by the numpy reference from the committed default model:
                                           poses inside its joint limits)
   tests/fixtures/model/subdivision.json   Catmull-Clark stencils, faces, UVs and LOD skin
                                           weights (small meshes in full, the template sampled)
+  tests/fixtures/model/levels.json        what the GPU kernels read per level (tools/gpu_bench's
+                                          port of the viewer's level data): render vertices, faces
+                                          around vertices and sorted skin joints as sha256, sorted
+                                          skin weights sampled
 
 Usage: ``tools/.venv/bin/python -m tools.make_fixtures``. Deterministic (fixed seed)."""
 import hashlib
@@ -18,6 +22,7 @@ import numpy as np
 from tools.atlas_ref import forward as fw
 from tools.atlas_ref.io import load_model
 from tools.atlas_ref.subdivision import edge_table, lod_skin, lod_stencil, subdivide, subdivide_uvs
+from tools.gpu_bench.levels import build_levels
 
 REPO = Path(__file__).resolve().parent.parent
 MODEL_DIR = REPO / "public" / "models" / "default"
@@ -123,6 +128,23 @@ def template_lod_fixture(model, rng):
     return out
 
 
+def levels_fixture(model, rng):
+    """Per level up to `high` (at `ultra` exact weight ties may sort either way between float32 and
+    float64 blends): counts, sha256 of the uint32/uint8 arrays as little-endian bytes, weights sampled."""
+    def sha(array):
+        return hashlib.sha256(np.ascontiguousarray(array).astype(array.dtype.newbyteorder("<")).tobytes()).hexdigest()
+    out = []
+    for level in build_levels(model, "high"):
+        sample = np.sort(rng.choice(level.vertex_count, 256, replace=False))
+        out.append({
+            "name": level.name, "vertexCount": level.vertex_count, "renderCount": len(level.render_vertices),
+            "renderVerticesSha256": sha(level.render_vertices), "faceOffsetsSha256": sha(level.face_offsets),
+            "vertexFacesSha256": sha(level.vertex_faces), "sortedJointsSha256": sha(level.joints),
+            "sampleVertices": sample.tolist(), "sampleSortedWeights": level.weights[sample].tolist(),
+        })
+    return {"levels": out}
+
+
 def main():
     model = load_model(MODEL_DIR)
     rng = np.random.default_rng(SEED)
@@ -137,7 +159,8 @@ def main():
     strip_f = np.array([[0, 1, 4, 3], [1, 2, 5, 4]])
     subdivision = {**header, "meshes": [small_mesh_fixture("cube", cube_v, cube_f), small_mesh_fixture("strip", strip_v, strip_f)],
                    "template": template_lod_fixture(model, rng)}
-    for name, data in (("forward.json", forward), ("subdivision.json", subdivision)):
+    levels = {**header, **levels_fixture(model, rng)}
+    for name, data in (("forward.json", forward), ("subdivision.json", subdivision), ("levels.json", levels)):
         text = json.dumps(data, separators=(",", ":")) + "\n"
         (OUT / name).write_text(text)
         print(f"{OUT / name}: {len(text):,} bytes, sha256 {hashlib.sha256(text.encode()).hexdigest()[:16]}")

@@ -85,7 +85,8 @@ export class CorrectivePass {
   }
 
   /**
-   * Binds one body's `[G,C]` MLP outputs, its `[V,3]` expressed rest shape and its `[V,3]` output.
+   * Binds one body's MLP outputs (`[G,C4]`, as {@link CorrectivePass.padOutputs} lays them out), its
+   * `[V,3]` expressed rest shape and its `[V,3]` output.
    * @returns bind groups 1 and 2
    */
   bindBuffers(h: GPUBuffer, expressed: GPUBuffer, corrected: GPUBuffer): [GPUBindGroup, GPUBindGroup] {

@@ -45,7 +45,8 @@ def random_parameters(rng, shared, full):
     }
     if full:
         params["surface"] = rng.uniform(-1, 1, size=shared.blends["surface"][0])
-        params["expressions"] = rng.uniform(0, 1, size=shared.blends["expressions"][0])
+        expressions = shared.blends.get("expressions")
+        params["expressions"] = rng.uniform(0, 1, size=expressions[0] if expressions else 0)
     return params
 
 

@@ -8,15 +8,26 @@ cd "$(dirname "$0")/../.."
 OUT="${OUT:-/tmp/gpu-bench-out}"
 mkdir -p "$OUT"
 if ! python3 -c "import ctypes; ctypes.CDLL('libvulkan.so.1')" 2>/dev/null; then
+  if ! ls .gl/*.deb >/dev/null 2>&1; then
+    echo "no Vulkan loader here and none carried: run tools/gpu_bench/fetch_device_deps.sh, carry .gl" >&2
+    exit 1
+  fi
   for f in .gl/*.deb; do dpkg -x "$f" /; done
   ldconfig
 fi
-if [ -z "${VK_DRIVER_FILES:-}" ] && [ -f /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json ] &&
-  ! ls /usr/share/vulkan/icd.d/nvidia* >/dev/null 2>&1; then
-  export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+nvidia_icd=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
+if [ -z "${VK_DRIVER_FILES:-}${VK_ICD_FILENAMES:-}" ] && [ -f "$nvidia_icd" ] &&
+  ! ls /usr/share/vulkan/icd.d/nvidia* /etc/vulkan/icd.d/nvidia* >/dev/null 2>&1; then
+  # VK_ICD_FILENAMES for loaders older than 1.3.234, which ignore VK_DRIVER_FILES.
+  export VK_DRIVER_FILES="$nvidia_icd" VK_ICD_FILENAMES="$nvidia_icd"
 fi
-python3 -m pip install -q --no-index --no-deps --target /tmp/gpu-bench-py \
-  .device/wheels/wgpu-*.whl .device/wheels/rendercanvas-*.whl .device/wheels/pycparser-*.whl \
-  "$(python3 -c 'import sys; print(".device/wheels/cffi-2.1.1-cp%d%d-" % sys.version_info[:2])')"*.whl
+cffi=$(python3 -c 'import sys; print(".device/wheels/cffi-2.1.1-cp%d%d-" % sys.version_info[:2])')
+if ! ls "$cffi"*.whl >/dev/null 2>&1 || ! ls .device/wheels/wgpu-*.whl >/dev/null 2>&1; then
+  echo "no wgpu/cffi wheels for $(python3 --version) in .device/wheels: run fetch_device_deps.sh, carry .device" >&2
+  exit 1
+fi
+rm -rf /tmp/gpu-bench-py
+python3 -m pip install -q --no-index --no-deps --no-compile --target /tmp/gpu-bench-py \
+  .device/wheels/wgpu-*.whl .device/wheels/rendercanvas-*.whl .device/wheels/pycparser-*.whl "$cffi"*.whl
 nvidia-smi -L >"$OUT/card.txt" 2>&1 || true
 PYTHONPATH="/tmp/gpu-bench-py:$PWD" python3 -m tools.gpu_bench --runs 50 --out "$OUT/gpu-bench.json"

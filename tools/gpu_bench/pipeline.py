@@ -69,6 +69,8 @@ class Timer:
         self.labels = []
 
     def writes(self, label):
+        if len(self.labels) >= self.query_set.count // 2:
+            raise RuntimeError(f"Timer: more than {self.query_set.count // 2} passes")
         i = len(self.labels)
         self.labels.append(label)
         return {"query_set": self.query_set, "beginning_of_pass_write_index": 2 * i, "end_of_pass_write_index": 2 * i + 1}
@@ -83,7 +85,8 @@ class Timer:
         labels, self.labels = self.labels, []
         if not labels:
             return {}, 0.0
-        ticks = np.frombuffer(self.device.queue.read_buffer(self.resolved, 0, 16 * len(labels)), dtype=np.uint64)
+        raw = np.frombuffer(self.device.queue.read_buffer(self.resolved, 0, 16 * len(labels)), dtype=np.uint64)
+        ticks = raw.astype(np.int64)  # a timestamp out of order then reads negative instead of wrapping
         stages = {label: float(ticks[2 * i + 1] - ticks[2 * i]) / 1e6 for i, label in enumerate(labels)}
         return stages, float(ticks[-1] - ticks[0]) / 1e6
 
@@ -135,23 +138,27 @@ class SharedModel:
         self.joint_count = len(t["skeleton.parents"])
         self.template = gpu.upload(t["template.vertices"].astype(np.float32))
         self.blends = {}
-        for name, basis, rows in (("surface", t["shape.basis"], np.arange(self.vertex_count)),
-                                  ("expressions", t["expression.basis"], t["expression.vertexIndices"])):
+        bases = [("surface", t["shape.basis"], np.arange(self.vertex_count))]
+        if "expression.basis" in t:
+            bases.append(("expressions", t["expression.basis"], t["expression.vertexIndices"]))
+        for name, basis, rows in bases:
             n = basis.shape[0]
             slots = (n + 3) // 4 * 4
             self.blends[name] = (n, slots, len(rows), gpu.kernels["blend_add"].bind(0, [
                 gpu.upload(vertex_major_basis(basis, slots)), gpu.upload(rows.astype(np.uint32)),
                 gpu.uniform(len(rows), slots)]))
-        pc = model.meta["learned"]["poseCorrectives"]
-        self.groups, self.width = pc["groups"], pc["outputWidth"]
+        pc = model.meta.get("learned", {}).get("poseCorrectives")
+        self.groups, self.width = (pc["groups"], pc["outputWidth"]) if pc else (0, 0)
         self.padded = (self.width + 3) // 4 * 4
-        touched, start, entries, p = corrective_tables(
-            t["poseCorrectives.groupVertexStart"], t["poseCorrectives.groupVertices"], t["poseCorrectives.P"],
-            self.width, self.padded)
-        self.touched = len(touched)
-        self.correctives = gpu.kernels["corrective_add"].bind(0, [
-            gpu.upload(touched), gpu.upload(start), gpu.upload(entries), gpu.upload(p),
-            gpu.uniform(len(touched), self.padded)])
+        self.touched, self.correctives = 0, None
+        if pc:
+            touched, start, entries, p = corrective_tables(
+                t["poseCorrectives.groupVertexStart"], t["poseCorrectives.groupVertices"], t["poseCorrectives.P"],
+                self.width, self.padded)
+            self.touched = len(touched)
+            self.correctives = gpu.kernels["corrective_add"].bind(0, [
+                gpu.upload(touched), gpu.upload(start), gpu.upload(entries), gpu.upload(p),
+                gpu.uniform(len(touched), self.padded)])
         self.levels = {}
         for level in levels:
             stencil = None
@@ -179,7 +186,7 @@ class Body:
         top = chain[-1][0]
         self.render_count = len(top.render_vertices)
         self.surface = gpu.empty(shared.blends["surface"][1])
-        self.expression = gpu.empty(shared.blends["expressions"][1])
+        self.expression = gpu.empty(shared.blends["expressions"][1]) if "expressions" in shared.blends else None
         self.transforms = gpu.empty(16 * shared.joint_count)
         self.h = gpu.empty(shared.groups * shared.padded)
         self.identity, self.expressed, self.corrected = gpu.empty(3 * v), gpu.empty(3 * v), gpu.empty(3 * v)
@@ -194,9 +201,9 @@ class Body:
             "surface": [shared.blends["surface"][3], k["blend_add"].bind(1, [self.surface]),
                         k["blend_add"].bind(2, [self.identity])],
             "expressions": [shared.blends["expressions"][3], k["blend_add"].bind(1, [self.expression]),
-                            k["blend_add"].bind(2, [self.expressed])],
+                            k["blend_add"].bind(2, [self.expressed])] if self.expression else None,
             "correctives": [shared.correctives, k["corrective_add"].bind(1, [self.h, self.expressed]),
-                            k["corrective_add"].bind(2, [self.corrected])],
+                            k["corrective_add"].bind(2, [self.corrected])] if shared.correctives else None,
             "skin": [skin, k["skin_lbs"].bind(1, [rests[-1], self.transforms]), k["skin_lbs"].bind(2, [self.skinned])],
             "faces": [faces, k["face_normals"].bind(1, [self.skinned]), k["face_normals"].bind(2, [face_normals])],
             "gather": [gather, k["quad_normals"].bind(1, [self.skinned, face_normals]),
@@ -207,38 +214,50 @@ class Body:
     def set(self, surface=None, expressions=None, transforms=None, h=None):
         """Uploads parameters: β^s [N_s], β^f [N_f], G [J,4,4] column-major, MLP outputs h [G,C]."""
         q, s = self.shared.gpu.device.queue, self.shared
+
+        def padded(values, slots):
+            # Shorter arrays leave the rest at zero, as BodyEvaluator's do; the slots past N stay zero.
+            out = np.zeros(slots, dtype=np.float32)
+            out[: len(values)] = values
+            return out.tobytes()
+
         if surface is not None:
-            q.write_buffer(self.surface, 0, np.asarray(surface, dtype=np.float32).tobytes())
-        if expressions is not None:
-            q.write_buffer(self.expression, 0, np.asarray(expressions, dtype=np.float32).tobytes())
+            q.write_buffer(self.surface, 0, padded(surface, s.blends["surface"][1]))
+        if expressions is not None and self.expression is not None:
+            q.write_buffer(self.expression, 0, padded(expressions, s.blends["expressions"][1]))
         if transforms is not None:
             q.write_buffer(self.transforms, 0, np.asarray(transforms, dtype=np.float32).tobytes())
-        if h is not None:
-            padded = np.zeros((s.groups, s.padded), dtype=np.float32)
-            padded[:, : s.width] = np.asarray(h, dtype=np.float32).reshape(s.groups, s.width)
-            q.write_buffer(self.h, 0, padded.tobytes())
+        if h is not None and s.groups:
+            rows = np.zeros((s.groups, s.padded), dtype=np.float32)
+            rows[:, : s.width] = np.asarray(h, dtype=np.float32).reshape(s.groups, s.width)
+            q.write_buffer(self.h, 0, rows.tobytes())
 
     def encode(self, encoder, full, timer=None):
         """Records a full update (surface, expressions, then the pose stages) or a pose-only one."""
         s, k, nbytes = self.shared, self.shared.gpu.kernels, 12 * self.shared.vertex_count
 
-        def stage(label, kernel, groups, invocations):
+        def stage(label, *dispatches):
             compute = encoder.begin_compute_pass(timestamp_writes=timer.writes(label) if timer else None)
-            k[kernel].dispatch(compute, groups, invocations)
+            for kernel, groups, invocations in dispatches:
+                k[kernel].dispatch(compute, groups, invocations)
             compute.end()
 
+        b = self.bindings
         if full:
             encoder.copy_buffer_to_buffer(s.template, 0, self.identity, 0, nbytes)
-            stage("surface", "blend_add", self.bindings["surface"], s.blends["surface"][2])
+            stage("surface", ("blend_add", b["surface"], s.blends["surface"][2]))
             encoder.copy_buffer_to_buffer(self.identity, 0, self.expressed, 0, nbytes)
-            stage("expressions", "blend_add", self.bindings["expressions"], s.blends["expressions"][2])
+            if b["expressions"]:
+                stage("expressions", ("blend_add", b["expressions"], s.blends["expressions"][2]))
         encoder.copy_buffer_to_buffer(self.expressed, 0, self.corrected, 0, nbytes)
-        stage("correctives", "corrective_add", self.bindings["correctives"], s.touched)
+        if b["correctives"]:
+            stage("correctives", ("corrective_add", b["correctives"], s.touched))
         for name, rows, stencil, coarse, fine in self.subdivisions:
-            stage(f"subdivide-{name}", "subdivide", [stencil, coarse, fine], rows)
-        stage("skin", "skin_lbs", self.bindings["skin"], self.top.vertex_count)
-        stage("normals (faces)", "face_normals", self.bindings["faces"], len(self.top.quads))
-        stage("normals (vertices)", "quad_normals", self.bindings["gather"], self.render_count)
+            stage(f"subdivide-{name}", ("subdivide", [stencil, coarse, fine], rows))
+        stage("skin", ("skin_lbs", b["skin"], self.top.vertex_count))
+        # One pass for both normals kernels, as BodyEvaluator records them.
+        stage("normals", ("face_normals", b["faces"], len(self.top.quads)),
+              ("quad_normals", b["gather"], self.render_count))
 
     def read(self):
         """The drawn [R,3] positions and normals, read back (checks only)."""

@@ -10,7 +10,10 @@ def rest_shape(model, surface, expressions, h):
     """X̃ = X̄ + Σ β^s S + Σ β^f F + Σ_j P_j h_j at the base level, [V,3]."""
     t = model.t
     x = t["template.vertices"] + np.tensordot(surface, t["shape.basis"][: len(surface)], axes=1)
-    x[t["expression.vertexIndices"]] += np.tensordot(expressions, t["expression.basis"], axes=1)
+    if "expression.basis" in t:
+        x[t["expression.vertexIndices"]] += np.tensordot(expressions, t["expression.basis"][: len(expressions)], axes=1)
+    if "poseCorrectives.P" not in t:
+        return x
     start, vertices = t["poseCorrectives.groupVertexStart"], t["poseCorrectives.groupVertices"]
     groups = np.repeat(np.arange(len(start) - 1), np.diff(start))
     p = t["poseCorrectives.P"].reshape(len(vertices), 3, -1)

@@ -10,6 +10,7 @@ from tools.make_fixtures import OUT, column_major
 
 FORWARD = OUT / "forward.json"
 SUBDIVISION = OUT / "subdivision.json"
+LEVELS = OUT / "levels.json"
 
 
 def _load(path):
@@ -19,7 +20,7 @@ def _load(path):
 
 
 def test_fixtures_were_made_from_the_committed_model(model):
-    for path in (FORWARD, SUBDIVISION):
+    for path in (FORWARD, SUBDIVISION, LEVELS):
         assert _load(path)["modelFiles"] == {k: v["sha256"] for k, v in model.meta["files"].items()}
 
 
@@ -51,3 +52,16 @@ def test_subdivision_fixture_reproduces(model):
         assert children[:8].tolist() == lod["firstChildren"]
         for row in lod["rows"]:
             assert stencil[row["row"]].indices.tolist() == row["cols"]
+
+
+def test_levels_fixture_reproduces(model):
+    from tools.gpu_bench.levels import build_levels
+    from tools.make_fixtures import levels_fixture
+
+    fresh = levels_fixture(model, np.random.default_rng(0))["levels"]
+    stored = _load(LEVELS)["levels"]
+    keys = ("name", "vertexCount", "renderCount", "renderVerticesSha256", "faceOffsetsSha256", "vertexFacesSha256",
+            "sortedJointsSha256")
+    assert [{k: lv[k] for k in keys} for lv in fresh] == [{k: lv[k] for k in keys} for lv in stored]
+    for level, data in zip(build_levels(model, "high"), stored):
+        assert np.abs(level.weights[data["sampleVertices"]] - np.array(data["sampleSortedWeights"])).max() == 0

@@ -5,7 +5,23 @@ import json
 import numpy as np
 import pytest
 
-from tools.gpu_bench.levels import build_levels, corrective_tables, refine_uv_quads, render_vertices
+from tools.atlas_ref.io import Model
+from tools.gpu_bench.levels import (
+    build_levels,
+    corrective_tables,
+    refine_uv_quads,
+    render_vertices,
+    vertex_major_basis,
+)
+
+
+def gpu_or_skip():
+    from tools.gpu_bench.pipeline import Gpu
+
+    try:
+        return Gpu()
+    except RuntimeError as e:
+        pytest.skip(str(e))
 
 
 def test_render_vertices_split_only_where_uvs_differ(model):
@@ -39,14 +55,37 @@ def test_corrective_tables_keep_every_entry_once():
     assert padded.shape == (5, 3, 4) and np.all(padded[:, :, 2:] == 0) and padded[1, 2, 1] == p[11]
 
 
+def test_vertex_major_basis_pads_components_to_four():
+    basis = np.arange(7 * 2 * 3, dtype=float).reshape(7, 2, 3)
+    out = vertex_major_basis(basis, 8)
+    assert out.shape == (2, 3, 8) and np.all(out[:, :, 7] == 0)
+    assert out[1, 2, 5] == basis[5, 1, 2]
+
+
+def test_kernels_pad_sizes_that_are_not_multiples_of_four(model):
+    """7 surface and 5 expression components and 6 corrective outputs: every padded path runs."""
+    from tools.gpu_bench.__main__ import check
+    from tools.gpu_bench.pipeline import SharedModel
+
+    gpu = gpu_or_skip()
+    t = dict(model.t)
+    t["shape.basis"] = t["shape.basis"][:7]
+    t["expression.basis"] = t["expression.basis"][:5]
+    t["poseCorrectives.P"] = t["poseCorrectives.P"][:, :, :6]
+    meta = json.loads(json.dumps(model.meta))
+    meta["learned"]["poseCorrectives"]["outputWidth"] = 6
+    small = Model(meta, t)
+    levels = build_levels(small, "base")
+    shared = SharedModel(gpu, small, levels)
+    assert (shared.blends["surface"][1], shared.blends["expressions"][1], shared.padded) == (8, 8, 8)
+    positions, normals = check(small, levels, gpu, shared, "base", np.random.default_rng(3))
+    assert positions < 1e-4 and normals < 1e-4
+
+
 def test_wgsl_kernels_match_the_formulas_and_are_timed(tmp_path):
     from tools.gpu_bench.__main__ import main
-    from tools.gpu_bench.pipeline import Gpu
 
-    try:
-        Gpu()
-    except RuntimeError as e:
-        pytest.skip(str(e))
+    gpu_or_skip()
     out = tmp_path / "figures.json"
     assert main(["--levels", "base,high", "--runs", "2", "--out", str(out)]) == 0
     figures = json.loads(out.read_text())
