@@ -138,6 +138,7 @@ export async function benchBodyStages(device: GPUDevice, frames: number): Promis
     const full: Map<string, number>[] = [];
     const pose: Map<string, number>[] = [];
     const poseWall: number[] = [];
+    const fullWall: number[] = [];
     for (let f = -2; f < frames; f++) {
       for (const poseOnly of [false, true]) {
         if (!poseOnly) {
@@ -159,7 +160,7 @@ export async function benchBodyStages(device: GPUDevice, frames: number): Promis
         const stages = timer ? await timer.read() : new Map<string, number>();
         if (f < 0) continue;
         (poseOnly ? pose : full).push(stages);
-        if (poseOnly) poseWall.push(t1 - t0);
+        (poseOnly ? poseWall : fullWall).push(t1 - t0);
       }
     }
     const vertices = shared.level(level).level.mesh.vertexCount;
@@ -171,16 +172,19 @@ export async function benchBodyStages(device: GPUDevice, frames: number): Promis
         gpuMedianMs: ms,
         runs: frames,
       });
-    const poseStages = medians(pose);
-    let poseGpu = 0;
-    for (const ms of poseStages.values()) poseGpu += ms;
-    rows.push({
-      label: `pose-only evaluation, no draw (${level})`,
-      vertices,
-      medianMs: median(poseWall),
-      ...(timestamps ? { gpuMedianMs: poseGpu } : {}),
-      runs: frames,
-    });
+    const gpuSum = (stages: Map<string, number>) => [...stages.values()].reduce((a, b) => a + b, 0);
+    for (const [kind, wall, stages] of [
+      ['full update', fullWall, full],
+      ['pose-only', poseWall, pose],
+    ] as const) {
+      rows.push({
+        label: `${kind} evaluation, no draw (${level})`,
+        vertices,
+        medianMs: median([...wall]),
+        ...(timestamps ? { gpuMedianMs: gpuSum(medians([...stages])) } : {}),
+        runs: frames,
+      });
+    }
     timer?.destroy();
     evaluator.destroy(true);
   }
@@ -195,8 +199,8 @@ export async function benchBodyStages(device: GPUDevice, frames: number): Promis
     name: 'body-stages',
     method:
       'GPU time per evaluation stage (timestamp queries around one compute pass per stage, median; stage rows give ' +
-      'it in both columns), wall time of a pose-only evaluation without drawing (its GPU figure: the sum of the ' +
-      "stages' medians), GPU time of the body's render passes (three.js trackTimestamp) with three.js's default " +
+      'it in both columns), wall time of a full and of a pose-only evaluation without drawing (GPU: the sum of ' +
+      "the stages' medians), GPU time of the body's render passes (three.js trackTimestamp) with three.js's default " +
       'output pass and with DirectRenderPipeline, and whole frames of an empty ' +
       `${WIDTH}×${HEIGHT} scene in WebGLRenderer (readPixels) and WebGPURenderer (onSubmittedWorkDone).`,
     rows,
