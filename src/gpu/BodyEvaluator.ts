@@ -233,8 +233,13 @@ export class BodyEvaluator {
       throw new Error(`BodyEvaluator: ${values.length} ${what} coefficients, the model has ${count}`);
     for (const v of values)
       if (!Number.isFinite(v)) throw new Error(`BodyEvaluator: ${what} coefficients contain NaN or infinity`);
-    const padded = new Float32Array(count);
-    padded.set(values);
-    this.model.device.queue.writeBuffer(target, 0, padded);
+    // writeBuffer copies at once, so a full-length array (the MLP outputs every pose) goes as it is;
+    // a shorter one is padded with zeros over what an earlier call wrote.
+    let data = values;
+    if (values.length < count) {
+      data = new Float32Array(count);
+      data.set(values);
+    }
+    this.model.device.queue.writeBuffer(target, 0, data as Float32Array<ArrayBuffer>);
   }
 }

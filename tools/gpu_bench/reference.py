@@ -3,15 +3,15 @@ eq. 1 (blend shapes and pose correctives), the subdivision stencils, LBS with 8 
 area-weighted quad normals."""
 import numpy as np
 
+from tools.atlas_ref import forward as fw
 from tools.gpu_bench.levels import LEVEL_NAMES
 
 
 def rest_shape(model, surface, expressions, h):
-    """X̃ = X̄ + Σ β^s S + Σ β^f F + Σ_j P_j h_j at the base level, [V,3]."""
+    """X̃ = X̄ + Σ β^s S + Σ β^f F + Σ_j P_j h_j at the base level, [V,3], with the MLP outputs h
+    [G,C] given (the GPU takes them from the wasm MLP stage, so they are an input here too)."""
+    x = fw.rest_vertices(model, surface, expressions)
     t = model.t
-    x = t["template.vertices"] + np.tensordot(surface, t["shape.basis"][: len(surface)], axes=1)
-    if "expression.basis" in t:
-        x[t["expression.vertexIndices"]] += np.tensordot(expressions, t["expression.basis"][: len(expressions)], axes=1)
     if "poseCorrectives.P" not in t:
         return x
     start, vertices = t["poseCorrectives.groupVertexStart"], t["poseCorrectives.groupVertices"]
@@ -22,19 +22,14 @@ def rest_shape(model, surface, expressions, h):
 
 
 def posed(model, levels, level_name, surface, expressions, transforms, h):
-    """Skinned positions per render vertex of ``level_name``, [R,3]."""
+    """Skinned positions per render vertex of ``level_name``, [R,3]; ``transforms`` [J,16] column-major."""
     x = rest_shape(model, surface, expressions, h)
     chain = levels[: LEVEL_NAMES.index(level_name) + 1]
     for level in chain[1:]:
         x = level.stencil @ x
     top = chain[-1]
-    m = transforms.reshape(-1, 4, 4).transpose(0, 2, 1)  # column-major [J,4,4] → row-major matrices
-    homogeneous = np.concatenate([x, np.ones((len(x), 1))], axis=1)
-    out = np.zeros_like(x)
-    for k in range(top.weights.shape[1]):
-        moved = np.einsum("vab,vb->va", m[top.joints[:, k]], homogeneous)[:, :3]
-        out += top.weights[:, k, None] * moved
-    return out[top.render_vertices]
+    matrices = transforms.reshape(-1, 4, 4).transpose(0, 2, 1)
+    return fw.linear_blend_skinning(x, top.joints, top.weights.astype(np.float64), matrices)[top.render_vertices]
 
 
 def normals(level, render_positions):
