@@ -168,7 +168,6 @@ export async function benchBodyStages(device: GPUDevice, frames: number): Promis
       rows.push({
         label: `stage ${label}, full update (${level})`,
         vertices,
-        medianMs: ms,
         gpuMedianMs: ms,
         runs: frames,
       });
@@ -198,8 +197,8 @@ export async function benchBodyStages(device: GPUDevice, frames: number): Promis
   return {
     name: 'body-stages',
     method:
-      'GPU time per evaluation stage (timestamp queries around one compute pass per stage, median; stage rows give ' +
-      'it in both columns), wall time of a full and of a pose-only evaluation without drawing (GPU: the sum of ' +
+      'GPU time per evaluation stage (timestamp queries around one compute pass per stage, median; a stage has no wall ' +
+      'time of its own, so its rows give GPU time only), wall time of a full and of a pose-only evaluation without drawing (GPU: the sum of ' +
       "the stages' medians), GPU time of the body's render passes (three.js trackTimestamp) with three.js's default " +
       'output pass and with DirectRenderPipeline, and whole frames of an empty ' +
       `${WIDTH}×${HEIGHT} scene in WebGLRenderer (readPixels) and WebGPURenderer (onSubmittedWorkDone).`,

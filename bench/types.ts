@@ -4,8 +4,12 @@ export interface BenchRow {
   label: string;
   /** Vertex count, where it applies. */
   vertices?: number;
-  /** Median wall time per evaluation (submit to GPU done, or one CPU call), ms. */
-  medianMs: number;
+  /**
+   * Median wall time per evaluation (submit to GPU done, or one CPU call), ms. Absent where the row has
+   * no wall time of its own, e.g. one stage among several in a single submit (its GPU time is then in
+   * {@link gpuMedianMs} alone).
+   */
+  medianMs?: number;
   /** Median GPU time from timestamp queries, ms, where the adapter has `timestamp-query`. */
   gpuMedianMs?: number;
   /** Repetitions behind the medians. */
