@@ -1,8 +1,8 @@
 /**
  * The GPU path against the CPU reference evaluator (wasm) on the default model, for random surface,
- * expression, skeleton, attribute and pose parameters: positions per drawn vertex within 1e-4 m, and
- * the normals pass against the literal formula. The base and high levels run here; `npm run bench`
- * repeats the check at every level.
+ * expression, skeleton, attribute and pose parameters, at every level: positions per drawn vertex,
+ * and the normals pass against the literal formula. The bounds are what f32 arithmetic gives here,
+ * so that a precision loss in any stage (e.g. a basis stored as f16: 1.8e-5 m) fails.
  */
 import { describe, expect, it } from 'vitest';
 import { requestGpuDevice } from '../../src/gpu/requestGpuDevice';
@@ -11,17 +11,26 @@ import { loadModel } from '../../src/model/loadModel';
 import type { LevelName } from '../../src/model/lod';
 import { compareGpuWithCpu } from '../support/compareGpuCpu';
 
+// Measured on SwiftShader, default model (positions / normals): base 5.4e-7 m / 4.7e-7,
+// high 3.6e-7 m / 4.6e-7, ultra 4.2e-7 m / 5.5e-7; about 10x margin.
+const POSITION_BOUND = 4e-6;
+const NORMAL_BOUND = 5e-6;
+
 describe('GPU evaluation against the CPU reference evaluator, default model', () => {
-  it.each(['base', 'high'] as LevelName[])('agrees within 1e-4 m at the %s level', async (level) => {
+  it.each([
+    ['base', 11],
+    ['high', 12],
+    ['ultra', 13],
+  ] as [LevelName, number][])('agrees within 4e-6 m and normals within 5e-6 at the %s level', async (level, seed) => {
     const got = await requestGpuDevice();
     if (!got.ok) throw new Error(got.message);
     const model = await loadModel(new URL('/models/default/model.json', location.href));
     const kinematics = await Kinematics.load();
     // Where the model has pose correctives they take part (their sparse stage runs in WGSL).
-    const diff = await compareGpuWithCpu(got.device, model, kinematics, level, level === 'base' ? 11 : 12);
+    const diff = await compareGpuWithCpu(got.device, model, kinematics, level, seed);
     expect(diff.renderVertices).toBeGreaterThan(model.counts.V);
-    expect(diff.positions).toBeLessThan(1e-4);
-    expect(diff.normals).toBeLessThan(1e-4);
+    expect(diff.positions).toBeLessThan(POSITION_BOUND);
+    expect(diff.normals).toBeLessThan(NORMAL_BOUND);
     got.device.destroy();
   });
 });
