@@ -46,6 +46,7 @@ export class BodyEvaluator {
     skin: [GPUBindGroup, GPUBindGroup];
     normals: NormalsBindings;
   };
+  private recorded: string[] = [];
   private shapeDirty = true;
   private expressionDirty = true;
   private poseDirty = true;
@@ -128,6 +129,16 @@ export class BodyEvaluator {
     return this.levels[this.levels.length - 1].topology.renderCount;
   }
 
+  /**
+   * The stages the last {@link BodyEvaluator.encode} recorded, in order, by the labels its passes
+   * carry (and a {@link StageTimer} reports): `surface`, `expressions`, `correctives`,
+   * `subdivide-<level>`, `skin`, `normals`; e.g. `['skin', 'normals']` after a pose-only change of a
+   * model without correctives. Empty where that call had nothing to record.
+   */
+  get lastStages(): readonly string[] {
+    return this.recorded;
+  }
+
   /** Whether {@link BodyEvaluator.encode} has work to record. */
   get dirty(): boolean {
     return this.shapeDirty || this.expressionDirty || this.poseDirty || this.correctiveDirty;
@@ -175,10 +186,12 @@ export class BodyEvaluator {
    * @param timer where given, times every pass (benchmarks); call its `resolve` before `finish()`
    */
   encode(encoder: GPUCommandEncoder, timer?: StageTimer): boolean {
+    this.recorded = [];
     if (!this.dirty) return false;
     const m = this.model;
     const bytes = m.vertexCount * 12;
     const stage = (label: string, record: (pass: GPUComputePassEncoder) => void) => {
+      this.recorded.push(label);
       const pass = encoder.beginComputePass({ label: `body/${label}`, timestampWrites: timer?.writes(label) });
       record(pass);
       pass.end();

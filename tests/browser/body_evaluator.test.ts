@@ -1,48 +1,27 @@
+/**
+ * One body's chain on the GPU against the literal formulas on the CPU, on a small synthetic model
+ * (no correctives) at every level, after each kind of change: which stages each update records, and
+ * that a pose or expression change reuses what the GPU kept, shown by overwriting the model's
+ * template on the GPU in between.
+ */
 import { describe, expect, it } from 'vitest';
 import { BodyEvaluator } from '../../src/gpu/BodyEvaluator';
 import { BodyModelGpu } from '../../src/gpu/BodyModelGpu';
 import { requestGpuDevice } from '../../src/gpu/requestGpuDevice';
-import { buildDetailLevels, type LevelName } from '../../src/model/lod';
-import { readFloats } from '../support/gpuReadback';
-import { referenceQuadNormals, referenceSubdivide } from '../support/meshFixtures';
+import { LEVEL_NAMES, type LevelName } from '../../src/model/lod';
+import { evaluateOnGpu, fillOnGpu, referenceBody, subdivisionStages } from '../support/referenceBody';
 import { makeSyntheticModel } from '../support/syntheticModel';
-import { makeRandom, makeSkinProblem, maxAbsDiff, referenceSkin } from '../support/syntheticSkin';
+import { makeRandom, makeSkinProblem, maxAbsDiff } from '../support/syntheticSkin';
 
-/** The whole chain on the CPU from the literal formulas, for comparison. */
-function referenceBody(
-  source: ReturnType<typeof makeSyntheticModel>,
-  level: LevelName,
-  surface: Float32Array,
-  expressions: Float32Array,
-  transforms: Float32Array,
-) {
-  const V = source.template.length / 3;
-  const rest = Float32Array.from(source.template);
-  for (let n = 0; n < surface.length; n++)
-    for (let i = 0; i < V * 3; i++) rest[i] += surface[n] * source.surface.basis[n * V * 3 + i];
-  const ex = source.expressions;
-  if (ex) {
-    const K = ex.rows.length;
-    for (let n = 0; n < expressions.length; n++) {
-      for (let k = 0; k < K; k++)
-        for (let a = 0; a < 3; a++) rest[ex.rows[k] * 3 + a] += expressions[n] * ex.basis[(n * K + k) * 3 + a];
-    }
-  }
-  const levels = buildDetailLevels(source.baseMesh, source.influences, level);
-  let positions = rest;
-  for (const l of levels.slice(1))
-    if (l.stencil) positions = Float32Array.from(referenceSubdivide(l.stencil, positions));
-  const top = levels[levels.length - 1];
-  const skinned = Float32Array.from(referenceSkin({ rest: positions, ...top.influences, transforms }));
-  const normals = referenceQuadNormals(skinned, top.mesh.quads);
-  const expand = (a: ArrayLike<number>) =>
-    Float64Array.from(Array.from(top.render.renderVertices).flatMap((v) => [a[v * 3], a[v * 3 + 1], a[v * 3 + 2]]));
-  return { positions: expand(skinned), normals: expand(normals) };
-}
+// Measured on SwiftShader, worst over the updates below: positions 1.8e-7 m at every level; normals
+// (against the literal normals of the literal positions, so tiny faces amplify f32 differences)
+// 1.2e-6 at base, 4.2e-6 at high, 8.9e-6 at ultra. About 10x margin on each.
+const POSITION_BOUND = 1.5e-6;
+const NORMAL_BOUND: Record<LevelName, number> = { base: 1e-5, high: 4e-5, ultra: 8e-5 };
 
 describe('BodyEvaluator in Chromium', () => {
-  it.each(['base', 'high'] as LevelName[])(
-    'matches the CPU chain at the %s level, and redoes only what changed',
+  it.each([...LEVEL_NAMES] as LevelName[])(
+    'matches the CPU chain within 1.5e-6 m at the %s level and records only the stages downstream of a change',
     async (level) => {
       const got = await requestGpuDevice();
       if (!got.ok) throw new Error(got.message);
@@ -50,38 +29,51 @@ describe('BodyEvaluator in Chromium', () => {
       const model = new BodyModelGpu(got.device, source);
       const body = new BodyEvaluator(model, level, GPUBufferUsage.COPY_SRC);
       const rnd = makeRandom(17);
-      const surface = Float32Array.from({ length: 6 }, () => rnd() * 2 - 1);
-      const expressions = Float32Array.from({ length: 3 }, () => rnd());
+      let surface = Float32Array.from({ length: 6 }, () => rnd() * 2 - 1);
+      let expressions = Float32Array.from({ length: 3 }, () => rnd());
       let transforms = makeSkinProblem(1, 5, 4).transforms;
+      const subdivide = subdivisionStages(level);
+      const check = async (stages: string[], what: string) => {
+        const gpu = await evaluateOnGpu(body);
+        expect(body.lastStages, what).toEqual(stages);
+        const want = referenceBody(source, level, surface, expressions, transforms);
+        expect(maxAbsDiff(gpu.positions, want.positions), what).toBeLessThan(POSITION_BOUND);
+        expect(maxAbsDiff(gpu.normals, want.normals), what).toBeLessThan(NORMAL_BOUND[level]);
+      };
+
       body.setSurface(surface);
       body.setExpressions(expressions);
       body.setSkinTransforms(transforms);
-      const run = async () => {
-        const encoder = got.device.createCommandEncoder();
-        body.encode(encoder);
-        got.device.queue.submit([encoder.finish()]);
-        return {
-          positions: await readFloats(got.device, body.positions, body.renderCount * 3),
-          normals: await readFloats(got.device, body.normals, body.renderCount * 3),
-        };
-      };
-      let gpu = await run();
-      let want = referenceBody(source, level, surface, expressions, transforms);
-      expect(maxAbsDiff(gpu.positions, want.positions)).toBeLessThan(1e-5);
-      expect(maxAbsDiff(gpu.normals, want.normals)).toBeLessThan(1e-4);
+      await check(['surface', 'expressions', ...subdivide, 'skin', 'normals'], 'first evaluation');
       expect(body.dirty).toBe(false);
+      expect(body.encode(got.device.createCommandEncoder())).toBe(false);
+      expect(body.lastStages).toEqual([]);
 
-      // A new pose only: still right, from the kept rest shape.
+      surface = Float32Array.from({ length: 6 }, () => rnd() * 2 - 1);
+      body.setSurface(surface);
+      await check(['surface', 'expressions', ...subdivide, 'skin', 'normals'], 'surface change');
+
+      // From here on the template on the GPU is garbage: only a stage that rereads it can go wrong.
+      fillOnGpu(got.device, model.template, 1e3);
       transforms = makeSkinProblem(1, 5, 9).transforms;
       body.setSkinTransforms(transforms);
-      gpu = await run();
-      want = referenceBody(source, level, surface, expressions, transforms);
-      expect(maxAbsDiff(gpu.positions, want.positions)).toBeLessThan(1e-5);
+      await check(['skin', 'normals'], 'pose change, from the kept rest shape');
+
+      expressions = Float32Array.from({ length: 3 }, () => rnd());
+      body.setExpressions(expressions);
+      await check(['expressions', ...subdivide, 'skin', 'normals'], 'expression change, from the kept identity');
+
+      // The surface stage starts from the template again, so it now gives the garbage back.
+      body.setSurface(surface);
+      const gpu = await evaluateOnGpu(body);
+      const want = referenceBody(source, level, surface, expressions, transforms);
+      expect(maxAbsDiff(gpu.positions, want.positions)).toBeGreaterThan(100);
 
       expect(() => body.setSurface(new Float32Array([Number.NaN]))).toThrow(/NaN/);
       expect(() => body.setSurface(new Float32Array(7))).toThrow(/has 6/);
       body.destroy(true);
       model.destroy();
+      got.device.destroy();
     },
   );
 });

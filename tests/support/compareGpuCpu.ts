@@ -22,12 +22,15 @@ export interface GpuCpuDifference {
    * CPU evaluator's own normals differ more where tiny faces amplify f32 position differences).
    */
   normals: number;
+  /** The same after a second pose alone, and the stages that update recorded. */
+  poseOnly: { positions: number; normals: number; stages: readonly string[] };
 }
 
 /**
  * Random parameters (64 surface components, every expression, skeleton components, attributes
  * within half their range, a pose), evaluated by the GPU chain (wasm rig → WGSL passes) and by the
- * CPU reference evaluator at `level`. Reads the GPU result back: tests and benchmarks only.
+ * CPU reference evaluator at `level`; then a second random pose alone, evaluated by both again (the
+ * GPU body keeps its rest shape from the first). Reads the GPU result back: tests and benchmarks only.
  */
 export async function compareGpuWithCpu(
   device: GPUDevice,
@@ -40,28 +43,28 @@ export async function compareGpuWithCpu(
   const params = new BodyParameters(model.meta);
   const rnd = makeRandom(seed);
   const uniform = (lo: number, hi: number) => lo + (hi - lo) * rnd();
+  const pose = () => ({
+    rotations: Array.from({ length: params.rotations.length }, () => uniform(-0.4, 0.4)),
+    translation: [uniform(-0.2, 0.2), 0, uniform(-0.2, 0.2)],
+  });
   params.setParams({
     identity: { shape: Array.from({ length: Math.min(64, params.surface.length) }, () => uniform(-2, 2)) },
     skeleton: {
       coefficients: Array.from({ length: params.skeleton.length }, () => uniform(-1.5, 1.5)),
       attributes: model.meta.skeletalAttributes.map((a) => uniform(a.min, a.max) * 0.5),
     },
-    pose: {
-      rotations: Array.from({ length: params.rotations.length }, () => uniform(-0.4, 0.4)),
-      translation: [0.1, 0, -0.2],
-    },
+    pose: pose(),
     expression: Array.from({ length: params.expression.length }, () => uniform(0, 1)),
   });
   const cpu = CpuEvaluator.create(kinematics, source, level);
   const gpuModel = new BodyModelGpu(device, source);
   const body = new BodyEvaluator(gpuModel, level, GPUBufferUsage.COPY_SRC);
   const rig = BodyRig.create(kinematics, source);
-  try {
+  /** Evaluates the current parameters on both sides, the GPU side from what changed since the last call. */
+  const compare = async () => {
     cpu.setParams(params.getParams());
     cpu.evaluate();
     rig.sync(params);
-    body.setSurface(params.surface);
-    body.setExpressions(params.expression);
     body.setSkinTransforms(rig.rig.skinningTransforms);
     const h = rig.correctiveOutputs;
     if (h) body.setCorrectiveOutputs(h);
@@ -88,7 +91,20 @@ export async function compareGpuWithCpu(
     for (let r = 0; r < R; r++) {
       for (let a = 0; a < 3; a++) dn = Math.max(dn, Math.abs(normals[r * 3 + a] - want[map[r] * 3 + a]));
     }
-    return { renderVertices: R, positions: dp, normals: dn };
+    return { renderVertices: R, positions: dp, normals: dn, stages: body.lastStages };
+  };
+  try {
+    body.setSurface(params.surface);
+    body.setExpressions(params.expression);
+    const full = await compare();
+    params.setParams({ pose: pose() });
+    const second = await compare();
+    return {
+      renderVertices: full.renderVertices,
+      positions: full.positions,
+      normals: full.normals,
+      poseOnly: { positions: second.positions, normals: second.normals, stages: second.stages },
+    };
   } finally {
     body.destroy();
     gpuModel.destroy();
