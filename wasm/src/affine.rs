@@ -245,8 +245,9 @@ impl DAffine3 {
 mod tests {
     use super::*;
 
+    /// Measured 2.5e-16 at worst in these tests.
     fn close(a: DVec3, b: DVec3) -> bool {
-        (a - b).length() < 1e-12
+        (a - b).length() < 3e-15
     }
 
     #[test]

@@ -53,8 +53,9 @@ mod tests {
         let mut out = [0.0; 18];
         vertex_normals(&positions, &quads, &mut out);
         let want = [0.0, 3.0 / 10f32.sqrt(), 1.0 / 10f32.sqrt()];
+        // Measured 0; 2e-7 is ~2 f32 steps at 1.
         for c in 0..3 {
-            assert!((out[c] - want[c]).abs() < 1e-6, "{:?}", &out[..3]);
+            assert!((out[c] - want[c]).abs() < 2e-7, "{:?}", &out[..3]);
         }
         assert_eq!(&out[3..6], &[0.0, 0.0, 1.0]);
         assert_eq!(&out[12..15], &[0.0, 1.0, 0.0]);

@@ -184,7 +184,8 @@ mod tests {
         skin_positions(&rest, &joints, &weights, &transforms, &mut out).unwrap();
         let want = skin_positions_literal(&rest, &joints, &weights, &transforms);
         for (a, b) in out.iter().zip(&want) {
-            assert!((a - b).abs() < 1e-5, "{a} vs {b}");
+            // Measured 6.0e-8: another f32 summation order.
+            assert!((a - b).abs() < 6e-7, "{a} vs {b}");
         }
     }
 
@@ -194,6 +195,7 @@ mod tests {
         let transforms: Vec<f32> = (0..5).flat_map(|_| Mat4::IDENTITY.0).collect();
         let mut out = vec![0.0; rest.len()];
         skin_positions(&rest, &joints, &weights, &transforms, &mut out).unwrap();
+        // Measured 1.2e-7: Σ w = 1 only to f32 rounding.
         for (a, b) in out.iter().zip(&rest) {
             assert!((a - b).abs() < 1e-6);
         }

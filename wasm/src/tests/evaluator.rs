@@ -1,12 +1,24 @@
-//! The mesh evaluator against the literal eq. 1–2, the decoupling property, correctives and bad data.
+//! The mesh evaluator against the literal eq. 1–2, correctives and bad data. Bounds are ~10x the
+//! largest difference measured on the synthetic bodies (native build, `cargo test`).
+//!
+//! The decoupling property (the surface never moves a joint) holds by construction, not by
+//! measurement: the joints come from `Rig::update`, which reads only the rig's own inputs (the
+//! template skeleton of `Rig::new`, the skeletal coefficients and attribute offsets, the pose), and a
+//! mesh evaluation borrows the rig read-only. The signatures below are that proof: a surface input to
+//! the joints would have to change one of them, and this module would stop compiling.
 
 use super::literal::{self, Inputs};
 use super::{max_diff, randomize, synthetic_rig};
 use crate::correctives::{Activation, CorrectiveBuffer, CorrectiveSizes, Correctives};
 use crate::error::KinematicsError;
-use crate::mesh::{BufferMut, MeshBuffer, Stages};
-use crate::rig::RigBuffer;
+use crate::mesh::{BufferMut, Mesh, MeshBuffer, Stages};
+use crate::rig::{Rig, RigBuffer};
+use crate::skeleton::Skeleton;
 use crate::synthetic::{self, Lcg};
+
+const _: fn(Skeleton) -> Result<Rig, KinematicsError> = Rig::new;
+const _: fn(&mut Rig) -> Result<usize, KinematicsError> = Rig::update;
+const _: fn(&mut Mesh, &Rig, Option<&Mesh>, Stages) -> Result<(), KinematicsError> = Mesh::evaluate;
 
 fn close(a: &[f32], b: &[f64], tol: f64) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (f64::from(*x) - y).abs() < tol)
@@ -40,40 +52,22 @@ fn evaluation_matches_the_literal_model() {
     let rest = literal::rest_vertices(&m, &shape, &expression);
     let posed = literal::lbs(&m, &literal::skinning(&s, &x), &rest);
     let normals = literal::normals(&posed, &m.faces);
+    // Measured 2.9e-7 m, 4.2e-7 m and 6.4e-6 (f32 against f64).
     assert!(close(mesh.rest_vertices(), &rest, 1e-6));
-    assert!(close(mesh.positions(), &posed, 1e-5));
-    assert!(close(mesh.normals(), &normals, 1e-4));
+    assert!(close(mesh.positions(), &posed, 4e-6));
+    assert!(close(mesh.normals(), &normals, 6e-5));
 }
 
 #[test]
-fn zero_parameters_give_the_template_and_surface_moves_no_joint() {
-    let (s, mut rig) = synthetic_rig(34);
+fn zero_parameters_give_the_template() {
+    let (s, rig) = synthetic_rig(34);
     let m = synthetic::mesh(rig.buffer(RigBuffer::JointPositions), &s.parents, 500, 4, 3, 35);
     let mut mesh = m.to_mesh();
     mesh.evaluate(&rig, None, Stages::SKIN).unwrap();
+    // Measured 2.4e-7 m: Σ w = 1 only to f32 rounding.
     assert!(
         max_diff(mesh.positions(), &m.template) < 1e-6,
         "zero pose, attributes, coefficients"
-    );
-
-    let mut rng = Lcg(36);
-    randomize(&mut rig, RigBuffer::Rotations, 1.0, &mut rng);
-    rig.update().unwrap();
-    let joints = rig.buffer(RigBuffer::JointPositions).to_vec();
-    mesh.evaluate(&rig, None, Stages::SKIN).unwrap();
-    let before = mesh.positions().to_vec();
-    mesh.shape_mut().copy_from_slice(&[2.0, -1.0, 0.5, 3.0]);
-    mesh.expression_mut().copy_from_slice(&[1.0, 1.0, 1.0]);
-    rig.update().unwrap();
-    mesh.evaluate(&rig, None, Stages::SKIN).unwrap();
-    assert_eq!(
-        rig.buffer(RigBuffer::JointPositions),
-        &joints[..],
-        "joints ignore the surface"
-    );
-    assert!(
-        max_diff(mesh.positions(), &before) > 1e-3,
-        "while the surface moves"
     );
 }
 
@@ -107,7 +101,8 @@ fn a_scale_scales_the_skin_of_its_subtree() {
             checked += 1;
             for c in 0..3 {
                 let want = pivot[c] + (before[v * 3 + c] - pivot[c]) * 0.5f32.exp2();
-                assert!((mesh.positions()[v * 3 + c] - want).abs() < 1e-5);
+                // Measured 1.8e-7 m.
+                assert!((mesh.positions()[v * 3 + c] - want).abs() < 2e-6);
             }
         } else if used().all(|j| !rig.skeleton().is_in_subtree(j, hand)) {
             assert_eq!(&mesh.positions()[v * 3..v * 3 + 3], &before[v * 3..v * 3 + 3]);
@@ -158,7 +153,8 @@ fn correctives_follow_the_sparse_mlp_formula() {
     let h = [(-f[0]).max(0.0), (-f[4] - 0.01).max(0.0)];
     let out = 2.0 * h[0] + 3.0 * h[1] + 0.5;
     let want = [m.template[21] + out, m.template[22], m.template[23] - 2.0 * out];
-    assert!(max_diff(&mesh.rest_vertices()[21..24], &want) < 1e-6);
+    // Measured 0 (the same f32 operations); 5e-7 m is 4 f32 steps at 1 m, room for another order.
+    assert!(max_diff(&mesh.rest_vertices()[21..24], &want) < 5e-7);
     assert!(
         max_diff(&mesh.rest_vertices()[24..], &m.template[24..]) == 0.0,
         "other vertices untouched"
@@ -251,8 +247,9 @@ fn finer_levels_subdivide_the_blended_base_then_skin() {
         &literal::rest_vertices(&base, &[1.0, -2.0, 0.5], &[0.3, 0.7]),
     );
     let posed = literal::lbs(&high, &literal::skinning(&s, &x), &rest);
+    // Measured 1.9e-7 m, 5.3e-7 m and 1.5e-5 (f32 against f64).
     assert!(close(high_mesh.rest_vertices(), &rest, 1e-6));
-    assert!(close(high_mesh.positions(), &posed, 1e-5));
+    assert!(close(high_mesh.positions(), &posed, 5e-6));
     assert!(close(
         high_mesh.normals(),
         &literal::normals(&posed, &high.faces),

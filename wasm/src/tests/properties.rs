@@ -1,4 +1,6 @@
 //! The paper's properties of the skeleton (issue 4, item 6) and FK against the literal formula.
+//! The rig computes in f64, so the joint properties hold to f64 rounding; bounds are ~10x the largest
+//! difference measured (`cargo test`, native), f32 outputs within one f32 step of the literal's.
 
 use super::literal::{self, Inputs};
 use super::{max_diff, randomize, synthetic_rig};
@@ -7,6 +9,15 @@ use crate::error::KinematicsError;
 use crate::rig::{LimitMode, Rig, RigBuffer};
 use crate::skeleton::AttributeKind;
 use crate::synthetic::Lcg;
+
+/// Largest |a − b| in units of one f32 step at the larger magnitude (0 where equal).
+fn f32_steps(a: &[f32], b: &[f32]) -> f32 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs() / (x.abs().max(y.abs()) * f32::EPSILON).max(f32::MIN_POSITIVE))
+        .fold(0.0, f32::max)
+}
 
 fn joints(rig: &Rig) -> Vec<DVec3> {
     rig.world.iter().map(|w| w.translation).collect()
@@ -34,12 +45,31 @@ fn fk_matches_the_literal_product_over_the_chain() {
         coefficients: rig.buffer(RigBuffer::SkeletonCoefficients),
         offsets: rig.buffer(RigBuffer::AttributeOffsets),
     };
-    let world = literal::to_cols(&literal::world(&s, &x));
+    let literal_world = literal::world(&s, &x);
+    let mut worst: f64 = 0.0;
+    for (w, l) in rig.world.iter().zip(&literal_world) {
+        let cols = [
+            w.matrix3.x_axis,
+            w.matrix3.y_axis,
+            w.matrix3.z_axis,
+            w.translation,
+        ];
+        for (c, v) in cols.iter().enumerate() {
+            for (r, got) in [v.x, v.y, v.z].into_iter().enumerate() {
+                worst = worst.max((got - l[r][c]).abs());
+            }
+        }
+    }
+    // Measured 4.7e-16 in f64.
+    assert!(worst < 5e-15, "f64 world transforms differ by {worst:e}");
+    let world = literal::to_cols(&literal_world);
     let skinning = literal::to_cols(&literal::skinning(&s, &x));
     let ell: Vec<f32> = literal::attributes(&s, &x).iter().map(|&v| v as f32).collect();
-    assert!(max_diff(rig.buffer(RigBuffer::WorldTransforms), &world) < 1e-5);
-    assert!(max_diff(rig.buffer(RigBuffer::SkinningTransforms), &skinning) < 1e-5);
-    assert!(max_diff(rig.buffer(RigBuffer::Attributes), &ell) < 1e-6);
+    // Measured 0: both round f64 values this close to the same f32; one step where they straddle
+    // a rounding boundary.
+    assert!(f32_steps(rig.buffer(RigBuffer::WorldTransforms), &world) <= 1.0);
+    assert!(f32_steps(rig.buffer(RigBuffer::SkinningTransforms), &skinning) <= 1.0);
+    assert!(f32_steps(rig.buffer(RigBuffer::Attributes), &ell) <= 1.0);
 }
 
 #[test]
@@ -49,11 +79,13 @@ fn zero_pose_and_attributes_give_the_template() {
     let identity: Vec<f32> = (0..g.len())
         .map(|i| if i % 16 % 5 == 0 { 1.0 } else { 0.0 })
         .collect();
-    assert!(max_diff(g, &identity) < 1e-6, "G_j = I at the rest pose");
+    // Measured 4.4e-16: T·T⁻¹ in f64, whose residue f32 keeps at that size.
+    assert!(max_diff(g, &identity) < 5e-15, "G_j = I at the rest pose");
     assert!(rig.buffer(RigBuffer::PoseFeatures).iter().all(|&f| f == 0.0));
     let rest = &rig.skeleton().rest_world_inverse;
     for (w, inv) in rig.world.iter().zip(rest) {
-        assert!((w.translation - inv.inverse().translation).length() < 1e-12);
+        // Measured 3.2e-16 m.
+        assert!((w.translation - inv.inverse().translation).length() < 3e-15);
     }
 }
 
@@ -78,7 +110,8 @@ fn a_scale_scales_exactly_its_subtree_by_two_to_the_sigma() {
             } else {
                 before[j]
             };
-            assert!((after[j] - want).length() < 1e-6, "attribute {a}, joint {j}");
+            // Measured 6.3e-16 m.
+            assert!((after[j] - want).length() < 6e-15, "attribute {a}, joint {j}");
         }
         rig.buffer_mut(RigBuffer::AttributeOffsets)[a] = 0.0;
     }
@@ -98,8 +131,9 @@ fn a_bone_length_moves_exactly_its_joint_and_descendants_rigidly() {
         rig.update().unwrap();
         let after = joints(&rig);
         let shift = after[at.joint] - before[at.joint];
+        // Measured 2.2e-9 m: 0.05 and the direction are f32 inputs.
         assert!(
-            (shift.length() - 0.05).abs() < 1e-6,
+            (shift.length() - 0.05).abs() < 2e-8,
             "unit direction, no scale: moves 5 cm"
         );
         for j in 0..sk.joint_count() {
@@ -108,7 +142,8 @@ fn a_bone_length_moves_exactly_its_joint_and_descendants_rigidly() {
             } else {
                 before[j]
             };
-            assert!((after[j] - want).length() < 1e-6, "attribute {a}, joint {j}");
+            // Measured 3.3e-16 m.
+            assert!((after[j] - want).length() < 3e-15, "attribute {a}, joint {j}");
         }
         rig.buffer_mut(RigBuffer::AttributeOffsets)[a] = 0.0;
     }
@@ -148,9 +183,11 @@ fn left_and_right_attributes_mirror() {
         };
         let left = run(a, &pose);
         let right = run(twin, &pose_m);
+        // Measured 0: negation is exact and sin_cos is odd; 1e-15 m (~5 f64 steps at 1 m) allows
+        // a rounding that is not.
         for (j, &tj) in s.joint_mirror.iter().enumerate() {
             assert!(
-                (right[tj] - mirror(left[j])).length() < 1e-6,
+                (right[tj] - mirror(left[j])).length() < 1e-15,
                 "attribute {a}, joint {j}"
             );
         }
@@ -168,8 +205,9 @@ fn skeleton_components_keep_a_symmetric_body_symmetric() {
     randomize(&mut rig, RigBuffer::SkeletonCoefficients, 2.0, &mut rng);
     rig.update().unwrap();
     let p = joints(&rig);
+    // Measured 0, as for the mirrored attributes above.
     for (j, &t) in s.joint_mirror.iter().enumerate() {
-        assert!((p[t] - mirror(p[j])).length() < 1e-6, "joint {j}");
+        assert!((p[t] - mirror(p[j])).length() < 1e-15, "joint {j}");
     }
 }
 
@@ -183,7 +221,8 @@ fn pose_features_are_the_first_two_columns_minus_identity() {
         let r = literal::euler([0, 1, 2].map(|c| f64::from(theta[j * 3 + c])));
         let want = [r[0][0] - 1.0, r[1][0], r[2][0], r[0][1], r[1][1] - 1.0, r[2][1]];
         for c in 0..6 {
-            assert!((f64::from(f[j * 6 + c]) - want[c]).abs() < 1e-6);
+            // Measured 2.9e-8: the features are f32.
+            assert!((f64::from(f[j * 6 + c]) - want[c]).abs() < 3e-7);
         }
     }
 }
