@@ -92,7 +92,18 @@ export class BodyModelGpu {
     return this.source.template.length / 3;
   }
 
-  /** The level `name` and those before it, built and uploaded on first use. */
+  /**
+   * The levels whose data (stencil, skin weights, topology) is on the device, in the order first
+   * asked for: a level is uploaded once, by the first body that evaluates it, and shared after.
+   */
+  get uploadedLevels(): LevelName[] {
+    return [...this.levels.keys()];
+  }
+
+  /**
+   * The level `name` on the device, uploaded on first use (the CPU levels up to it are built then
+   * too; a `BodyEvaluator` asks for each level up to its own).
+   */
   level(name: LevelName): GpuDetailLevel {
     const cached = this.levels.get(name);
     if (cached) return cached;

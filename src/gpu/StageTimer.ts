@@ -12,6 +12,7 @@ export class StageTimer {
   private readonly resolveBuffer: GPUBuffer;
   private readonly readback: GPUBuffer;
   private labels: string[] = [];
+  private span = 0;
 
   /**
    * @param device a device with `timestamp-query`
@@ -33,6 +34,15 @@ export class StageTimer {
       size: bytes,
       usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST,
     });
+  }
+
+  /**
+   * GPU milliseconds from the first timed pass's start to the last one's end in the round the last
+   * {@link StageTimer.read} returned: the whole update, gaps between passes included, so at least the
+   * sum of the passes' times where they ran one after another (0 before any round).
+   */
+  get spanMs(): number {
+    return this.span;
   }
 
   /** Timestamp writes for the next pass, recorded under `label`. */
@@ -59,6 +69,7 @@ export class StageTimer {
     const labels = this.labels;
     this.labels = [];
     const out = new Map<string, number>();
+    this.span = 0;
     if (!labels.length) return out;
     await this.readback.mapAsync(GPUMapMode.READ, 0, labels.length * 16);
     const t = new BigUint64Array(this.readback.getMappedRange(0, labels.length * 16));
@@ -66,6 +77,7 @@ export class StageTimer {
       const ms = Number(t[2 * i + 1] - t[2 * i]) / 1e6;
       out.set(label, (out.get(label) ?? 0) + ms);
     });
+    this.span = Number(t[2 * labels.length - 1] - t[0]) / 1e6;
     this.readback.unmap();
     return out;
   }
