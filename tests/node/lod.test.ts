@@ -37,7 +37,8 @@ describe('levels of detail', () => {
     for (let r = 0; r < stencil.rowCount; r++) {
       let s = 0;
       for (let i = 0; i < 8; i++) s += fine.weights[r * 8 + i];
-      expect(s).toBeCloseTo(1, 6);
+      // Measured 0 (the stencil's weights are dyadic); one f32 step at 1 allowed.
+      expect(Math.abs(s - 1)).toBeLessThan(1.2e-7);
     }
     // An edge point between rings 1 and 2 (interior) takes half of each.
     const V = mesh.vertexCount;
@@ -50,23 +51,44 @@ describe('levels of detail', () => {
     expect(midEdge).toBeDefined();
   });
 
-  it('keeps the 8 largest weights where more joints contribute', () => {
+  it('keeps the 8 joints of largest blended weight, renormalised, where more joints contribute', () => {
     const { stencil } = catmullClarkStep(strip(3).mesh);
-    // Every coarse vertex gets 8 distinct joints; fine vertices then see up to 24 and keep 8.
+    // Every coarse vertex gets 8 distinct joints of distinct weights; fine vertices then see up to 24.
     const V = stencil.colCount;
     const joints = new Uint8Array(V * 8);
     const weights = new Float32Array(V * 8);
     for (let v = 0; v < V; v++) {
       for (let i = 0; i < 8; i++) {
-        joints[v * 8 + i] = (v * 8 + i) % 30;
-        weights[v * 8 + i] = (i + 1) / 36;
+        joints[v * 8 + i] = (v * 7 + i * 3) % 30;
+        weights[v * 8 + i] = (i + 1 + v / V) / 40;
       }
     }
     const fine = subdivideInfluences(stencil, { joints, weights, jointCount: 30 });
+    let crowded = 0;
+    let worst = 0;
     for (let r = 0; r < stencil.rowCount; r++) {
-      const w = Array.from(fine.weights.subarray(r * 8, r * 8 + 8));
-      expect(w.every((x, i) => i === 0 || x <= w[i - 1])).toBe(true);
+      // The blend, computed here on its own: Σ over the row's coarse vertices of stencil × weight.
+      const blended = new Map<number, number>();
+      for (let k = stencil.rowOffsets[r]; k < stencil.rowOffsets[r + 1]; k++) {
+        const c = stencil.cols[k];
+        for (let i = 0; i < 8; i++) {
+          const j = joints[c * 8 + i];
+          blended.set(j, (blended.get(j) ?? 0) + stencil.weights[k] * weights[c * 8 + i]);
+        }
+      }
+      const ranked = [...blended.entries()].filter(([, w]) => w !== 0).sort((a, b) => b[1] - a[1]);
+      if (ranked.length > 8) crowded++;
+      const want = ranked.slice(0, 8);
+      const total = want.reduce((acc, [, w]) => acc + w, 0);
+      const kept = Array.from(fine.joints.subarray(r * 8, r * 8 + want.length));
+      expect(new Set(kept), `row ${r}`).toEqual(new Set(want.map(([j]) => j)));
+      for (let i = 0; i < want.length; i++) {
+        worst = Math.max(worst, Math.abs(fine.weights[r * 8 + i] - (blended.get(kept[i]) ?? 0) / total));
+      }
     }
+    expect(crowded, 'rows with more than 8 joints').toBeGreaterThan(stencil.rowCount / 2);
+    // Measured 7.4e-9 (f32 rounding of the renormalised weights); 10x margin.
+    expect(worst).toBeLessThan(7e-8);
   });
 
   it('builds base, high and ultra with their own meshes and weights', () => {
