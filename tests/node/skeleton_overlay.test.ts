@@ -1,34 +1,38 @@
 /** The skeleton overlay follows the joints and colours bones by their length change. */
+import { Color } from 'three/webgpu';
 import { describe, expect, it } from 'vitest';
 import { SkeletonOverlay } from '../../src/scene/SkeletonOverlay';
+
+// The overlay's colours as its doc gives them: white (#f2f2f2) unchanged, red (#e0352b) at +25 % and
+// beyond, blue (#2b6de0) at −25 % and beyond.
+const WHITE = 0xf2f2f2;
+const RED = 0xe0352b;
+const BLUE = 0x2b6de0;
 
 describe('SkeletonOverlay', () => {
   // A chain root → 1 → 2, and a branch root → 3, one metre bones.
   const parents = new Int32Array([-1, 0, 1, 0]);
   const rest = new Float32Array([0, 0, 0, 0, 1, 0, 0, 2, 0, 1, 0, 0]);
 
-  it('draws one line per bone from parent to joint, white at rest', () => {
+  it('draws one line per bone from parent to joint, white (#f2f2f2) at rest', () => {
     const o = new SkeletonOverlay(parents, rest);
     const pos = o.geometry.getAttribute('position').array as Float32Array;
     expect(Array.from(pos.subarray(6, 12))).toEqual([0, 1, 0, 0, 2, 0]);
-    for (const j of [1, 2, 3]) {
-      const c = o.boneColor(j);
-      expect(Math.abs(c.r - c.b)).toBeLessThan(1e-6);
-    }
+    for (const j of [1, 2, 3]) expect(o.boneColor(j).getHex(), `bone ${j}`).toBe(WHITE);
   });
 
-  it('reddens a longer bone, blues a shorter one, and leaves unchanged bones white', () => {
+  it('colours ±25 % fully red or blue, ±12.5 % halfway from white, and unchanged bones white', () => {
     const o = new SkeletonOverlay(parents, rest);
     // Bone 1 → 2 is 25 % longer, bone root → 3 is 25 % shorter, root → 1 unchanged.
     o.setJointPositions(new Float32Array([0, 0, 0, 0, 1, 0, 0, 2.25, 0, 0.75, 0, 0]));
-    const longer = o.boneColor(2);
-    const shorter = o.boneColor(3);
-    const same = o.boneColor(1);
-    expect(longer.r).toBeGreaterThan(0.5);
-    expect(longer.b).toBeLessThan(0.5 * longer.r);
-    expect(shorter.b).toBeGreaterThan(2 * shorter.r);
-    expect(Math.abs(same.r - same.b)).toBeLessThan(1e-6);
+    expect(o.boneColor(2).getHex()).toBe(RED);
+    expect(o.boneColor(3).getHex()).toBe(BLUE);
+    expect(o.boneColor(1).getHex()).toBe(WHITE);
     const pos = o.geometry.getAttribute('position').array as Float32Array;
-    expect(pos[10]).toBeCloseTo(2.25, 6);
+    expect(pos[10]).toBe(2.25);
+    o.setJointPositions(new Float32Array([0, 0, 0, 0, 1, 0, 0, 2.125, 0, 0.875, 0, 0]));
+    // Halfway in three.js's working (linear) colour space, as Color.lerp blends.
+    expect(o.boneColor(2).getHex()).toBe(new Color(WHITE).lerp(new Color(RED), 0.5).getHex());
+    expect(o.boneColor(3).getHex()).toBe(new Color(WHITE).lerp(new Color(BLUE), 0.5).getHex());
   });
 });
