@@ -33,14 +33,28 @@ describe('BodyRig', async () => {
     rig.dispose();
   });
 
-  it('clamps to the model limits and says how many values it clamped', () => {
+  it('clamps attributes and angles above or below the model limits to those limits, and counts them', () => {
     const rig = BodyRig.create(kinematics, source);
     const params = new BodyParameters(model.meta);
-    const a = model.meta.skeletalAttributes[0];
-    params.setAttribute(a.name, a.max + 1);
+    const lower = source.rotationMin;
+    const upper = source.rotationMax;
+    if (!lower || !upper) throw new Error('the default model has no joint limits');
     rig.sync(params);
-    expect(rig.clamped).toBeGreaterThanOrEqual(1);
-    expect(rig.rig.attributes[0]).toBeCloseTo(a.max, 6);
+    expect(rig.clamped, 'the zero pose lies within the limits').toBe(0);
+    // The left elbow's bend (Z): one angle past each limit, one attribute past each.
+    const elbow = model.meta.joints.findIndex((j) => j.name === 'lowerarm01.L');
+    const [x, z] = [elbow * 3, elbow * 3 + 2];
+    const [a0, a1] = [model.meta.skeletalAttributes[0], model.meta.skeletalAttributes[1]];
+    params.setJointRotation(elbow, [upper[x] + 0.5, 0, lower[z] - 0.5]);
+    params.setAttribute(a0.name, a0.max + 1);
+    params.setAttribute(a1.name, a1.min - 1);
+    rig.sync(params);
+    expect(rig.clamped).toBe(4);
+    // Clamped to the limits as stored (f32), exactly.
+    expect(rig.rig.effectiveRotations[x]).toBe(upper[x]);
+    expect(rig.rig.effectiveRotations[z]).toBe(lower[z]);
+    expect(rig.rig.attributes[0]).toBe(Math.fround(a0.max));
+    expect(rig.rig.attributes[1]).toBe(Math.fround(a1.min));
     rig.dispose();
   });
 });

@@ -36,25 +36,42 @@ describe('Rig and KeypointEvaluator wrappers', () => {
     expect([rig.jointCount, rig.attributeCount, rig.componentCount]).toEqual([79, 76, 16]);
     expect(rig.parameterCount).toBe(3 * 79 + 3 + 16 + 76);
     const g = rig.skinningTransforms;
-    for (let i = 0; i < g.length; i++) expect(Math.abs(g[i] - ((i % 16) % 5 === 0 ? 1 : 0))).toBeLessThan(1e-6);
+    // Measured 2.2e-16 (f64 rounding left in off-diagonal zeros before the f32 cast); 10x margin.
+    for (let i = 0; i < g.length; i++) expect(Math.abs(g[i] - ((i % 16) % 5 === 0 ? 1 : 0))).toBeLessThan(2.2e-15);
     rig.dispose();
   });
 
-  it('clamps to limits and reports, or rejects in error mode without changing outputs', () => {
+  it('clamps to upper and lower limits and reports, or rejects in error mode without changing outputs', () => {
     const rig = k.createRig(skeleton);
     rig.rotationMax[40] = 0.2;
     rig.rotations[40] = 0.5;
+    rig.rotationMin[41] = -0.3;
+    rig.rotations[41] = -0.7;
+    rig.rotationMin[42] = -0.3;
+    rig.rotations[42] = -0.1;
     rig.attributeMax[3] = 0.01;
     rig.attributeOffsets[3] = 0.05;
-    expect(rig.update()).toBe(2);
-    expect(rig.effectiveRotations[40]).toBeCloseTo(0.2, 6);
-    expect(rig.attributes[3]).toBeCloseTo(0.01, 6);
+    rig.attributeMin[4] = -0.02;
+    rig.attributeOffsets[4] = -0.04;
+    expect(rig.update()).toBe(4);
+    // Clamped to the limits as stored (f32), exactly; a value within its limits is kept.
+    expect(rig.effectiveRotations[40]).toBe(Math.fround(0.2));
+    expect(rig.effectiveRotations[41]).toBe(Math.fround(-0.3));
+    expect(rig.effectiveRotations[42]).toBe(Math.fround(-0.1));
+    expect(rig.attributes[3]).toBe(Math.fround(0.01));
+    expect(rig.attributes[4]).toBe(Math.fround(-0.02));
     const before = rig.worldTransforms.slice();
     rig.setLimitMode('error');
     expect(codeOf(() => rig.update())).toBe(ErrorCode.OutOfRange);
     expect(rig.worldTransforms).toEqual(before);
     rig.rotations[40] = 0.2;
     rig.attributeOffsets[3] = 0.01;
+    expect(
+      codeOf(() => rig.update()),
+      'still below the lower limits',
+    ).toBe(ErrorCode.OutOfRange);
+    rig.rotations[41] = -0.3;
+    rig.attributeOffsets[4] = -0.02;
     expect(rig.update()).toBe(0);
     rig.dispose();
   });
@@ -102,7 +119,7 @@ describe('Rig and KeypointEvaluator wrappers', () => {
     expect(() => rig.update()).toThrow(/after dispose/);
   });
 
-  it('differentiates keypoints on joints and skinned vertices (central differences in f32)', () => {
+  it('differentiates keypoints on joints and skinned vertices within 7e-5 of central differences in f32', () => {
     const evaluator = CpuEvaluator.create(k, toCpuSource(model), 'base');
     const rig: Rig = evaluator.rig;
     for (let i = 0; i < rig.rotations.length; i++) rig.rotations[i] = 0.3 * Math.sin(i);
@@ -136,7 +153,9 @@ describe('Rig and KeypointEvaluator wrappers', () => {
     for (const p of columns) {
       const [buffer, i] = inputs(p);
       const x0 = buffer[i];
-      const h = 2e-3;
+      // f32 rounding of the positions gives ~ulp/h, truncation ~h²: measured worst 1.4e-5 at
+      // h = 2e-3, 7.0e-6 at 4e-3, 5.7e-6 at 8e-3, 2.2e-5 at 1.6e-2.
+      const h = 4e-3;
       const at = (x: number) => {
         buffer[i] = x;
         rig.update();
@@ -148,7 +167,8 @@ describe('Rig and KeypointEvaluator wrappers', () => {
       buffer[i] = x0;
       for (let r = 0; r < kp.count * 3; r++) {
         const fd = (plus[r] - minus[r]) / (Math.fround(x0 + h) - Math.fround(x0 - h));
-        expect(Math.abs(jac[r * P + p] - fd), `column ${p}, row ${r}`).toBeLessThan(2e-3);
+        // Measured worst 7.0e-6 over these columns; 10x margin.
+        expect(Math.abs(jac[r * P + p] - fd), `column ${p}, row ${r}`).toBeLessThan(7e-5);
         if (Math.abs(fd) > 1e-2) moved++;
       }
     }
