@@ -70,19 +70,6 @@ def build_baseline(model, samples, components):
     return mean.reshape(-1, 3), basis.reshape(len(basis), -1, 3), regressor, model.parents
 
 
-def joint_motion_under_shape(model, draws=50):
-    rng = np.random.default_rng(7)
-    worst = 0.0
-    for _ in range(draws):
-        p = fw.identity_params(model)
-        p["skeleton"] = rng.normal(size=p["skeleton"].shape)
-        p["rotations"] = rng.normal(0, 0.3, p["rotations"].shape)
-        before = fw.forward(model, p)["world"]
-        p["shape"] = rng.normal(0, 3.0, p["shape"].shape)
-        worst = max(worst, float(np.abs(fw.forward(model, p)["world"] - before).max()))
-    return worst
-
-
 def skeleton_asymmetry(model):
     world = fw.forward(model, fw.identity_params(model))["world"]
     mirror = np.array([j["mirror"] for j in model.meta["joints"]])
@@ -125,7 +112,6 @@ def main():
     fitted = residual_weights(model.joint_names) > 0
     figures = {
         "evalBodies": len(targets), "fitStride": FIT_STRIDE, "decoupling": table, "curve": curve,
-        "jointMotionUnderShape": joint_motion_under_shape(model),
         "skeletonAsymmetry": skeleton_asymmetry(model),
         "rawRigAsymmetry": float(np.abs(samples["heads"][:bodies].mean(0)[np.array([j["mirror"] for j in model.meta["joints"]])] * [-1, 1, 1]
                                         - samples["heads"][:bodies].mean(0)).max()),

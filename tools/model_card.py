@@ -127,8 +127,9 @@ the same skeleton tree and skin weights.
 ![v2v against components](img/model/components-curve.png)
 
 ### Invariants
-- Joint movement under surface-shape changes: **{f['jointMotionUnderShape']:.1f} m** (largest change of any joint
-  transform over 50 random skeletons and poses, surface coefficients drawn with standard deviation 3).
+- Joint movement under surface-shape changes: **0 by construction**: joints are computed from the template
+  skeleton, the skeletal attributes and the pose only; no surface coefficient enters that computation
+  (`tools/tests/test_model_invariants.py` runs it on a model holding the skeleton alone).
 - Largest left/right asymmetry of the template skeleton: {f['skeletonAsymmetry']:.1e} m (float32 storage). MakeHuman's
   own rig joints on the mean training body are asymmetric by up to {f['rawRigAsymmetry'] * 1e3:.1f} mm; the pipeline
   mirrors the left half onto the right.

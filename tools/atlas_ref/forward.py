@@ -14,6 +14,11 @@ import numpy as np
 
 from tools.atlas_build.rotations import euler_xyz_to_matrix
 
+# What the joints are computed from, besides model.json's skeletalAttributes and the parameters
+# skeleton, attributes, rotations and translation: the template skeleton. No surface tensor.
+SKELETON_TENSORS = ("skeleton.parents", "skeleton.restRotations", "skeleton.restOffsets", "skeleton.basis",
+                    "attributes.joint", "attributes.directions")
+
 
 def identity_params(model):
     """Zero parameters: the template in its rest pose."""
@@ -96,6 +101,17 @@ def forward_kinematics(parents, local):
     return world
 
 
+def joint_transforms(model, skeleton, attributes, rotations, translation):
+    """Joint world transforms T_j(θ, ℓ) and the rest ones T_j(0, 0), both [J,4,4], from the template
+    skeleton (``SKELETON_TENSORS``), the skeletal coefficients [<=16] and attribute edits [A] and the
+    pose only: the surface is no input, so it never moves a joint (paper §3: decoupled by construction)."""
+    ell = skeletal_attributes(model, skeleton, attributes)
+    joints = len(model.parents)
+    rest = local_transforms(model, np.zeros_like(ell), np.zeros((joints, 3)), np.zeros(3))
+    return (forward_kinematics(model.parents, local_transforms(model, ell, rotations, translation)),
+            forward_kinematics(model.parents, rest))
+
+
 def skinning_transforms(world, rest_world):
     """[J,4,4] G_j = T_j · T_j(0)^-1: maps template (rest, unscaled) space to posed space."""
     return world @ np.linalg.inv(rest_world)
@@ -124,10 +140,8 @@ def forward(model, params):
     """Chain the stages. Returns posed vertices [V,3], joint world transforms [J,4,4] and
     skinning transforms [J,4,4]."""
     x_rest = rest_vertices(model, params["shape"], params["expression"]) + pose_correctives(model, params["rotations"])
-    ell = skeletal_attributes(model, params["skeleton"], params["attributes"])
-    joints = len(model.parents)
-    rest_world = forward_kinematics(model.parents, local_transforms(model, np.zeros_like(ell), np.zeros((joints, 3)), np.zeros(3)))
-    world = forward_kinematics(model.parents, local_transforms(model, ell, params["rotations"], params["translation"]))
+    world, rest_world = joint_transforms(model, params["skeleton"], params["attributes"], params["rotations"],
+                                         params["translation"])
     g = skinning_transforms(world, rest_world)
     x = linear_blend_skinning(x_rest, model.t["skin.indices"], model.t["skin.weights"], g)
     return {"vertices": x, "world": world, "skinning": g, "restVertices": x_rest}

@@ -28,15 +28,18 @@ def test_forward_fixture_reproduces(model):
     data = _load(FORWARD)
     subset = np.array(data["vertexIndices"])
     assert {c["name"] for c in data["cases"]} == {"zero", "shape", "skeleton", "pose", "expression", "all"}
+    # Measured 0 (the writer's code, and JSON keeps float64 exactly); 1e-14 m, ~50 float64 steps at
+    # 1 m, leaves room for another BLAS's summation order, not for a changed model or formula.
     for case in data["cases"]:
         p = {k: np.array(v, dtype=np.float64) for k, v in case["params"].items()}
         out = fw.forward(model, p)
-        assert np.abs(column_major(out["world"]) - np.array(case["world"])).max() < 1e-12
-        assert np.abs(column_major(out["skinning"]) - np.array(case["skinning"])).max() < 1e-12
-        assert np.abs(out["vertices"][subset] - np.array(case["vertices"])).max() < 1e-12
+        assert np.abs(column_major(out["world"]) - np.array(case["world"])).max() < 1e-14
+        assert np.abs(column_major(out["skinning"]) - np.array(case["skinning"])).max() < 1e-14
+        assert np.abs(out["restVertices"][subset] - np.array(case["restVertices"])).max() < 1e-14
+        assert np.abs(out["vertices"][subset] - np.array(case["vertices"])).max() < 1e-14
         joints = out["world"][:, :3, 3]
         for name, points in case["keypoints"].items():
-            assert np.abs(fw.keypoints(model, name, joints, out["vertices"]) - np.array(points)).max() < 1e-12
+            assert np.abs(fw.keypoints(model, name, joints, out["vertices"]) - np.array(points)).max() < 1e-14
 
 
 def test_subdivision_fixture_reproduces(model):
@@ -44,7 +47,8 @@ def test_subdivision_fixture_reproduces(model):
     for mesh in data["meshes"]:
         stencil, children = subdivide(np.array(mesh["faces"]), len(mesh["vertices"]))
         assert children.tolist() == mesh["children"]
-        assert np.abs(stencil @ np.array(mesh["vertices"]) - np.array(mesh["subdivided"])).max() < 1e-12
+        # Measured 0, as for forward.json.
+        assert np.abs(stencil @ np.array(mesh["vertices"]) - np.array(mesh["subdivided"])).max() < 1e-14
     faces = model.t["mesh.faces"].astype(np.int64)
     for lod, level in zip(data["template"], (1, 2)):
         stencil, children = lod_stencil(faces, len(model.t["template.vertices"]), level)

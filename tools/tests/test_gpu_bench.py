@@ -13,15 +13,21 @@ from tools.gpu_bench.levels import (
     render_vertices,
     vertex_major_basis,
 )
+from tools.tests.conftest import require
+
+NO_GPU = ("; install Debian's chromium for its SwiftShader Vulkan driver and run with "
+          "VK_ICD_FILENAMES=/usr/lib/chromium/vk_swiftshader_icd.json LD_LIBRARY_PATH=/usr/lib/chromium "
+          "(npm test sets both), or run on a machine with a Vulkan GPU")
 
 
 def gpu_or_skip():
+    """A wgpu device; without one the test skips, or fails under CI (conftest.require)."""
     from tools.gpu_bench.pipeline import Gpu
 
     try:
         return Gpu()
     except RuntimeError as e:
-        pytest.skip(str(e))
+        require(False, f"{e}{NO_GPU}")
 
 
 def test_render_vertices_split_only_where_uvs_differ(model):
@@ -79,7 +85,8 @@ def test_kernels_pad_sizes_that_are_not_multiples_of_four(model):
     shared = SharedModel(gpu, small, levels)
     assert (shared.blends["surface"][1], shared.blends["expressions"][1], shared.padded) == (8, 8, 8)
     positions, normals = check(small, levels, gpu, shared, "base", np.random.default_rng(3))
-    assert positions < 1e-4 and normals < 1e-4
+    # Measured 1.9e-7 m and 4.9e-7 (SwiftShader); gpu_bench's own goal is 1e-4.
+    assert positions < 2e-6 and normals < 5e-6
 
 
 def test_wgsl_kernels_match_the_formulas_and_are_timed(tmp_path):
@@ -90,9 +97,13 @@ def test_wgsl_kernels_match_the_formulas_and_are_timed(tmp_path):
     assert main(["--levels", "base,high", "--runs", "2", "--out", str(out)]) == 0
     figures = json.loads(out.read_text())
     for name, entry in figures["levels"].items():
-        assert entry["maxPositionError"] < 1e-4 and entry["maxNormalError"] < 1e-4
+        # Measured 4.0e-7 m, 5.3e-7 (base) and 3.3e-7 m, 1.2e-6 (high) on SwiftShader; main() itself
+        # exits non-zero only past the goal of 1e-4.
+        assert entry["maxPositionError"] < 4e-6 and entry["maxNormalError"] < 1e-5
         full, pose = entry["full"]["stagesGpuMs"], entry["pose-only"]["stagesGpuMs"]
         assert {"surface", "expressions", "correctives", "skin"} <= set(full)
         assert "surface" not in pose and ("subdivide-high" in pose) == (name == "high")
         assert all(ms > 0 for ms in [*full.values(), *pose.values(), entry["full"]["wallMs"]])
+        # The span holds every stage (measured 0.3 % above their sum); 0.1 % below covers the rounding
+        # of the stage times.
         assert entry["full"]["gpuSpanMs"] >= sum(full.values()) * 0.999

@@ -1,5 +1,6 @@
 """Invariants of the committed model's learned parts (public/models/default): layout, the reference
-corrective term, the ONNX graphs against numpy, limits, hand space, file budget and fixtures."""
+corrective term, the ONNX graphs against numpy, limits, hand space, file budget and fixtures. Bounds
+are ~10x the largest difference measured on the committed model."""
 import hashlib
 import json
 from pathlib import Path
@@ -39,12 +40,13 @@ def test_layout_agrees_with_model_json(model, learned):
 
 
 def test_correctives_vanish_at_rest_and_outside_every_mask(model, learned):
-    assert np.abs(fw.pose_correctives(model, np.zeros((len(model.parents), 3)))).max() < 1e-6
+    # Measured 2.0e-10 m at rest, and a largest offset of 1.9e-2 m in the pose below.
+    assert np.abs(fw.pose_correctives(model, np.zeros((len(model.parents), 3)))).max() < 2e-9
     theta = np.random.default_rng(0).uniform(0.5 * model.t["jointLimits.lower"], 0.5 * model.t["jointLimits.upper"])
     offsets = fw.pose_correctives(model, theta)
     covered = np.zeros(len(offsets), bool)
     covered[model.t["poseCorrectives.groupVertices"].astype(np.int64)] = True
-    assert np.all(offsets[~covered] == 0) and np.abs(offsets[covered]).max() > 1e-4
+    assert np.all(offsets[~covered] == 0) and np.abs(offsets[covered]).max() > 2e-3
 
 
 def test_onnx_graphs_agree_with_numpy(model, learned):
@@ -55,18 +57,20 @@ def test_onnx_graphs_agree_with_numpy(model, learned):
     assert graph.opset_import[0].version >= 17
     tensors = {k: v for k, v in model.t.items() if k.startswith("poseCorrectives.")}
     h = ox.run(graph, {"poseFeatures": feats})["h"]
+    # Measured 8.5e-7 (float32 graph against float64) and 3.0e-7 below.
     assert np.abs(h - reference_mlp(tensors, feats)).max() < 1e-5
     pp = learned["posePrior"]
     enc = ox.run(onnx.load(str(MODEL_DIR / pp["encoder"])), {"features": feats[:, pp["joints"]].reshape(3, -1)})
     assert enc["mean"].shape == (3, pp["latent"])
     dec = ox.run(onnx.load(str(MODEL_DIR / pp["decoder"])), {"latent": enc["mean"]})
     r = dec["rotations"]
-    assert np.abs(np.einsum("nbij,nbik->nbjk", r, r) - np.eye(3)).max() < 1e-5
+    assert np.abs(np.einsum("nbij,nbik->nbjk", r, r) - np.eye(3)).max() < 3e-6
 
 
 def test_joint_limits_are_the_pipelines_and_ordered(model, learned):
     names, mirror = model.joint_names, np.array([j["mirror"] for j in model.meta["joints"]])
     lower, upper = limits.joint_limits(dqs.rest_world(model), names, model.parents, mirror)
+    # Measured 8.7e-8 and 1.2e-7 rad: the model stores them as float32.
     assert np.abs(model.t["jointLimits.lower"] - lower).max() < 1e-6
     assert np.abs(model.t["jointLimits.upper"] - upper).max() < 1e-6
     assert np.all(lower <= upper)
@@ -76,7 +80,8 @@ def test_hand_space(model, learned):
     hp = learned["handPoseSpace"]
     comp = model.t["handPose.components"]
     assert comp.shape == (hp["components"], 6 * len(hp["joints"]))
-    assert np.abs(comp @ comp.T - np.eye(len(comp))).max() < 1e-5
+    # Measured 3.3e-8 (float32 storage).
+    assert np.abs(comp @ comp.T - np.eye(len(comp))).max() < 3e-7
     assert [model.meta["joints"][j]["mirror"] for j in hp["joints"]] == hp["mirrorJoints"]
 
 

@@ -1,4 +1,5 @@
-"""Invariants of the committed default model (counts, symmetry, weights, decoupling)."""
+"""Invariants of the committed default model (counts, symmetry, weights, decoupling). Bounds are ~10x
+the largest difference measured on it; where that is 0, a few float64 steps (2.2e-16 at 1 m)."""
 import hashlib
 import json
 
@@ -6,6 +7,7 @@ import numpy as np
 import pytest
 
 from tools.atlas_ref import forward as fw
+from tools.atlas_ref.io import Model
 from tools.tests.conftest import MODEL_DIR
 
 MIRROR = np.array([-1.0, 1.0, 1.0])
@@ -39,7 +41,8 @@ def test_parents_precede_children(model):
 
 def test_skin_weights_are_a_partition_of_unity(model):
     w, idx = model.t["skin.weights"], model.t["skin.indices"]
-    assert np.all(w >= 0) and np.allclose(w.sum(axis=1), 1.0, atol=1e-6)
+    # Measured 5.1e-8: float32 weights.
+    assert np.all(w >= 0) and np.abs(w.sum(axis=1) - 1.0).max() < 5e-7
     assert idx.max() < len(model.parents)
     assert np.all(np.diff(w, axis=1) <= 0), "influences are sorted by decreasing weight"
     assert np.all(idx[w == 0] == 0), "padding slots point at joint 0"
@@ -58,41 +61,53 @@ def test_template_skeleton_is_left_right_symmetric(model):
     world = fw.forward(model, fw.identity_params(model))["world"]
     mirror = np.array([j["mirror"] for j in model.meta["joints"]])
     m = np.diag(MIRROR)
-    assert np.abs(world[mirror, :3, 3] * MIRROR - world[:, :3, 3]).max() < 1e-6
-    assert np.abs(m @ world[:, :3, :3] @ m - world[mirror, :3, :3]).max() < 1e-5
+    # Measured 0 for both: the build mirrors the left half onto the right before float32 storage.
+    assert np.abs(world[mirror, :3, 3] * MIRROR - world[:, :3, 3]).max() < 1e-15
+    assert np.abs(m @ world[:, :3, :3] @ m - world[mirror, :3, :3]).max() < 1e-15
 
 
 def test_template_mesh_and_bases_are_symmetric(model):
     mirror = model.t["mesh.mirror"].astype(np.int64)
     assert np.all(mirror[mirror] == np.arange(len(mirror)))
     x = model.t["template.vertices"]
-    assert np.abs(x[mirror] * MIRROR - x).max() < 1e-6
+    # Measured 5.4e-18 m (midline vertices a float32 step off x = 0).
+    assert np.abs(x[mirror] * MIRROR - x).max() < 5e-17
     attr_mirror = np.array([a["mirror"] for a in model.meta["skeletalAttributes"]])
     d = model.t["attributes.directions"]
     joint_mirror = np.array([j["mirror"] for j in model.meta["joints"]])
     assert np.all(joint_mirror[model.t["attributes.joint"]] == model.t["attributes.joint"][attr_mirror])
-    assert np.abs(d[attr_mirror] * MIRROR - d).max() < 1e-6
+    # Measured 0.
+    assert np.abs(d[attr_mirror] * MIRROR - d).max() < 1e-15
 
 
 def test_zero_parameters_give_the_template(model):
     out = fw.forward(model, fw.identity_params(model))
-    assert np.abs(out["skinning"] - np.eye(4)).max() < 1e-12
+    # Measured 2.2e-16.
+    assert np.abs(out["skinning"] - np.eye(4)).max() < 2e-15
     x = model.t["template.vertices"]
-    # With G = I, LBS gives (Σ w) x: the only error is the float32 rounding of the weights.
+    # With G = I, LBS gives (Σ w) x: the only error is the float32 rounding of the weights (measured
+    # 3.2e-8 m against this bound of 4.5e-8 m).
     bound = np.abs(model.t["skin.weights"].sum(axis=1) - 1).max() * np.abs(x).max() + 1e-12
     assert np.abs(out["vertices"] - x).max() <= bound
 
 
-def test_surface_shape_moves_no_joint(model):
+def test_joints_are_computed_from_the_template_skeleton_and_pose_only(model):
+    """The surface never moves a joint by construction, shown structurally: the joint stage runs on a
+    model that holds the template skeleton and nothing of the surface, and forward() with random
+    surface, expression and pose coefficients gives exactly its joints. Joints regressed from the
+    surface (the SMPL way) would fail one or the other."""
+    skeleton_only = Model({"skeletalAttributes": model.meta["skeletalAttributes"]},
+                          {k: model.t[k] for k in fw.SKELETON_TENSORS})
     rng = np.random.default_rng(1)
     p = fw.identity_params(model)
     p["rotations"] = rng.normal(0, 0.2, p["rotations"].shape)
+    p["translation"] = rng.normal(0, 0.2, 3)
     p["skeleton"] = rng.normal(size=p["skeleton"].shape)
-    before = fw.forward(model, p)
+    p["attributes"] = rng.normal(0, 0.02, p["attributes"].shape)
     p["shape"] = rng.normal(0, 2.0, p["shape"].shape)
-    after = fw.forward(model, p)
-    assert np.array_equal(before["world"], after["world"])
-    assert not np.allclose(before["vertices"], after["vertices"])
+    p["expression"] = rng.uniform(0, 1, p["expression"].shape)
+    world, _ = fw.joint_transforms(skeleton_only, p["skeleton"], p["attributes"], p["rotations"], p["translation"])
+    assert np.array_equal(fw.forward(model, p)["world"], world)
 
 
 def _joints(model, attributes):
@@ -119,8 +134,9 @@ def test_a_scale_scales_exactly_its_subtree(model, name):
     assert np.array_equal(rest[~inside], scaled[~inside])
     origin = rest[joint, :3, 3]
     expected = origin + 2**0.3 * (rest[inside, :3, 3] - origin)
-    assert np.abs(scaled[inside, :3, 3] - expected).max() < 1e-12
-    assert np.allclose(scaled[inside, :3, :3], 2**0.3 * rest[inside, :3, :3], atol=1e-12)
+    # Measured 2.2e-16 m and 4.4e-16.
+    assert np.abs(scaled[inside, :3, 3] - expected).max() < 2e-15
+    assert np.abs(scaled[inside, :3, :3] - 2**0.3 * rest[inside, :3, :3]).max() < 4e-15
 
 
 @pytest.mark.parametrize("name", ["length.upperarm.L", "length.spine.chest", "length.hip.width.R", "length.index.proximal.L"])
@@ -134,7 +150,8 @@ def test_a_bone_length_moves_exactly_its_joints_subtree(model, name):
     assert np.array_equal(rest[~inside], moved[~inside])
     parent_rot = rest[model.parents[joint], :3, :3]
     shift = 0.02 * parent_rot @ model.t["attributes.directions"][a]
-    assert np.abs(moved[inside, :3, 3] - (rest[inside, :3, 3] + shift)).max() < 1e-12
+    # Measured 1.1e-16 m.
+    assert np.abs(moved[inside, :3, 3] - (rest[inside, :3, 3] + shift)).max() < 1e-15
     assert np.array_equal(moved[inside, :3, :3], rest[inside, :3, :3])
 
 
@@ -146,15 +163,18 @@ def test_keypoint_rows_are_convex_combinations(model):
         assert indptr[0] == 0 and indptr[-1] == len(idx) and np.all(np.diff(indptr) > 0)
         assert idx.min() >= 0 and idx.max() < points and np.all(w > 0)
         sums = np.add.reduceat(w, indptr[:-1])
-        assert np.allclose(sums, 1.0, atol=1e-6)
+        # Measured 1.0e-8: float32 weights.
+        assert np.abs(sums - 1.0).max() < 1e-7
 
 
 def test_expressions_touch_only_the_head(model):
     idx = model.t["expression.vertexIndices"].astype(np.int64)
     x = model.t["template.vertices"]
     neck = fw.forward(model, fw.identity_params(model))["world"][model.joint_names.index("neck01"), 1, 3]
+    # The lowest expression vertex is 2.5 cm below the neck joint (measured), none reaches the chest.
     assert np.all(x[idx, 1] > neck - 0.05)
-    assert np.abs(model.t["expression.basis"]).max() > 1e-3
+    # Measured 3.4e-2 m: the largest displacement of any expression.
+    assert np.abs(model.t["expression.basis"]).max() > 3e-3
 
 
 def test_model_json_matches_the_tensor_headers(model):
@@ -174,7 +194,8 @@ def test_a_mirrored_pose_gives_the_mirrored_body(model):
     q["rotations"] = theta[mirror] * np.array([1.0, -1.0, -1.0])
     x, y = fw.forward(model, p)["vertices"], fw.forward(model, q)["vertices"]
     vm = model.t["mesh.mirror"].astype(np.int64)
-    assert np.abs(y[vm] * MIRROR - x).max() < 1e-5
+    # Measured 1.1e-16 m, the pose correctives included: they are exported mirror-symmetric.
+    assert np.abs(y[vm] * MIRROR - x).max() < 1e-15
 
 
 def test_quads_face_outwards(model):
@@ -185,4 +206,5 @@ def test_quads_face_outwards(model):
     normal = np.cross(quads[:, 1] - quads[:, 0], quads[:, 3] - quads[:, 0])
     # Divergence theorem: the signed volume of a closed, outward-facing surface is positive.
     volume = np.einsum("fi,fi->f", quads.mean(axis=1), normal).sum() / 3.0
+    # Measured 0.068 m³, an adult's; inward faces would make it negative.
     assert 0.03 < volume < 0.2

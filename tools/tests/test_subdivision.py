@@ -1,5 +1,7 @@
-"""Catmull-Clark reference: counts, known values, boundary rules and LOD skin weights."""
+"""Catmull-Clark reference: counts, known values, boundary rules and LOD skin weights. The known values
+are reproduced exactly (measured 0; 1e-15 allows another summation order)."""
 import numpy as np
+import scipy.sparse as sp
 
 from tools.atlas_ref.subdivision import edge_table, lod_skin, lod_stencil, subdivide, subdivide_uvs
 
@@ -11,11 +13,11 @@ def test_cube_step_has_the_textbook_values():
     stencil, faces = subdivide(CUBE_F, 8)
     x = stencil @ CUBE_V
     assert stencil.shape == (8 + 12 + 6, 8) and faces.shape == (24, 4)
-    assert np.allclose(x[0], [2 / 9] * 3)  # valence-3 corner: ((n-2)v + (Σ nbrs + Σ faces)/n)/n
+    assert np.abs(x[0] - [2 / 9] * 3).max() < 1e-15  # valence-3 corner: ((n-2)v + (Σ nbrs + Σ faces)/n)/n
     edges, _ = edge_table(CUBE_F)
     assert edges[0].tolist() == [0, 1]
-    assert np.allclose(x[8], [0.0, 0.0, 0.5] + np.array([0.25, 0.25, 0.0]) * 0.5)  # (v0+v1+fA+fB)/4
-    assert np.allclose(x[-1], CUBE_V[CUBE_F[-1]].mean(axis=0))
+    assert np.abs(x[8] - ([0.0, 0.0, 0.5] + np.array([0.25, 0.25, 0.0]) * 0.5)).max() < 1e-15  # (v0+v1+fA+fB)/4
+    assert np.abs(x[-1] - CUBE_V[CUBE_F[-1]].mean(axis=0)).max() < 1e-15
 
 
 def test_children_keep_orientation_and_order():
@@ -29,10 +31,10 @@ def test_boundary_rules_on_an_open_strip():
     faces = np.array([[0, 1, 4, 3], [1, 2, 5, 4]])
     stencil, _ = subdivide(faces, 6)
     dense = stencil.toarray()
-    assert np.allclose(dense[1], [0.125, 0.75, 0.125, 0, 0, 0])
+    assert np.abs(dense[1] - [0.125, 0.75, 0.125, 0, 0, 0]).max() < 1e-15
     edges, _ = edge_table(faces)
     boundary = [e for e, (a, b) in enumerate(edges) if {a, b} == {0, 1}][0]
-    assert np.allclose(dense[6 + boundary], [0.5, 0.5, 0, 0, 0, 0])
+    assert np.abs(dense[6 + boundary] - [0.5, 0.5, 0, 0, 0, 0]).max() < 1e-15
 
 
 def test_template_lod_counts_and_partition_of_unity(model):
@@ -41,13 +43,21 @@ def test_template_lod_counts_and_partition_of_unity(model):
     for lod in model.meta["lods"]:
         stencil, f = lod_stencil(faces, count, lod["subdivisions"])
         assert stencil.shape == (lod["vertices"], count) and len(f) == lod["faces"]
-        assert np.abs(np.asarray(stencil.sum(axis=1)).ravel() - 1).max() < 1e-12
+        # Measured 2.2e-16 and 3.3e-16.
+        assert np.abs(np.asarray(stencil.sum(axis=1)).ravel() - 1).max() < 2e-15
         idx, w = lod_skin(stencil, model.t["skin.indices"], model.t["skin.weights"], len(model.parents))
-        assert np.allclose(w.sum(axis=1), 1.0) and np.all(np.diff(w, axis=1) <= 0)
+        assert np.abs(w.sum(axis=1) - 1.0).max() < 3e-15 and np.all(np.diff(w, axis=1) <= 0)
+        # The 8 kept are the 8 largest of the blended weights (up to 12 joints reach a fine vertex here),
+        # renormalised (measured 0).
+        base = model.t["skin.indices"].astype(np.int64)
+        dense = sp.csr_matrix((model.t["skin.weights"].ravel(), (np.repeat(np.arange(count), base.shape[1]), base.ravel())),
+                              shape=(count, len(model.parents)))
+        top = -np.sort(-(stencil @ dense).toarray(), axis=1)[:, :8]
+        assert np.abs(w - top / top.sum(axis=1, keepdims=True)).max() < 1e-15
 
 
 def test_uvs_subdivide_linearly_per_face():
     uvs = np.array([[0, 0], [1, 0], [1, 1], [0, 1.0]])
     new, faces = subdivide_uvs(np.array([[0, 1, 2, 3]]), uvs)
     assert len(new) == 4 + 4 + 1 and faces.shape == (4, 4)
-    assert np.allclose(new[faces[0]], [[0, 0], [0.5, 0], [0.5, 0.5], [0, 0.5]])
+    assert np.abs(new[faces[0]] - [[0, 0], [0.5, 0], [0.5, 0.5], [0, 0.5]]).max() < 1e-15
