@@ -6,7 +6,7 @@ import { readFloats } from '../support/gpuReadback';
 import { makeRandom, maxAbsDiff } from '../support/syntheticSkin';
 
 describe('blend shapes kernel in Chromium', () => {
-  it('adds a dense and a sparse basis as the literal sums do', async () => {
+  it('adds a dense and a sparse basis as the literal sums do, within 4e-7', async () => {
     const got = await requestGpuDevice();
     if (!got.ok) throw new Error(got.message);
     const device = got.device;
@@ -52,6 +52,7 @@ describe('blend shapes kernel in Chromium', () => {
     pass.encode(compute, sparseGpu, pass.bindBuffers(slots(cSparse, sparseGpu.coefficientSlots), vertices));
     compute.end();
     device.queue.submit([encoder.finish()]);
-    expect(maxAbsDiff(await readFloats(device, vertices, V * 3), want)).toBeLessThan(1e-6);
+    // Measured 4.5e-8 (SwiftShader); 10x margin. A basis rounded to f16 on upload gives 1.8e-5.
+    expect(maxAbsDiff(await readFloats(device, vertices, V * 3), want)).toBeLessThan(4e-7);
   });
 });

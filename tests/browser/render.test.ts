@@ -41,9 +41,9 @@ describe('three.js WebGPURenderer in Chromium', () => {
     const at = (x: number, y: number) => Array.from(pixels.slice((y * SIZE + x) * 4, (y * SIZE + x) * 4 + 3));
     let red = 0;
     for (let i = 0; i < SIZE * SIZE; i++) if (pixels[i * 4] > 200 && pixels[i * 4 + 1] < 50) red++;
-    // The box fills a quarter of the frame: x in [0, 32), y in [16, 48).
-    expect(red).toBeGreaterThan(SIZE * SIZE * 0.24);
-    expect(red).toBeLessThan(SIZE * SIZE * 0.26);
+    // The box fills a quarter of the frame, x in [0, 32), y in [16, 48): its edges lie on pixel
+    // boundaries, so rasterisation covers exactly those pixels.
+    expect(red).toBe((SIZE * SIZE) / 4);
     expect(at(16, 32)).toEqual([255, 0, 0]);
     expect(at(48, 32)).toEqual([0, 0, 0]);
     expect(at(16, 4)).toEqual([0, 0, 0]);
@@ -58,10 +58,8 @@ describe('three.js WebGPURenderer in Chromium', () => {
     // A WebGPU canvas keeps its picture only until it is presented, so copy it in the same task.
     renderer.render(scene, camera);
     ctx.drawImage(canvas, 0, 0);
-    const left = ctx.getImageData(16, 32, 1, 1).data;
-    const right = ctx.getImageData(48, 32, 1, 1).data;
-    expect(left[0]).toBeGreaterThan(200);
-    expect(right[0]).toBeLessThan(30);
+    expect(Array.from(ctx.getImageData(16, 32, 1, 1).data)).toEqual([255, 0, 0, 255]);
+    expect(Array.from(ctx.getImageData(48, 32, 1, 1).data)).toEqual([0, 0, 0, 255]);
     renderer.dispose();
   });
 });

@@ -16,7 +16,7 @@ describe('WGSL skinning in Chromium', () => {
     expect(device.limits.maxStorageBuffersPerShaderStage).toBeGreaterThanOrEqual(4);
   });
 
-  it('matches the wasm CPU skinning and the literal formula within 1e-5 m', async () => {
+  it('matches the wasm CPU skinning and the literal formula within 1.5e-6 m', async () => {
     const p = makeSkinProblem(4099, 77, 9);
     const gpuOut = await skinOnGpu(device, p);
     const kinematics = await Kinematics.load();
@@ -26,7 +26,8 @@ describe('WGSL skinning in Chromium', () => {
     b.weights.view.set(p.weights);
     b.transforms.view.set(p.transforms);
     kinematics.skinPositions(b);
-    expect(maxAbsDiff(gpuOut, b.out.view)).toBeLessThan(1e-5);
-    expect(maxAbsDiff(gpuOut, referenceSkin(p))).toBeLessThan(1e-5);
+    // Measured 1.8e-7 m against either (SwiftShader, f32 rounding); 10x margin.
+    expect(maxAbsDiff(gpuOut, b.out.view)).toBeLessThan(1.5e-6);
+    expect(maxAbsDiff(gpuOut, referenceSkin(p))).toBeLessThan(1.5e-6);
   });
 });

@@ -23,7 +23,7 @@ describe('subdivision and normals kernels in Chromium', () => {
     device.queue.submit([encoder.finish()]);
   }
 
-  it('applies a sparse stencil as the literal product does', async () => {
+  it('applies a sparse stencil as the literal product does, within 2e-6', async () => {
     const stencil = makeRandomStencil(1500, 700, 4);
     const rnd = makeRandom(8);
     const coarse = Float32Array.from({ length: 700 * 3 }, () => rnd() - 0.5);
@@ -33,7 +33,8 @@ describe('subdivision and normals kernels in Chromium', () => {
     const output = device.createBuffer({ size: 1500 * 12, usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC });
     run((p) => pass.encode(p, gpuStencil, pass.bindBuffers(input, output)));
     const got = await readFloats(device, output, 1500 * 3);
-    expect(maxAbsDiff(got, referenceSubdivide(stencil, coarse))).toBeLessThan(1e-5);
+    // Measured 2.3e-7 (SwiftShader); 10x margin.
+    expect(maxAbsDiff(got, referenceSubdivide(stencil, coarse))).toBeLessThan(2e-6);
   });
 
   it('rejects a stencil whose offsets do not match its entries', () => {
@@ -42,7 +43,7 @@ describe('subdivision and normals kernels in Chromium', () => {
     expect(() => new SubdivisionPass(device).uploadStencil(stencil)).toThrow(/last row offset/);
   });
 
-  it('computes area-weighted quad normals as the literal formula does', async () => {
+  it('computes area-weighted quad normals as the literal formula does, within 1e-6', async () => {
     const { positions, quads } = makeBumpyGrid(40, 3);
     const vertexCount = positions.length / 3;
     const pass = new NormalsPass(device);
@@ -59,7 +60,8 @@ describe('subdivision and normals kernels in Chromium', () => {
     const want = referenceQuadNormals(positions, quads);
     const expand = (a: ArrayLike<number>) =>
       Float64Array.from(Array.from(render).flatMap((v) => [a[v * 3], a[v * 3 + 1], a[v * 3 + 2]]));
-    expect(maxAbsDiff(normals, expand(want))).toBeLessThan(1e-5);
+    // Measured 1.1e-7 (SwiftShader); 10x margin.
+    expect(maxAbsDiff(normals, expand(want))).toBeLessThan(1e-6);
     expect(maxAbsDiff(points, expand(positions))).toBe(0);
     // Facing +Y: every normal points up.
     for (let r = 0; r < render.length; r++) expect(normals[r * 3 + 1]).toBeGreaterThan(0.5);
