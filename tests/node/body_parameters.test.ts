@@ -21,7 +21,7 @@ describe('BodyParameters', async () => {
     const p = new BodyParameters(meta);
     const a = meta.skeletalAttributes[20];
     p.setAttribute(a.name, 0.01);
-    expect(p.attributes[20]).toBeCloseTo(0.01, 7);
+    expect(p.attributes[20]).toBe(Math.fround(0.01));
     expect(p.revisions).toEqual({ surface: 0, expression: 0, rig: 1 });
     p.setExpression('jawOpen', 0.5);
     expect(p.expression[meta.expressions.indexOf('jawOpen')]).toBe(0.5);

@@ -46,13 +46,15 @@ describe('Catmull-Clark stencils', () => {
     const { mesh, positions } = cube();
     const { stencil } = catmullClarkStep(mesh);
     const fine = referenceSubdivide(stencil, positions);
-    for (let a = 0; a < 3; a++) expect(fine[6 * 3 + a]).toBeCloseTo(5 / 9, 6);
+    // Measured 5.2e-9 (the stencil's weights are f32); 10x margin.
+    for (let a = 0; a < 3; a++) expect(Math.abs(fine[6 * 3 + a] - 5 / 9)).toBeLessThan(5e-8);
     // Face point of face 1 (z = +1), after the 12 edge points, is its centre.
     expect(Array.from(fine.subarray((8 + 12 + 1) * 3, (8 + 12 + 1) * 3 + 3))).toEqual([0, 0, 1]);
     for (let r = 0; r < stencil.rowCount; r++) {
       let sum = 0;
       for (let k = stencil.rowOffsets[r]; k < stencil.rowOffsets[r + 1]; k++) sum += stencil.weights[k];
-      expect(sum).toBeCloseTo(1, 6);
+      // Measured 5.6e-9 at worst (f32 weights); 10x margin.
+      expect(Math.abs(sum - 1)).toBeLessThan(5e-8);
     }
   });
 
@@ -69,10 +71,11 @@ describe('Catmull-Clark stencils', () => {
         const child = step.mesh.quads.subarray((f * 4 + c) * 4, (f * 4 + c) * 4 + 4);
         expect(child[0]).toBe(mesh.quads[f * 4 + c]);
         const got = p(child[2]);
-        for (let a = 0; a < 3; a++) expect(got[a]).toBeCloseTo(centre[a], 6);
-        // The edge points lie on the cube's edge midplane: |coordinate| = 3/4 on two axes for an edge point.
-        for (const e of [child[1], child[3]])
-          expect(p(e).filter((x) => Math.abs(Math.abs(x) - 0.75) < 1e-6).length).toBe(2);
+        // Exact: the face point's weights are 1/4 and the corners whole numbers.
+        for (let a = 0; a < 3; a++) expect(got[a]).toBe(centre[a]);
+        // The edge points lie on the cube's edge midplane: |coordinate| = 3/4 on two axes for an edge
+        // point, exactly (dyadic weights).
+        for (const e of [child[1], child[3]]) expect(p(e).filter((x) => Math.abs(x) === 0.75).length).toBe(2);
       }
     }
   });

@@ -85,7 +85,8 @@ describe('WGSL pose correctives (sparse stage) on Dawn for Node (SwiftShader)', 
     const got = await readFloats(device, out, V * 3);
     let worst = 0;
     for (let i = 0; i < V * 3; i++) worst = Math.max(worst, Math.abs(got[i] - want[i]));
-    expect(worst).toBeLessThan(1e-5);
+    // Measured 2.6e-7 (C = 6) and 2.0e-7 (C = 8); about 10x margin.
+    expect(worst).toBeLessThan(2e-6);
     expect(() => pass.padOutputs(h.subarray(1))).toThrow(/expected/);
     for (const b of [hBuffer, inBuffer, out]) b.destroy();
     pass.destroy();

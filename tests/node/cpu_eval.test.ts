@@ -54,7 +54,8 @@ describe('CPU reference evaluator on the default model', () => {
 
   it('gives the template at zero parameters', () => {
     const e = CpuEvaluator.create(k, source, 'base');
-    expect(maxDiff(e.positions, source.template)).toBeLessThan(1e-6);
+    // Measured 6.0e-8 m (f32); 10x margin.
+    expect(maxDiff(e.positions, source.template)).toBeLessThan(6e-7);
     e.dispose();
   });
 
@@ -80,15 +81,20 @@ describe('CPU reference evaluator on the default model', () => {
         rest = fine;
       }
       const top = e.levels[e.levels.length - 1];
-      expect(maxDiff(e.top.restVertices, rest)).toBeLessThan(1e-5);
+      // Measured (base / high): rest 0 (nothing to subdivide) / 1.8e-7 m, posed 1.6e-7 / 2.1e-7 m,
+      // normals 2.1e-7 / 3.9e-7; about 10x margin.
+      expect(maxDiff(e.top.restVertices, rest)).toBeLessThan(1.5e-6);
       const posed = lbs(e.top.restVertices, top.influences.joints, top.influences.weights, e.rig.skinningTransforms);
-      expect(maxDiff(e.positions, posed)).toBeLessThan(1e-5);
-      expect(maxDiff(e.normals, quadNormals(e.positions, top.mesh.quads))).toBeLessThan(1e-4);
+      expect(maxDiff(e.positions, posed)).toBeLessThan(1.5e-6);
+      expect(maxDiff(e.normals, quadNormals(e.positions, top.mesh.quads))).toBeLessThan(2e-6);
       e.dispose();
     });
   }
 
-  it('moves no joint with the surface and expressions, and only expression vertices with expressions', () => {
+  // The rig takes no surface or expression input (a property of its construction, see the crate's
+  // tests), so the joint check here can fail only where the evaluator routes a parameter group into
+  // the rig's inputs: it tests that wiring.
+  it('routes surface and expressions away from the rig: no joint moves, and expressions move only their vertices', () => {
     const e = CpuEvaluator.create(k, source, 'base');
     e.setParams({ pose: { rotations: Float32Array.from({ length: 237 }, (_, i) => 0.2 * Math.cos(i)) } });
     e.evaluate();
@@ -106,7 +112,8 @@ describe('CPU reference evaluator on the default model', () => {
     e.setParams({ identity: { shape: [3, 3, -3] } });
     e.evaluate();
     expect(e.rig.jointPositions).toEqual(joints);
-    expect(maxDiff(e.positions, before)).toBeGreaterThan(1e-3);
+    // Measured 0.14 m.
+    expect(maxDiff(e.positions, before)).toBeGreaterThan(1.4e-2);
     e.dispose();
   });
 

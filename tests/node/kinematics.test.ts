@@ -8,7 +8,7 @@ describe('wasm kinematics in Node', () => {
     k = await Kinematics.load();
   });
 
-  it('skins 8 influences as the literal LBS formula does', () => {
+  it('skins 8 influences as the literal LBS formula does, within 1.5e-6 m', () => {
     const p = makeSkinProblem(1000, 77, 11);
     const b = k.createSkinningBuffers(1000, 77);
     b.rest.view.set(p.rest);
@@ -16,7 +16,8 @@ describe('wasm kinematics in Node', () => {
     b.weights.view.set(p.weights);
     b.transforms.view.set(p.transforms);
     k.skinPositions(b);
-    expect(maxAbsDiff(b.out.view, referenceSkin(p))).toBeLessThan(1e-5);
+    // Measured 1.6e-7 m (f32); 10x margin.
+    expect(maxAbsDiff(b.out.view, referenceSkin(p))).toBeLessThan(1.5e-6);
   });
 
   it('rejects a joint index beyond the joint count with a named error', () => {

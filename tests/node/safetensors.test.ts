@@ -22,7 +22,8 @@ describe('safetensors reader', () => {
     const hv = tensorValues('x', 'h', h);
     expect(hv[0]).toBe(1);
     expect(hv[1]).toBe(-2);
-    expect(hv[2]).toBeCloseTo(1 / 3, 3);
+    // 0x3555 is 1365/4096, the half float nearest 1/3.
+    expect(hv[2]).toBe(1365 / 4096);
   });
 
   it('converts half floats including subnormals and infinities', () => {

@@ -20,7 +20,7 @@ describe('WGSL skinning on Dawn for Node (SwiftShader)', () => {
   });
   afterAll(() => device?.destroy());
 
-  it('matches the wasm CPU skinning within 1e-5 m', async () => {
+  it('matches the wasm CPU skinning within 2e-6 m', async () => {
     const p = makeSkinProblem(3001, 77, 5);
     const gpuOut = await skinOnGpu(device, p);
     const b = kinematics.createSkinningBuffers(3001, 77);
@@ -29,6 +29,7 @@ describe('WGSL skinning on Dawn for Node (SwiftShader)', () => {
     b.weights.view.set(p.weights);
     b.transforms.view.set(p.transforms);
     kinematics.skinPositions(b);
-    expect(maxAbsDiff(gpuOut, b.out.view)).toBeLessThan(1e-5);
+    // Measured 2.4e-7 m (f32); 10x margin.
+    expect(maxAbsDiff(gpuOut, b.out.view)).toBeLessThan(2e-6);
   });
 });
