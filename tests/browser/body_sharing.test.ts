@@ -62,7 +62,8 @@ describe('bodies sharing a BodyModelGpu in Chromium', () => {
       const positions = await readFloats(device, evaluator.positions, evaluator.renderCount * 3);
       expect(maxAbsDiff(positions, wants[i].positions), `body ${i}`).toBeLessThan(POSITION_BOUND);
     }
-    expect(maxAbsDiff(wants[0].positions, wants[1].positions)).toBeGreaterThan(0.01);
+    // The two bodies differ (measured 1.3 m apart at worst), so a swap of their results would show.
+    expect(maxAbsDiff(wants[0].positions, wants[1].positions)).toBeGreaterThan(0.13);
 
     bodies[0].evaluator.destroy(true);
     const [, survivor] = bodies;

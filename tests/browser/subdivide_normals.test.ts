@@ -63,8 +63,8 @@ describe('subdivision and normals kernels in Chromium', () => {
     // Measured 1.1e-7 (SwiftShader); 10x margin.
     expect(maxAbsDiff(normals, expand(want))).toBeLessThan(1e-6);
     expect(maxAbsDiff(points, expand(positions))).toBe(0);
-    // Facing +Y: every normal points up.
-    for (let r = 0; r < render.length; r++) expect(normals[r * 3 + 1]).toBeGreaterThan(0.5);
+    // Facing +Y: every normal points up, within the bumps' tilt (measured y ≥ 0.993).
+    for (let r = 0; r < render.length; r++) expect(normals[r * 3 + 1]).toBeGreaterThan(0.93);
   });
 
   it('refuses a render vertex beyond the mesh', () => {

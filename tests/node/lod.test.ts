@@ -46,7 +46,8 @@ describe('levels of detail', () => {
     const midEdge = Array.from({ length: stencil.rowCount }, (_, r) => r).find((r) => {
       if (r < V || r >= V + stencil.rowCount - V - F) return false;
       const w = Array.from(fine.weights.subarray(r * 8, r * 8 + 2));
-      return Math.abs(w[0] - 0.5) < 1e-6 && Math.abs(w[1] - 0.5) < 1e-6;
+      // Exactly half: the stencil's edge weights are dyadic.
+      return w[0] === 0.5 && w[1] === 0.5;
     });
     expect(midEdge).toBeDefined();
   });
