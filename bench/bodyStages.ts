@@ -139,6 +139,8 @@ export async function benchBodyStages(device: GPUDevice, frames: number): Promis
     const pose: Map<string, number>[] = [];
     const poseWall: number[] = [];
     const fullWall: number[] = [];
+    const poseSpan: number[] = [];
+    const fullSpan: number[] = [];
     for (let f = -2; f < frames; f++) {
       for (const poseOnly of [false, true]) {
         if (!poseOnly) {
@@ -161,6 +163,7 @@ export async function benchBodyStages(device: GPUDevice, frames: number): Promis
         if (f < 0) continue;
         (poseOnly ? pose : full).push(stages);
         (poseOnly ? poseWall : fullWall).push(t1 - t0);
+        if (timer) (poseOnly ? poseSpan : fullSpan).push(timer.spanMs);
       }
     }
     const vertices = shared.level(level).level.mesh.vertexCount;
@@ -171,16 +174,15 @@ export async function benchBodyStages(device: GPUDevice, frames: number): Promis
         gpuMedianMs: ms,
         runs: frames,
       });
-    const gpuSum = (stages: Map<string, number>) => [...stages.values()].reduce((a, b) => a + b, 0);
-    for (const [kind, wall, stages] of [
-      ['full update', fullWall, full],
-      ['pose-only', poseWall, pose],
+    for (const [kind, wall, span] of [
+      ['full update', fullWall, fullSpan],
+      ['pose-only', poseWall, poseSpan],
     ] as const) {
       rows.push({
         label: `${kind} evaluation, no draw (${level})`,
         vertices,
         medianMs: median([...wall]),
-        ...(timestamps ? { gpuMedianMs: gpuSum(medians([...stages])) } : {}),
+        ...(span.length ? { gpuMedianMs: median([...span]) } : {}),
         runs: frames,
       });
     }
@@ -198,8 +200,8 @@ export async function benchBodyStages(device: GPUDevice, frames: number): Promis
     name: 'body-stages',
     method:
       'GPU time per evaluation stage (timestamp queries around one compute pass per stage, median; a stage has no wall ' +
-      'time of its own, so its rows give GPU time only), wall time of a full and of a pose-only evaluation without drawing (GPU: the sum of ' +
-      "the stages' medians), GPU time of the body's render passes (three.js trackTimestamp) with three.js's default " +
+      'time of its own, so its rows give GPU time only), wall time of a full and of a pose-only evaluation without drawing (GPU: the span from ' +
+      "the first stage's start to the last one's end, StageTimer.spanMs), GPU time of the body's render passes (three.js trackTimestamp) with three.js's default " +
       'output pass and with DirectRenderPipeline, and whole frames of an empty ' +
       `${WIDTH}×${HEIGHT} scene in WebGLRenderer (readPixels) and WebGPURenderer (onSubmittedWorkDone).`,
     rows,
