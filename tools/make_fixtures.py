@@ -6,7 +6,8 @@ against, computed by the numpy reference from the committed default model:
                                           (with the pose correctives when the model has them;
                                           poses inside its joint limits)
   tests/fixtures/model/subdivision.json   Catmull-Clark stencils, faces, UVs and LOD skin
-                                          weights (small meshes in full, the template sampled)
+                                          weights (small meshes in full, the template sampled,
+                                          with rows that more than 8 joints reach)
   tests/fixtures/model/levels.json        what the GPU kernels read per level (tools/gpu_bench's
                                           port of the viewer's level data): render vertices, faces
                                           around vertices and sorted skin joints as sha256, sorted
@@ -18,6 +19,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import scipy.sparse as sp
 
 from tools.atlas_ref import forward as fw
 from tools.atlas_ref.io import load_model
@@ -99,6 +101,13 @@ def small_mesh_fixture(name, vertices, faces):
             "subdivided": (stencil @ vertices).tolist()}
 
 
+def skin_matrix(model):
+    """[V,J] the base skin weights as a sparse matrix."""
+    idx = model.t["skin.indices"].astype(np.int64)
+    rows = np.repeat(np.arange(len(idx)), idx.shape[1])
+    return sp.csr_matrix((model.t["skin.weights"].ravel(), (rows, idx.ravel())), shape=(len(idx), len(model.parents)))
+
+
 def template_lod_fixture(model, rng):
     faces = model.t["mesh.faces"].astype(np.int64)
     x = model.t["template.vertices"]
@@ -107,8 +116,12 @@ def template_lod_fixture(model, rng):
     uvs, face_uvs = model.t["mesh.uvs"], model.t["mesh.faceUvs"].astype(np.int64)
     for lod in model.meta["lods"][1:]:
         stencil, children = lod_stencil(faces, count, lod["subdivisions"])
+        # Also rows that more than 8 joints reach, where keeping the 8 largest weights matters.
+        reach = np.diff((stencil @ skin_matrix(model)).tocsr().indptr)
+        crowded = np.flatnonzero(reach > 8)
         rows = np.unique(np.concatenate([[0, 1, count - 1, count, stencil.shape[0] - 1],
-                                         rng.choice(stencil.shape[0], 40, replace=False)]))
+                                         rng.choice(stencil.shape[0], 40, replace=False),
+                                         crowded[np.linspace(0, len(crowded) - 1, 12).astype(int)]]))
         idx, w = lod_skin(stencil, model.t["skin.indices"], model.t["skin.weights"], len(model.parents))
         u, fu = uvs, face_uvs
         for _ in range(lod["subdivisions"]):
@@ -121,9 +134,11 @@ def template_lod_fixture(model, rng):
             "positionSum": (stencil @ x).sum(axis=0).tolist(),
             "firstChildren": children[:8].tolist(),
             "rows": [{"row": int(r), "cols": stencil[r].indices.tolist(), "weights": stencil[r].data.tolist(),
-                      "position": (stencil[r] @ x)[0].tolist(), "skinIndices": idx[r].tolist(), "skinWeights": w[r].tolist()}
+                      "position": (stencil[r] @ x)[0].tolist(), "skinIndices": idx[r].tolist(), "skinWeights": w[r].tolist(),
+                      "jointsReaching": int(reach[r])}
                      for r in rows],
-            "uvCount": int(len(u)), "firstFaceUvs": fu[:8].tolist(), "firstUvs": u[fu[:2].ravel()].tolist(),
+            # uv values only: the viewer numbers its uvs differently (it shares an edge's midpoint).
+            "firstUvs": u[fu[:2].ravel()].tolist(),
         })
     return out
 

@@ -61,20 +61,22 @@ describe('learned parts in the loader and the CPU evaluator', () => {
     expect(model.file(posePrior?.decoder ?? '').byteLength).toBe(model.meta.files[posePrior?.decoder ?? ''].bytes);
   });
 
-  it('applies the model file correctives like the numpy reference (offsets 1e-6 m, vertices 1e-5 m)', () => {
+  it('applies the model file correctives like the numpy reference (offsets 8e-7 m, vertices 1.2e-6 m)', () => {
     const source = toCpuSource(model);
     expect(source.correctives?.sizes.groupCount).toBeGreaterThan(0);
     const body = CpuEvaluator.create(kinematics, source, 'base');
     const template = model.template;
+    // Measured: offsets up to 8.0e-8 m and vertices up to 1.2e-7 m off, in cases whose largest offset
+    // is 1.8e-2 m or more.
     for (const c of fixture.cases) {
-      expect(c.largestOffset).toBeGreaterThan(1e-4);
+      expect(c.largestOffset).toBeGreaterThan(1.5e-3);
       body.setParams({ pose: { rotations: c.rotations.flat() } });
       expect(body.evaluate()).toBe(0);
       const rest = body.meshes[0].restVertices;
       const gotOffsets = c.vertexIndices.flatMap((v) => [0, 1, 2].map((k) => rest[v * 3 + k] - template[v * 3 + k]));
-      expect(maxDiff(gotOffsets, c.offsets.flat())).toBeLessThan(1e-6);
+      expect(maxDiff(gotOffsets, c.offsets.flat())).toBeLessThan(8e-7);
       const gotVertices = c.vertexIndices.flatMap((v) => [0, 1, 2].map((k) => body.positions[v * 3 + k]));
-      expect(maxDiff(gotVertices, c.vertices.flat())).toBeLessThan(1e-5);
+      expect(maxDiff(gotVertices, c.vertices.flat())).toBeLessThan(1.2e-6);
     }
     body.dispose();
   });
@@ -115,8 +117,9 @@ describe('learned parts in the loader and the CPU evaluator', () => {
     body.setParams({ pose: { rotations } });
     expect(body.evaluate()).toBeGreaterThan(0);
     const upper = source.rotationMax as Float32Array;
+    // A clamp is a min of two float32 values: exact (measured 0).
     for (let i = 3; i < rotations.length; i++)
-      expect(body.rig.effectiveRotations[i]).toBeCloseTo(Math.min(3, upper[i]), 5);
+      expect(body.rig.effectiveRotations[i], `angle ${i}`).toBe(Math.min(3, upper[i]));
     body.dispose();
   });
 });

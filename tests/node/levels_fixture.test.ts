@@ -56,8 +56,9 @@ describe('level data shared with the Python GPU benchmark', () => {
         for (let k = 0; k < 8; k++)
           worst = Math.max(worst, Math.abs(sorted.weights[v * 8 + k] - want.sampleSortedWeights[s][k]));
       });
-      // float32 blends here, float64 there, both stored as float32.
-      expect(worst).toBeLessThan(1e-6);
+      // Both blend in float64 and store float32: measured 0 at both levels; one float32 step of a
+      // weight ≤ 1 (1.2e-7) allows a sum in another order to round to the neighbouring value.
+      expect(worst).toBeLessThan(1.2e-7);
     });
   });
 });

@@ -67,6 +67,40 @@ def test_onnx_graphs_agree_with_numpy(model, learned):
     assert np.abs(np.einsum("nbij,nbik->nbjk", r, r) - np.eye(3)).max() < 3e-6
 
 
+def test_onnx_fixture_agrees_with_numpy(model, learned):
+    """tests/fixtures/learned/onnx.json holds Python onnxruntime's outputs (onnxruntime-web reads it in
+    tests/node/learned_onnx.test.ts); numpy reads it here too: the corrective MLP on the model's
+    safetensors tensors, the prior on the weights inside its graphs."""
+    from onnx import numpy_helper
+
+    from tools.atlas_learn import prior
+    from tools.atlas_learn.nn import matrices_from_6d
+
+    cases = json.loads((FIXTURES / "onnx.json").read_text())["cases"]
+    tensors = {k: v for k, v in model.t.items() if k.startswith("poseCorrectives.")}
+    worst = {}
+    for c in cases:
+        x = {k: np.array(t["data"], np.float64).reshape(t["dims"]) for k, t in (c["inputs"] | c["outputs"]).items()}
+        graph = onnx.load(str(MODEL_DIR / c["file"])).graph
+        # The graphs store each dense layer's W transposed, for MatMul.
+        p = {i.name: numpy_helper.to_array(i).astype(np.float64) for i in graph.initializer}
+        p = {k: v.T if k.endswith(".W") else v for k, v in p.items()}
+        if c["file"] == learned["poseCorrectives"]["mlp"]:
+            got = {"h": reference_mlp(tensors, x["poseFeatures"])}
+        elif c["file"] == learned["posePrior"]["encoder"]:
+            mean, log_variance, _ = prior.encode(p, x["features"])
+            got = {"mean": mean, "logVariance": log_variance}
+        else:
+            features, _ = prior.decode(p, x["latent"])
+            got = {"features": features, "rotations": matrices_from_6d(features.reshape(len(features), -1, 6))}
+        assert set(got) == set(c["outputs"]), c["file"]
+        worst[c["file"]] = max(np.abs(got[k] - x[k]).max() for k in got)
+    # Measured 1.3e-6, 1.2e-6 and 4.7e-7 (float32 graphs against float64).
+    assert worst[learned["poseCorrectives"]["mlp"]] < 1e-5
+    assert worst[learned["posePrior"]["encoder"]] < 1e-5
+    assert worst[learned["posePrior"]["decoder"]] < 4e-6
+
+
 def test_joint_limits_are_the_pipelines_and_ordered(model, learned):
     names, mirror = model.joint_names, np.array([j["mirror"] for j in model.meta["joints"]])
     lower, upper = limits.joint_limits(dqs.rest_world(model), names, model.parents, mirror)
