@@ -1,0 +1,55 @@
+// The bugs that scripts/mutants.mjs applies, one at a time: each replaces `find` (exactly one match in
+// `file`) with `replace` and runs `command`, which must then fail. Keep `find` short and specific.
+const vitest = (project, ...files) => ['node_modules/.bin/vitest', 'run', '--project', project, ...files];
+
+/** @type {{ name: string, bug: string, file: string, find: string, replace: string, command: string[] }[]} */
+export const MUTANTS = [
+  {
+    name: 'blend-basis-f16',
+    bug: 'the blend basis rounded to float16 at upload',
+    file: 'src/gpu/BlendPass.ts',
+    find: 'vertexMajor[i * slots + n] = b.basis[from + i];',
+    replace: 'vertexMajor[i * slots + n] = Math.f16round(b.basis[from + i]);',
+    command: vitest('browser', 'tests/browser/gpu_vs_cpu.test.ts'),
+  },
+  {
+    name: 'rerun-every-stage',
+    bug: 'every stage rerun on a pose change',
+    file: 'src/gpu/BodyEvaluator.ts',
+    find: 'if (!this.dirty) return false;',
+    replace: 'if (!this.dirty) return false;\n    this.shapeDirty = true;',
+    command: vitest('browser', 'tests/browser/body_evaluator.test.ts'),
+  },
+  {
+    name: 'lod-smallest-weights',
+    bug: 'the 8 smallest skin weights kept at a finer level instead of the 8 largest',
+    file: 'src/model/lod.ts',
+    find: 'touched.sort((a, b) => sum[b] - sum[a] || a - b);',
+    replace: 'touched.sort((a, b) => sum[a] - sum[b] || a - b);',
+    command: vitest('node', 'tests/node/lod.test.ts'),
+  },
+  {
+    name: 'overlay-black-at-rest',
+    bug: 'the skeleton overlay draws unchanged bones black instead of white',
+    file: 'src/scene/SkeletonOverlay.ts',
+    find: 'const NEUTRAL = new Color(0xf2f2f2);',
+    replace: 'const NEUTRAL = new Color(0x000000);',
+    command: vitest('node', 'tests/node/skeleton_overlay.test.ts'),
+  },
+  {
+    name: 'levels-not-cached',
+    bug: 'every body uploads its own copy of a level',
+    file: 'src/gpu/BodyModelGpu.ts',
+    find: 'if (cached) return cached;',
+    replace: '',
+    command: vitest('browser', 'tests/browser/body_sharing.test.ts'),
+  },
+  {
+    name: 'stage-timer-swapped',
+    bug: "StageTimer writes a pass's start and end timestamps the wrong way round",
+    file: 'src/gpu/StageTimer.ts',
+    find: 'beginningOfPassWriteIndex: 2 * i, endOfPassWriteIndex: 2 * i + 1',
+    replace: 'beginningOfPassWriteIndex: 2 * i + 1, endOfPassWriteIndex: 2 * i',
+    command: vitest('browser', 'tests/browser/stage_timer.test.ts'),
+  },
+];

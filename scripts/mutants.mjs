@@ -1,0 +1,72 @@
+// Mutation checks: applies each known bug alone to the source, runs the tests that are meant to
+// catch it and reports whether they failed, as they must. Not part of `npm test` (it takes minutes);
+//   node scripts/mutants.mjs              every mutant
+//   node scripts/mutants.mjs lod-smallest  the named ones
+// Exits non-zero when a mutant survives or no longer applies (its code moved: update it here).
+import { spawnSync } from 'node:child_process';
+import { readFileSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { MUTANTS } from './mutantList.mjs';
+
+const root = new URL('..', import.meta.url).pathname;
+const wanted = process.argv.slice(2);
+const chosen = wanted.length ? MUTANTS.filter((m) => wanted.includes(m.name)) : MUTANTS;
+if (wanted.length && chosen.length !== wanted.length) {
+  console.error(`unknown mutant; known: ${MUTANTS.map((m) => m.name).join(', ')}`);
+  process.exit(2);
+}
+
+/** Files changed in place, with their original text, restored on any exit. */
+const pending = new Map();
+function restoreAll() {
+  for (const [path, text] of pending) writeFileSync(path, text);
+  pending.clear();
+}
+for (const signal of ['SIGINT', 'SIGTERM']) {
+  process.on(signal, () => {
+    restoreAll();
+    process.exit(130);
+  });
+}
+
+const results = [];
+for (const mutant of chosen) {
+  const path = join(root, mutant.file);
+  const clean = spawnSync('git', ['diff', '--quiet', '--', mutant.file], { cwd: root }).status === 0;
+  if (!clean) {
+    console.error(`${mutant.file} has uncommitted changes; commit or stash them first.`);
+    process.exit(2);
+  }
+  const original = readFileSync(path, 'utf8');
+  const hits = original.split(mutant.find).length - 1;
+  if (hits !== 1) {
+    results.push({ mutant, outcome: `does not apply (${hits} matches of its code)` });
+    continue;
+  }
+  pending.set(path, original);
+  writeFileSync(path, original.replace(mutant.find, mutant.replace));
+  console.log(`\n== ${mutant.name}: ${mutant.bug}\n   ${mutant.command.join(' ')}`);
+  const t0 = Date.now();
+  const run = spawnSync(mutant.command[0], mutant.command.slice(1), {
+    cwd: root,
+    encoding: 'utf8',
+    env: { ...process.env, NO_COLOR: '1', FORCE_COLOR: '0' },
+  });
+  restoreAll();
+  const output = `${run.stdout ?? ''}${run.stderr ?? ''}`;
+  // A failure must come from an assertion, not from a mutant that breaks the build or the runner.
+  const failedLines = output
+    .split('\n')
+    .filter((l) => /AssertionError|expected .* to |panicked at|assert(ion)? failed|FAILED|✗|×/.test(l))
+    .map((l) => l.trim())
+    .slice(0, 3);
+  const outcome =
+    run.status === 0 ? 'SURVIVED (tests passed)' : failedLines.length ? 'caught' : 'failed, but not on an assertion';
+  results.push({ mutant, outcome, seconds: (Date.now() - t0) / 1000, evidence: failedLines });
+  console.log(`   ${outcome} in ${((Date.now() - t0) / 1000).toFixed(0)} s`);
+  for (const l of failedLines) console.log(`   ${l}`);
+}
+
+console.log('\nmutant                         outcome');
+for (const r of results) console.log(`${r.mutant.name.padEnd(30)} ${r.outcome}`);
+process.exit(results.every((r) => r.outcome === 'caught') ? 0 : 1);
