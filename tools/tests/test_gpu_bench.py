@@ -85,7 +85,8 @@ def test_kernels_pad_sizes_that_are_not_multiples_of_four(model):
     shared = SharedModel(gpu, small, levels)
     assert (shared.blends["surface"][1], shared.blends["expressions"][1], shared.padded) == (8, 8, 8)
     positions, normals = check(small, levels, gpu, shared, "base", np.random.default_rng(3))
-    # Measured 1.9e-7 m and 4.9e-7 (SwiftShader); gpu_bench's own goal is 1e-4.
+    # Measured 1.9e-7 m and 4.9e-7 (SwiftShader's Vulkan, and llvmpipe's OpenGL where the Vulkan
+    # variables are unset); gpu_bench's own goal is 1e-4.
     assert positions < 2e-6 and normals < 5e-6
 
 
@@ -97,8 +98,8 @@ def test_wgsl_kernels_match_the_formulas_and_are_timed(tmp_path):
     assert main(["--levels", "base,high", "--runs", "2", "--out", str(out)]) == 0
     figures = json.loads(out.read_text())
     for name, entry in figures["levels"].items():
-        # Measured 4.0e-7 m, 5.3e-7 (base) and 3.3e-7 m, 1.2e-6 (high) on SwiftShader; main() itself
-        # exits non-zero only past the goal of 1e-4.
+        # Measured 4.0e-7 m, 5.3e-7 (base) and 3.3e-7 m, 1.2e-6 (high) on SwiftShader's Vulkan, normals
+        # up to 2.4e-6 on llvmpipe's OpenGL; main() itself exits non-zero only past the goal of 1e-4.
         assert entry["maxPositionError"] < 4e-6 and entry["maxNormalError"] < 1e-5
         full, pose = entry["full"]["stagesGpuMs"], entry["pose-only"]["stagesGpuMs"]
         assert {"surface", "expressions", "correctives", "skin"} <= set(full)
