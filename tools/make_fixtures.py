@@ -23,7 +23,7 @@ import scipy.sparse as sp
 
 from tools.atlas_ref import forward as fw
 from tools.atlas_ref.io import load_model
-from tools.atlas_ref.subdivision import edge_table, lod_skin, lod_stencil, subdivide, subdivide_uvs
+from tools.atlas_ref.subdivision import edge_table, lod_levels_skin, lod_stencil, subdivide, subdivide_uvs
 from tools.gpu_bench.levels import build_levels
 
 REPO = Path(__file__).resolve().parent.parent
@@ -122,7 +122,8 @@ def template_lod_fixture(model, rng):
         rows = np.unique(np.concatenate([[0, 1, count - 1, count, stencil.shape[0] - 1],
                                          rng.choice(stencil.shape[0], 40, replace=False),
                                          crowded[np.linspace(0, len(crowded) - 1, 12).astype(int)]]))
-        idx, w = lod_skin(stencil, model.t["skin.indices"], model.t["skin.weights"], len(model.parents))
+        idx, w = lod_levels_skin(faces, count, lod["subdivisions"], model.t["skin.indices"], model.t["skin.weights"],
+                                 len(model.parents))
         u, fu = uvs, face_uvs
         for _ in range(lod["subdivisions"]):
             u, fu = subdivide_uvs(fu, u)

@@ -107,8 +107,9 @@ def lod_stencil(faces, vertex_count, levels):
 
 
 def lod_skin(stencil, indices, weights, joints, count=8):
-    """Skin weights of a level: stencil-blend the base weights, keep the ``count`` largest
-    per vertex (ties: lower joint index first), renormalise. Returns (indices uint16, weights)."""
+    """Skin weights one subdivision step finer: blend the coarser level's kept weights through the
+    step's ``stencil``, keep the ``count`` largest per vertex (ties: lower joint index first),
+    renormalise. Returns (indices uint16, weights)."""
     rows = np.repeat(np.arange(len(indices)), indices.shape[1])
     dense = sp.csr_matrix((weights.ravel(), (rows, indices.ravel().astype(np.int64))), shape=(len(indices), joints))
     blended = (stencil @ dense).toarray()
@@ -116,3 +117,15 @@ def lod_skin(stencil, indices, weights, joints, count=8):
     w = np.take_along_axis(blended, order, axis=1)
     w = w / w.sum(axis=1, keepdims=True)
     return np.where(w > 0, order, 0).astype(np.uint16), w
+
+
+def lod_levels_skin(faces, vertex_count, levels, indices, weights, joints, count=8):
+    """Skin weights of the level ``levels`` steps above the base, step by step as the format defines
+    them (docs/model-format.md): each step blends the previous level's kept weights, so `ultra`'s
+    come from `high`'s 8, not from the base weights through the composite stencil."""
+    count_now = vertex_count
+    for _ in range(levels):
+        step, faces = subdivide(faces, count_now)
+        indices, weights = lod_skin(step, indices, weights, joints, count)
+        count_now = step.shape[0]
+    return indices, weights
