@@ -1,6 +1,11 @@
 // The bugs that scripts/mutants.mjs applies, one at a time: each replaces `find` (exactly one match in
 // `file`) with `replace` and runs `command`, which must then fail. Keep `find` short and specific.
 const vitest = (project, ...files) => ['node_modules/.bin/vitest', 'run', '--project', project, ...files];
+const pytest = (...files) => ['tools/.venv/bin/python', '-m', 'pytest', '-q', ...files];
+/** Rounds a float32 to float16's 11 significant bits (Node 20 has no Math.f16round). */
+const toHalf =
+  '(x) => { const u = new Uint32Array(Float32Array.of(x).buffer); u[0] = (u[0] + 0x1000) & 0xffffe000; ' +
+  'return new Float32Array(u.buffer)[0]; }';
 
 /** @type {{ name: string, bug: string, file: string, find: string, replace: string, command: string[] }[]} */
 export const MUTANTS = [
@@ -51,5 +56,39 @@ export const MUTANTS = [
     find: 'beginningOfPassWriteIndex: 2 * i, endOfPassWriteIndex: 2 * i + 1',
     replace: 'beginningOfPassWriteIndex: 2 * i + 1, endOfPassWriteIndex: 2 * i',
     command: vitest('browser', 'tests/browser/stage_timer.test.ts'),
+  },
+  {
+    name: 'cpu-basis-f16',
+    bug: "the CPU evaluator's surface basis rounded to float16",
+    file: 'src/model/toGpuSource.ts',
+    find: "surface: { basis: model.f32('shape.basis'), rows: all, componentCount: S },",
+    replace: `surface: { basis: model.f32('shape.basis').map(${toHalf}), rows: all, componentCount: S },`,
+    command: vitest('node', 'tests/node/kinematics_shared_fixtures.test.ts'),
+  },
+  {
+    name: 'catmull-clark-vertex-rule',
+    bug: "Catmull-Clark's vertex rule with twice the face points' weight",
+    file: 'src/model/catmullClark.ts',
+    find: 'addFacePoint(row, f, 1 / (n * vertexFaces[v].length));',
+    replace: 'addFacePoint(row, f, 2 / (n * vertexFaces[v].length));',
+    command: vitest('node', 'tests/node/subdivision_fixture.test.ts'),
+  },
+  {
+    name: 'gpu-bench-basis-f16',
+    bug: 'tools/gpu_bench uploads the blend basis rounded to float16',
+    file: 'tools/gpu_bench/pipeline.py',
+    find: 'gpu.upload(vertex_major_basis(basis, slots))',
+    replace: 'gpu.upload(vertex_major_basis(basis.astype(np.float16).astype(np.float32), slots))',
+    command: pytest('tools/tests/test_gpu_bench.py'),
+  },
+  {
+    name: 'reference-surface-moves-joints',
+    bug: "the Python reference's joints shifted by the surface's mean offset",
+    file: 'tools/atlas_ref/forward.py',
+    find: '    g = skinning_transforms(world, rest_world)',
+    replace:
+      "    world = world.copy()\n    world[:, :3, 3] += (x_rest - model.t['template.vertices']).mean(axis=0)\n" +
+      '    g = skinning_transforms(world, rest_world)',
+    command: pytest('tools/tests/test_model_invariants.py'),
   },
 ];
