@@ -10,6 +10,8 @@ export interface CustomizerProps {
   body: Body;
   /** Skeletal attribute metadata, in the model's order. */
   attributes: readonly { name: string; kind: 'scale' | 'boneLength'; min: number; max: number }[];
+  /** Called after the body switched to another level of detail. */
+  onLevelChange?: (level: LevelName) => void;
 }
 
 const PCA_RANGE = 3;
@@ -19,7 +21,7 @@ const PCA_RANGE = 3;
  * the 76 skeletal attributes, surface components, expressions — plus the pose of any joint, the level
  * of detail and the skeleton overlay. Moves take effect on the next frame.
  */
-export function Customizer({ body, attributes }: CustomizerProps) {
+export function Customizer({ body, attributes, onLevelChange }: CustomizerProps) {
   const [generation, setGeneration] = useState(0);
   const [level, setLevel] = useState<LevelName>(body.level);
   const [skeleton, setSkeleton] = useState(body.skeleton.visible);
@@ -40,6 +42,7 @@ export function Customizer({ body, attributes }: CustomizerProps) {
                 body.setLevel(next);
                 setLevel(next);
                 setError(null);
+                onLevelChange?.(next);
               } catch (err) {
                 setError(`Could not switch to ${next}: ${err instanceof Error ? err.message : String(err)}`);
               }

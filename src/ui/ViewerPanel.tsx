@@ -1,4 +1,5 @@
 import { useEffect, useRef, useState } from 'react';
+import type { LevelName } from '../model/lod';
 import type { Body } from '../scene/Body';
 import { Customizer } from './Customizer';
 import type { ShownBody } from './showDefaultModel';
@@ -12,42 +13,62 @@ export interface ViewerPanelProps {
   onReady: (viewer: Viewer) => Promise<ShownBody>;
 }
 
-/** A canvas with a {@link Viewer} on it, redrawn every frame, a status line and the customizer. */
+const message = (error: unknown) => (error instanceof Error ? error.message : String(error));
+
+/**
+ * A canvas with a {@link Viewer} on it, redrawn every frame, a status line (the level's vertex count,
+ * or what failed) and the customizer.
+ */
 export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
   const canvasRef = useRef<HTMLCanvasElement>(null);
-  const [status, setStatus] = useState('Starting the renderer…');
-  const [body, setBody] = useState<Body | null>(null);
+  const [shown, setShown] = useState<ShownBody | null>(null);
+  const [level, setLevel] = useState<LevelName>('base');
+  // Replaces the status line until the next level switch: starting, a failure, a rejected change.
+  const [notice, setNotice] = useState<{ text: string; failed: boolean } | null>({
+    text: 'Starting the renderer…',
+    failed: false,
+  });
   useEffect(() => {
     const canvas = canvasRef.current;
     if (!canvas) return;
     let viewer: Viewer | null = null;
-    let shown: Body | null = null;
+    let body: Body | null = null;
     let cancelled = false;
-    Viewer.create(canvas, device)
-      .then(async (v) => {
-        if (cancelled) {
-          v.dispose();
-          return;
-        }
-        viewer = v;
-        v.start();
-        const result = await onReady(v);
-        shown = result.body;
-        if (cancelled) return;
-        result.body.addEventListener('error', ({ error }) =>
-          setStatus(
-            `That change could not be shown (${error instanceof Error ? error.message : String(error)}); the body keeps its last shape.`,
-          ),
-        );
-        setStatus(result.status);
-        setBody(result.body);
-      })
-      .catch((error: unknown) =>
-        setStatus(`The viewer failed to start: ${error instanceof Error ? error.message : String(error)}`),
+    const start = async () => {
+      try {
+        viewer = await Viewer.create(canvas, device);
+      } catch (error) {
+        setNotice({ text: `The renderer failed to start: ${message(error)}`, failed: true });
+        return;
+      }
+      if (cancelled) {
+        viewer.dispose();
+        return;
+      }
+      viewer.start();
+      let result: ShownBody;
+      try {
+        result = await onReady(viewer);
+      } catch (error) {
+        if (!cancelled) setNotice({ text: `The body model could not be loaded: ${message(error)}`, failed: true });
+        return;
+      }
+      body = result.body;
+      if (cancelled) return;
+      result.body.addEventListener('error', ({ error }) =>
+        setNotice({
+          text: `That change could not be shown (${message(error)}); the body keeps its last shape.`,
+          failed: true,
+        }),
       );
+      setLevel(result.body.level);
+      setNotice(null);
+      setShown(result);
+    };
+    start();
     return () => {
       cancelled = true;
-      shown?.dispose();
+      body?.dispose();
       viewer?.dispose();
     };
   }, [device, onReady]);
@@ -55,11 +76,20 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
     <div className="workspace">
       <div className="viewer">
         <canvas ref={canvasRef} data-testid="viewer-canvas" />
-        <div className="status" data-testid="viewer-status">
-          {status}
+        <div className="status" data-testid="viewer-status" role={notice?.failed ? 'alert' : 'status'}>
+          {notice ? notice.text : shown?.describe(level)}
         </div>
       </div>
-      {body && <Customizer body={body} attributes={body.model.meta.skeletalAttributes} />}
+      {shown && (
+        <Customizer
+          body={shown.body}
+          attributes={shown.body.model.meta.skeletalAttributes}
+          onLevelChange={(next) => {
+            setLevel(next);
+            setNotice(null);
+          }}
+        />
+      )}
     </div>
   );
 }

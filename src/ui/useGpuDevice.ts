@@ -19,23 +19,28 @@ export function useGpuDevice(): GpuState {
     let disposed = false;
     let generation = 0;
     let current: GPUDevice | null = null;
-    const acquire = async (notice: string | null): Promise<void> => {
+    /** `lost`: why the previous device went, where this replaces one. */
+    const acquire = async (lost: string | null): Promise<void> => {
       const got: GpuAcquisition = await requestGpuDevice();
       if (disposed) {
         if (got.ok) got.device.destroy();
         return;
       }
       if (!got.ok) {
-        setState({ status: 'unavailable', message: got.message });
+        const message = lost
+          ? `The GPU device was lost (${lost}) and a new one could not be created. ${got.message}`
+          : got.message;
+        setState({ status: 'unavailable', message });
         return;
       }
+      const notice = lost ? `The GPU device was lost (${lost}); it was recreated and the body redrawn.` : null;
       current = got.device;
       generation += 1;
       setState({ status: 'ready', device: got.device, adapterInfo: got.adapterInfo, generation, notice });
       got.device.lost.then((info) => {
         if (disposed || current !== got.device) return;
         console.warn(`GPU device lost (${info.reason}): ${info.message}`);
-        acquire(`The GPU device was lost (${info.reason || 'unknown'}); it was recreated and the body redrawn.`);
+        acquire(info.reason || 'unknown');
       });
     };
     acquire(null);

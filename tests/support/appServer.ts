@@ -5,11 +5,13 @@ import { type BrowserContext, chromium } from 'playwright-core';
 import { createServer, type ViteDevServer } from 'vite';
 import { baseArgs, chromePath } from './chromium.mjs';
 
-/** The app's vite dev server on a free port, as `npm start` runs it (without opening a browser). */
+/** The app's vite dev server on a free port, as `npm start` runs it (without opening a browser or watching files). */
 export async function startAppServer(): Promise<{ server: ViteDevServer; url: string }> {
   const server = await createServer({
     configFile: join(process.cwd(), 'vite.config.ts'),
-    server: { port: 0, open: false, host: '127.0.0.1' },
+    // No file watching: an edit elsewhere in the tree must not hot-reload a page mid-test (a reload
+    // remounts the app and hides what the test is watching for).
+    server: { port: 0, open: false, host: '127.0.0.1', watch: null, hmr: false },
     logLevel: 'error',
   });
   await server.listen();

@@ -1,0 +1,148 @@
+import { describe, expect, it } from 'vitest';
+import { webgpuArgs } from '../support/chromium.mjs';
+import {
+  changedPixels,
+  drawnOver,
+  expectBodyDrawn,
+  fetchJointLimitsDegrees,
+  fetchModelJson,
+  pictureProblem,
+  readCanvas,
+  serveApp,
+  settledCanvas,
+  statusText,
+  switchLevel,
+  waitForBody,
+} from './support';
+
+/** Near-white, as the skeleton overlay draws a bone of template length (0xf2f2f2). */
+const isWhite = ([r, g, b]: number[]) => Math.min(r, g, b) > 200;
+/** Red, as it draws a lengthened bone (towards 0xe0352b); skin and the yellow joints are neither. */
+const isRed = ([r, g, b]: number[]) => r > 150 && r - g > 60 && r - b > 60;
+
+describe('the customizer on WebGPU', () => {
+  const app = serveApp();
+
+  it('a skeletal attribute slider reshapes the body; the overlay draws bones white at rest, red when lengthened', async () => {
+    const { page, errors, close } = await app.open(webgpuArgs);
+    try {
+      expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
+      await expectBodyDrawn(page);
+      const rest = await settledCanvas(page);
+      await page.getByLabel('skeleton', { exact: true }).check();
+      await expect
+        .poll(async () => changedPixels(rest, await readCanvas(page)), { timeout: 20_000 })
+        .toBeGreaterThan(0);
+      const bonesAtRest = drawnOver(rest, await settledCanvas(page));
+      // Measured 717 white and 0 red pixels (SwiftShader, default model); the bounds are a tenth of
+      // what each colour counts where it is expected.
+      expect(bonesAtRest.filter(isWhite).length).toBeGreaterThan(71);
+      expect(bonesAtRest.filter(isRed).length).toBeLessThan(37);
+      await page.getByText('Skeletal attributes').click();
+      await page.getByLabel('scale.body', { exact: true }).fill('0.2');
+      await expect
+        .poll(async () => (await readCanvas(page)).topOfBody(), { timeout: 20_000 })
+        .toBeLessThan(rest.topOfBody() - 0.03);
+      const taller = await settledCanvas(page);
+      expect(pictureProblem(taller)).toBe('');
+      await page.getByLabel('skeleton', { exact: true }).uncheck();
+      await expect
+        .poll(async () => changedPixels(taller, await readCanvas(page)), { timeout: 20_000 })
+        .toBeGreaterThan(0);
+      const bonesLonger = drawnOver(await settledCanvas(page), taller);
+      // Measured 369 red and 0 white pixels: 15 % longer bones are drawn at 60 % of full red.
+      expect(bonesLonger.filter(isRed).length).toBeGreaterThan(36);
+      expect(bonesLonger.filter(isWhite).length).toBeLessThan(72);
+      expect(errors).toEqual([]);
+    } finally {
+      await close();
+    }
+  });
+
+  it('pose sliders span each joint limit in the served model files, lower and upper', async () => {
+    const model = await fetchModelJson(app.url());
+    const limits = await fetchJointLimitsDegrees(app.url(), model);
+    const { page, errors, close } = await app.open(webgpuArgs);
+    try {
+      expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
+      await page.getByText('Pose', { exact: true }).click();
+      // The same float32 radians, in degrees by the same formula: equal exactly (measured so).
+      for (const [j, joint] of model.joints.entries()) {
+        await page.getByLabel('joint', { exact: true }).selectOption({ label: joint.name });
+        const expected = ['x', 'y', 'z'].map((axis, k) => ({
+          axis,
+          min: limits.lower[j * 3 + k],
+          max: limits.upper[j * 3 + k],
+        }));
+        await expect
+          .poll(() =>
+            Promise.all(
+              ['x', 'y', 'z'].map(async (axis) => {
+                const slider = page.getByLabel(`${axis} angle`, { exact: true });
+                return {
+                  axis,
+                  min: Number(await slider.getAttribute('min')),
+                  max: Number(await slider.getAttribute('max')),
+                };
+              }),
+            ),
+          )
+          .toEqual(expected);
+      }
+      expect(errors).toEqual([]);
+    } finally {
+      await close();
+    }
+  });
+
+  it('expression and pose sliders change the picture; Reset brings the rest picture back', async () => {
+    const { page, errors, close } = await app.open(webgpuArgs);
+    try {
+      expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
+      await expectBodyDrawn(page);
+      const rest = await settledCanvas(page);
+      await page.getByText('Expressions (').click();
+      await page.getByLabel('jawOpen', { exact: true }).fill('1');
+      await expect
+        .poll(async () => changedPixels(rest, await readCanvas(page)), { timeout: 20_000 })
+        .toBeGreaterThan(0);
+      const jaw = await settledCanvas(page);
+      // Measured 552 pixels changed (SwiftShader, default model, 448×564 canvas); 10x margin.
+      expect(changedPixels(rest, jaw)).toBeGreaterThan(55);
+      await page.getByText('Pose', { exact: true }).click();
+      await page.getByLabel('z angle', { exact: true }).fill('60');
+      await expect.poll(async () => changedPixels(jaw, await readCanvas(page)), { timeout: 20_000 }).toBeGreaterThan(0);
+      const arm = await settledCanvas(page);
+      // Measured 5,361 pixels changed by the raised arm; 10x margin.
+      expect(changedPixels(jaw, arm)).toBeGreaterThan(536);
+      expect(pictureProblem(arm)).toBe('');
+      await page.getByRole('button', { name: 'Reset' }).click();
+      // Measured: not one pixel differs from the rest picture, at any level.
+      await expect.poll(async () => changedPixels(rest, await readCanvas(page)), { timeout: 20_000 }).toBe(0);
+      expect(changedPixels(rest, await settledCanvas(page))).toBe(0);
+      expect(await page.getByLabel('jawOpen', { exact: true }).inputValue()).toBe('0');
+      expect(errors).toEqual([]);
+    } finally {
+      await close();
+    }
+  });
+
+  it("the level picker switches base, high, ultra and back; the status line gives each level's vertex count", async () => {
+    const model = await fetchModelJson(app.url());
+    const { page, errors, close } = await app.open(webgpuArgs);
+    try {
+      expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
+      expect(await statusText(page)).toContain(`${model.lods[0].vertices.toLocaleString('en')} vertices (base detail)`);
+      await expectBodyDrawn(page);
+      const base = await settledCanvas(page);
+      // Measured 2,365 (high) and 2,949 (ultra) pixels changed from base by the smoother surface;
+      // 10x margin. Back at base, not one pixel differs.
+      for (const level of ['high', 'ultra'])
+        expect(changedPixels(base, await switchLevel(page, model, level))).toBeGreaterThan(236);
+      expect(changedPixels(base, await switchLevel(page, model, 'base'))).toBe(0);
+      expect(errors).toEqual([]);
+    } finally {
+      await close();
+    }
+  });
+});
