@@ -4,14 +4,13 @@ import {
   changedPixels,
   drawnOver,
   expectBodyDrawn,
+  expectLevelSwitching,
   fetchJointLimitsDegrees,
   fetchModelJson,
   pictureProblem,
   readCanvas,
   serveApp,
   settledCanvas,
-  statusText,
-  switchLevel,
   waitForBody,
 } from './support';
 
@@ -132,14 +131,9 @@ describe('the customizer on WebGPU', () => {
     const { page, errors, close } = await app.open(webgpuArgs);
     try {
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
-      expect(await statusText(page)).toContain(`${model.lods[0].vertices.toLocaleString('en')} vertices (base detail)`);
-      await expectBodyDrawn(page);
-      const base = await settledCanvas(page);
-      // Measured 2,365 (high) and 2,949 (ultra) pixels changed from base by the smoother surface;
-      // 10x margin. Back at base, not one pixel differs.
-      for (const level of ['high', 'ultra'])
-        expect(changedPixels(base, await switchLevel(page, model, level))).toBeGreaterThan(236);
-      expect(changedPixels(base, await switchLevel(page, model, 'base'))).toBe(0);
+      // Measured 1,008 (high) and 1,199 (ultra) pixels changed from base by the smoother surface (SwiftShader,
+      // default model); 10x margin.
+      await expectLevelSwitching(page, model, 100);
       expect(errors).toEqual([]);
     } finally {
       await close();

@@ -1,16 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { noWebgpuArgs } from '../support/chromium.mjs';
-import {
-  changedPixels,
-  expectBodyDrawn,
-  fetchModelJson,
-  readCanvas,
-  serveApp,
-  settledCanvas,
-  statusText,
-  switchLevel,
-  waitForBody,
-} from './support';
+import { expectBodyDrawn, expectLevelSwitching, fetchModelJson, readCanvas, serveApp, waitForBody } from './support';
 
 describe('the customizer on the CPU + WebGL fallback (WebGPU off)', () => {
   const app = serveApp();
@@ -45,15 +35,9 @@ describe('the customizer on the CPU + WebGL fallback (WebGPU off)', () => {
     const { page, errors, close } = await app.open(noWebgpuArgs);
     try {
       expect(await waitForBody(page)).toMatch(/evaluated on CPU \(wasm\) \+ WebGL/);
-      expect(await statusText(page)).toContain(`${model.lods[0].vertices.toLocaleString('en')} vertices (base detail)`);
-      await expectBodyDrawn(page);
-      const base = await settledCanvas(page);
-      // Measured 1,694 (high) and 2,118 (ultra) pixels changed from base by the smoother surface;
-      // 10x margin. Back at base, not one pixel differs.
-      for (const level of ['high', 'ultra']) {
-        expect(changedPixels(base, await switchLevel(page, model, level))).toBeGreaterThan(169);
-      }
-      expect(changedPixels(base, await switchLevel(page, model, 'base'))).toBe(0);
+      // Measured 347 (high) and 390 (ultra) pixels changed from base by the smoother surface (SwiftShader,
+      // default model); 10x margin.
+      await expectLevelSwitching(page, model, 34);
       expect(errors).toEqual([]);
     } finally {
       await close();

@@ -28,7 +28,9 @@ export async function readCanvas(page: Page): Promise<CanvasPixels> {
   const box = await page.getByTestId('viewer-canvas').boundingBox();
   if (!box) throw new Error('the viewer canvas is not on the page');
   // A clip of the page skips the element screenshot's waits for a stable element (~0.2 s a read).
-  const { width, height, data } = decodePng(await page.screenshot({ clip: box }));
+  // The status line over the canvas is hidden: its words are not the picture.
+  const png = await page.screenshot({ clip: box, style: '[data-testid="viewer-status"] { visibility: hidden; }' });
+  const { width, height, data } = decodePng(png);
   const at = (x: number, y: number) => {
     const i = (y * width + x) * 4;
     return [data[i], data[i + 1], data[i + 2]];
@@ -196,17 +198,34 @@ export interface ModelJson {
 }
 
 /**
- * Switches the level of detail from the customizer's picker and waits for the status line to give
- * the level's vertex count from `model.json`; returns the settled picture, checked to show the body.
+ * Switches the level of detail from the customizer's picker; waits until the status line gives the
+ * level's vertex count from `model.json` and the canvas shows the body.
  */
-export async function switchLevel(page: Page, model: ModelJson, level: string): Promise<CanvasPixels> {
+export async function switchLevel(page: Page, model: ModelJson, level: string): Promise<void> {
   const lod = model.lods.find((l) => l.name === level);
   if (!lod) throw new Error(`model.json has no level ${level}`);
   await page.getByLabel('level of detail', { exact: true }).selectOption(level);
   const says = `${lod.vertices.toLocaleString('en')} vertices (${level} detail)`;
   await expect.poll(() => statusText(page), { timeout: 60_000 }).toContain(says);
   await expectBodyDrawn(page);
-  return settledCanvas(page);
+}
+
+/**
+ * Switches through `high`, `ultra` and back to `base` (see {@link switchLevel}): each finer level
+ * changes more than `changed` pixels of the base picture, and back at base not one pixel differs.
+ */
+export async function expectLevelSwitching(page: Page, model: ModelJson, changed: number): Promise<void> {
+  expect(await statusText(page)).toContain(`${model.lods[0].vertices.toLocaleString('en')} vertices (base detail)`);
+  await expectBodyDrawn(page);
+  const base = await settledCanvas(page);
+  for (const level of ['high', 'ultra']) {
+    await switchLevel(page, model, level);
+    await expect
+      .poll(async () => changedPixels(base, await readCanvas(page)), { timeout: 30_000 })
+      .toBeGreaterThan(changed);
+  }
+  await switchLevel(page, model, 'base');
+  await expect.poll(async () => changedPixels(base, await readCanvas(page)), { timeout: 30_000 }).toBe(0);
 }
 
 /**
