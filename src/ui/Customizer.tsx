@@ -48,9 +48,9 @@ export function Customizer({ body, attributes, onLevelChange }: CustomizerProps)
               }
             }}
           >
-            <option value="base">base (13,380)</option>
-            <option value="high">high (53,514)</option>
-            <option value="ultra">ultra (214,050)</option>
+            <option value="base">base</option>
+            <option value="high">high (4× the faces)</option>
+            <option value="ultra">ultra (16× the faces)</option>
           </select>
         </label>
         <label>
