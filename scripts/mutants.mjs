@@ -1,10 +1,13 @@
 // Mutation checks: applies each known bug alone to the source, runs the tests that are meant to
 // catch it and reports whether they failed, as they must. Not part of `npm test` (it takes minutes);
 //   node scripts/mutants.mjs              every mutant
-//   node scripts/mutants.mjs lod-smallest  the named ones
-// Exits non-zero when a mutant survives or no longer applies (its code moved: update it here).
+//   node scripts/mutants.mjs lod-smallest-weights  the named ones
+// It works on a scratch worktree of the last commit (node_modules, wasm/pkg and tools/.venv linked in),
+// so the working tree is never touched: commit what you want checked first. Exits non-zero when a
+// mutant survives or no longer applies (its code moved: update scripts/mutantList.mjs).
 import { spawnSync } from 'node:child_process';
-import { readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { MUTANTS } from './mutantList.mjs';
 
@@ -16,43 +19,39 @@ if (wanted.length && chosen.length !== wanted.length) {
   process.exit(2);
 }
 
-/** Files changed in place, with their original text, restored on any exit. */
-const pending = new Map();
-function restoreAll() {
-  for (const [path, text] of pending) writeFileSync(path, text);
-  pending.clear();
+const git = (...args) => spawnSync('git', args, { cwd: root, encoding: 'utf8' });
+const work = join(mkdtempSync(join(tmpdir(), 'atlas-mutants-')), 'tree');
+if (git('worktree', 'add', '--detach', work, 'HEAD').status !== 0) {
+  console.error('git worktree add failed');
+  process.exit(2);
 }
-for (const signal of ['SIGINT', 'SIGTERM']) {
-  process.on(signal, () => {
-    restoreAll();
-    process.exit(130);
-  });
-}
+for (const built of ['node_modules', 'wasm/pkg', 'tools/.venv'])
+  if (existsSync(join(root, built))) symlinkSync(join(root, built), join(work, built));
+const cleanUp = () => {
+  git('worktree', 'remove', '--force', work);
+  rmSync(join(work, '..'), { recursive: true, force: true });
+};
+process.on('exit', cleanUp);
+for (const signal of ['SIGINT', 'SIGTERM']) process.on(signal, () => process.exit(130));
 
 const results = [];
 for (const mutant of chosen) {
-  const path = join(root, mutant.file);
-  const clean = spawnSync('git', ['diff', '--quiet', '--', mutant.file], { cwd: root }).status === 0;
-  if (!clean) {
-    console.error(`${mutant.file} has uncommitted changes; commit or stash them first.`);
-    process.exit(2);
-  }
+  const path = join(work, mutant.file);
   const original = readFileSync(path, 'utf8');
   const hits = original.split(mutant.find).length - 1;
   if (hits !== 1) {
     results.push({ mutant, outcome: `does not apply (${hits} matches of its code)` });
     continue;
   }
-  pending.set(path, original);
   writeFileSync(path, original.replace(mutant.find, mutant.replace));
   console.log(`\n== ${mutant.name}: ${mutant.bug}\n   ${mutant.command.join(' ')}`);
   const t0 = Date.now();
   const run = spawnSync(mutant.command[0], mutant.command.slice(1), {
-    cwd: root,
+    cwd: work,
     encoding: 'utf8',
     env: { ...process.env, NO_COLOR: '1', FORCE_COLOR: '0' },
   });
-  restoreAll();
+  writeFileSync(path, original);
   const output = `${run.stdout ?? ''}${run.stderr ?? ''}`;
   // A failure must come from an assertion, not from a mutant that breaks the build or the runner.
   const failedLines = output
