@@ -2,11 +2,13 @@
 // catch it and reports whether they failed, as they must. Not part of `npm test` (it takes minutes);
 //   node scripts/mutants.mjs              every mutant
 //   node scripts/mutants.mjs lod-smallest-weights  the named ones
-// It works on a scratch worktree of the last commit (node_modules, wasm/pkg and tools/.venv linked in),
+// Each test command first runs on the unchanged tree and must pass there. It works on a scratch
+// worktree of the last commit (node_modules and tools/.venv linked
+// in, the built wasm/pkg copied),
 // so the working tree is never touched: commit what you want checked first. Exits non-zero when a
 // mutant survives or no longer applies (its code moved: update scripts/mutantList.mjs).
 import { spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
+import { cpSync, existsSync, mkdtempSync, readFileSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { MUTANTS } from './mutantList.mjs';
@@ -25,14 +27,33 @@ if (git('worktree', 'add', '--detach', work, 'HEAD').status !== 0) {
   console.error('git worktree add failed');
   process.exit(2);
 }
-for (const built of ['node_modules', 'wasm/pkg', 'tools/.venv'])
+for (const built of ['node_modules', 'tools/.venv'])
   if (existsSync(join(root, built))) symlinkSync(join(root, built), join(work, built));
+// Copied, not linked: vite serves nothing from outside its root, and the wasm module is fetched.
+cpSync(join(root, 'wasm', 'pkg'), join(work, 'wasm', 'pkg'), { recursive: true });
 const cleanUp = () => {
   git('worktree', 'remove', '--force', work);
   rmSync(join(work, '..'), { recursive: true, force: true });
 };
 process.on('exit', cleanUp);
 for (const signal of ['SIGINT', 'SIGTERM']) process.on(signal, () => process.exit(130));
+
+const runIn = (command) =>
+  spawnSync(command[0], command.slice(1), {
+    cwd: work,
+    encoding: 'utf8',
+    env: { ...process.env, NO_COLOR: '1', FORCE_COLOR: '0' },
+  });
+
+// Each command must pass on the unchanged tree first, or a failure would say nothing about the bug.
+for (const command of new Set(chosen.map((m) => m.command.join('\0')))) {
+  const argv = command.split('\0');
+  const run = runIn(argv);
+  if (run.status !== 0) {
+    console.error(`${argv.join(' ')} fails without any mutant:\n${run.stdout}${run.stderr}`);
+    process.exit(2);
+  }
+}
 
 const results = [];
 for (const mutant of chosen) {
@@ -46,11 +67,7 @@ for (const mutant of chosen) {
   writeFileSync(path, original.replace(mutant.find, mutant.replace));
   console.log(`\n== ${mutant.name}: ${mutant.bug}\n   ${mutant.command.join(' ')}`);
   const t0 = Date.now();
-  const run = spawnSync(mutant.command[0], mutant.command.slice(1), {
-    cwd: work,
-    encoding: 'utf8',
-    env: { ...process.env, NO_COLOR: '1', FORCE_COLOR: '0' },
-  });
+  const run = runIn(mutant.command);
   writeFileSync(path, original);
   const output = `${run.stdout ?? ''}${run.stderr ?? ''}`;
   // A failure must come from an assertion, not from a mutant that breaks the build or the runner.
