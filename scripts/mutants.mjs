@@ -3,10 +3,9 @@
 //   node scripts/mutants.mjs              every mutant
 //   node scripts/mutants.mjs lod-smallest-weights  the named ones
 // Each test command first runs on the unchanged tree and must pass there. It works on a scratch
-// worktree of the last commit (node_modules and tools/.venv linked
-// in, the built wasm/pkg copied),
-// so the working tree is never touched: commit what you want checked first. Exits non-zero when a
-// mutant survives or no longer applies (its code moved: update scripts/mutantList.mjs).
+// worktree of the last commit (node_modules and tools/.venv linked in, the built wasm/pkg copied), so
+// the working tree is never touched: commit what you want checked first. Exits non-zero when a mutant
+// survives or no longer applies (its code moved: update scripts/mutantList.mjs).
 import { spawnSync } from 'node:child_process';
 import { cpSync, existsSync, mkdtempSync, readFileSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -71,11 +70,11 @@ for (const mutant of chosen) {
   writeFileSync(path, original);
   const output = `${run.stdout ?? ''}${run.stderr ?? ''}`;
   // A failure must come from an assertion, not from a mutant that breaks the build or the runner.
-  const failedLines = output
-    .split('\n')
-    .filter((l) => /AssertionError|expected .* to |panicked at|assert(ion)? failed|FAILED|✗|×/.test(l))
-    .map((l) => l.trim())
-    .slice(0, 3);
+  const lines = output.split('\n').map((l) => l.trim());
+  const failedLines = [
+    ...lines.filter((l) => /AssertionError|panicked at|assert(ion)? failed/.test(l)).slice(0, 2),
+    ...lines.filter((l) => /^(×|FAILED)/.test(l)).slice(0, 2),
+  ];
   const outcome =
     run.status === 0 ? 'SURVIVED (tests passed)' : failedLines.length ? 'caught' : 'failed, but not on an assertion';
   results.push({ mutant, outcome, seconds: (Date.now() - t0) / 1000, evidence: failedLines });
