@@ -1,0 +1,104 @@
+"""Measurement 4: pose correctives of one side's joint that reach the other side of the body.
+
+For every lateral joint (name ending ``.L``/``.R`` or ``_l``/``_r``; +x is the body's left) alone at points
+of its joint limits, B^p(θ) from the reference (fw.pose_correctives) is evaluated and the largest
+displacement of the vertices lying more than ``MARGIN`` beyond the midline on the other side (template x) is
+taken. Such a vertex carries no skin weight of that joint's chain, so the paper's sparse masks should leave
+it exactly still. Points: the 8 corners of the joint's limit box, the 6 axis extremes (one angle at a
+limit, the others 0) and ``INTERIOR`` points drawn uniformly inside the box (seeded), duplicates removed
+(a DoF with lower = upper collapses corners).
+"""
+import numpy as np
+
+from tools.atlas_ref import forward as fw
+from tools.atlas_ref.io import Model
+
+MARGIN = 0.05
+THRESHOLD = 1e-3
+INTERIOR = 16
+SIDES = {".L": 1.0, "_l": 1.0, ".R": -1.0, "_r": -1.0}
+
+
+def side_of(name):
+    """+1 for a left joint, -1 for a right one, 0 for the midline."""
+    return next((sign for suffix, sign in SIDES.items() if name.endswith(suffix)), 0.0)
+
+
+def limit_points(lower, upper, interior=INTERIOR, seed=0):
+    """[P,3] distinct angle triples: box corners, axis extremes, then ``interior`` uniform samples."""
+    lower, upper = np.asarray(lower, dtype=np.float64), np.asarray(upper, dtype=np.float64)
+    corners = np.array([[(upper if (c >> d) & 1 else lower)[d] for d in range(3)] for c in range(8)])
+    axes = np.zeros((6, 3))
+    for d in range(3):
+        axes[2 * d, d], axes[2 * d + 1, d] = lower[d], upper[d]
+    inside = np.random.default_rng(seed).uniform(lower, upper, (interior, 3))
+    points = np.concatenate([corners, axes, inside])
+    _, first = np.unique(points, axis=0, return_index=True)
+    return points[np.sort(first)]
+
+
+def cross_side(displacement, rest_x, side, margin=MARGIN, threshold=THRESHOLD):
+    """(largest |displacement| [m], count above ``threshold``) over the vertices with ``rest_x`` [V] more than
+    ``margin`` on the side opposite ``side`` (+1 left, -1 right); ``displacement`` [V,3]."""
+    far = rest_x * side < -margin
+    norms = np.linalg.norm(displacement[far], axis=1)
+    if len(norms) == 0:
+        return 0.0, 0
+    return float(norms.max()), int((norms > threshold).sum())
+
+
+def single_group(model, g):
+    """``model`` with every pose-corrective group but ``g`` silenced (its rows of P zeroed), so that the
+    reference's own B^p gives group g's share."""
+    t = model.t
+    start, stop = t["poseCorrectives.groupVertexStart"][g:g + 2].astype(np.int64)
+    p = np.zeros_like(t["poseCorrectives.P"])
+    p[start:stop] = t["poseCorrectives.P"][start:stop]
+    return Model(model.meta, {**t, "poseCorrectives.P": p})
+
+
+def group_shares(model, rotations, side, limit=THRESHOLD):
+    """{group's joint name: largest other-side displacement [mm] of that group alone} for the groups above
+    ``limit`` at ``rotations`` [J,3], largest first."""
+    rest_x = model.t["template.vertices"][:, 0]
+    names = model.joint_names
+    shares = {}
+    for g, joint in enumerate(model.meta["learned"]["poseCorrectives"]["joints"]):
+        largest, _ = cross_side(fw.pose_correctives(single_group(model, g), rotations), rest_x, side)
+        if largest > limit:
+            shares[names[joint]] = largest * 1e3
+    return dict(sorted(shares.items(), key=lambda item: -item[1]))
+
+
+def measure_midline(model, interior=INTERIOR, seed=0):
+    """{joints: {name: {maxMm, verticesOver1mm, worstDegrees[, groupsMm]}}, worst} for every lateral joint;
+    ``groupsMm`` (each corrective group's own share at the worst point) for the joints above 1 mm."""
+    t = model.t
+    if "poseCorrectives.P" not in t or "jointLimits.lower" not in t:
+        return {"joints": {}, "worst": None, "note": "the model has no pose correctives or no joint limits"}
+    rest_x = t["template.vertices"][:, 0]
+    world, _ = fw.joint_transforms(model, np.zeros(model.meta["skeletonComponents"]),
+                                   np.zeros(len(model.meta["skeletalAttributes"])),
+                                   np.zeros((len(model.parents), 3)), np.zeros(3))
+    out = {}
+    for j, name in enumerate(model.joint_names):
+        side = side_of(name)
+        if side == 0:
+            continue
+        if world[j][0, 3] * side < 0:
+            raise ValueError(f"joint {name} lies on the other side of the midline from its name")
+        worst = (0.0, 0, None)
+        for point in limit_points(t["jointLimits.lower"][j], t["jointLimits.upper"][j], interior, seed + j):
+            rotations = np.zeros((len(model.parents), 3))
+            rotations[j] = point
+            largest, over = cross_side(fw.pose_correctives(model, rotations), rest_x, side)
+            if largest > worst[0]:
+                worst = (largest, over, point)
+        out[name] = {"maxMm": worst[0] * 1e3, "verticesOver1mm": worst[1],
+                     "worstDegrees": None if worst[2] is None else np.degrees(worst[2]).round(2).tolist()}
+        if worst[0] > THRESHOLD:
+            rotations = np.zeros((len(model.parents), 3))
+            rotations[j] = worst[2]
+            out[name]["groupsMm"] = group_shares(model, rotations, side)
+    top = max(out, key=lambda n: out[n]["maxMm"]) if out else None
+    return {"joints": out, "worst": top}
