@@ -50,11 +50,92 @@ def learned_section():
         return ""
 
 
+ROWS = ("surface only", "skeleton only", "both")
+PAPER = {"surface only": 6.47, "skeleton only": 3.17, "both": 2.48}
+
+
+def order_of(errors):
+    """The rows from the largest error to the smallest, as 'a > b > c'."""
+    return " > ".join(sorted(errors, key=errors.get, reverse=True))
+
+
+def prior_slices(selection):
+    """Markdown rows: the criterion along each weight, the other two at their chosen values."""
+    chosen, rows = selection["chosen"], selection["rows"]
+    lines = []
+    for weight, label in (("surface", "λ_s"), ("skeleton", "λ_k"), ("pose", "λ_θ")):
+        line = [r for r in rows if all(r[o] == chosen[o] for o in chosen if o != weight)]
+        cells = [f"**{r['criterion']:.3f}**" if r[weight] == chosen[weight] else f"{r['criterion']:.3f}"
+                 for r in sorted(line, key=lambda r: r[weight])]
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def fitting_section(meta, f):
+    """How the card's fits are made and regularised, the prior's selection and the decoupling table."""
+    sel, dec, st = f["prior"], f["decoupling"], f["statureBody"]
+    w = sel["chosen"]
+    grid = ", ".join(f"{g:g}" for g in sel["grid"])
+    names = {"surface only": (f"{meta['shapeComponents']} components", "-"),
+             "skeleton only": ("-", f"{meta['skeletonComponents']} components"),
+             "both": (f"{meta['shapeComponents']} components", f"{meta['skeletonComponents']} components")}
+
+    def cells(row):
+        largest = lambda fit: fit["largest"]["skeleton" if row == "skeleton only" else "surface"]
+        both = lambda get, fmt: " / ".join(format(get(dec[row][k]), fmt) for k in ("prior", "none"))
+        return " | ".join([both(lambda d: d["v2v"], ".2f"), both(lambda d: d["joint"], ".2f"), both(largest, ".1f"),
+                           both(lambda d: d["largest"]["hip"], ".0f")])
+
+    table = "\n".join(f"| {names[r][0]} | {names[r][1]} | {cells(r)} | {PAPER[r]:.2f} |" for r in ROWS)
+    ours = {r: dec[r]["prior"]["v2v"] for r in ROWS}
+    plain = {r: dec[r]["none"]["v2v"] for r in ROWS}
+    head = " | ".join(f"{g:g}" for g in sel["grid"])
+    return f"""All figures below are printed by `{COMMAND}` (it also rewrites this file and the pictures), fitting
+{f['evalBodies']} held-out bodies that the PCA never saw. Fits minimise, by Levenberg-Marquardt on every
+{f['fitStride']}th body vertex, the photo fitter's objective (paper §3.4) with vertices for its data term:
+
+`E = (1/n) Σ_v |x_v − y_v|² / (1 mm)² + λ_s |β^s|² + λ_k |β^k|² + λ_θ Σ (θ / σ_θ)²`
+
+with translation and the rotations θ of the non-finger joints free. β^s and β^k are in units of their
+standard deviation over the training bodies; σ_θ is each rotation's root mean square over the training
+bodies' rest poses (the build's skeletal fits; at least {f['poseSigmaFloorDeg']:g}°), a Gaussian pose prior of
+this population of A-posed bodies in place of the VAE prior that photos of posed people need. Errors are
+the mean distance over all 13,380 body vertices; joint errors the mean distance of the fitted joints
+from the body's MakeHuman rig joints (twist joints excluded).
+
+**Prior weights**, chosen on {len(sel['validationBodies'])} validation bodies (the last of the build's
+{meta['provenance']['build']['testBodies']} held-out bodies, disjoint from the first {f['evalBodies']}, which are fitted below): every
+(λ_s, λ_k, λ_θ) in {{{grid}}}³, scored by what a fitter wants back, the body's surface and its skeleton:
+v2v + joint error (mm), averaged over the three fits of the table. Chosen: **λ_s = {w['surface']:g},
+λ_k = {w['skeleton']:g}, λ_θ = {w['pose']:g}**. The score along each weight, the other two at their chosen
+values:
+
+| weight | {head} |
+|---|{'---|' * len(sel['grid'])}
+{prior_slices(sel)}
+
+### Decoupling (the paper's supplement table "mesh fitting error with shape and skeleton params")
+Each cell is with the priors / without them. Largest coefficient: the largest |β| (σ) over the
+{f['evalBodies']} fits, of the surface where it is free, else of the skeleton; hip: the largest rotation of an
+upperleg01 joint (degrees). The paper's figures are v2v on 3DBodyTex scans.
+
+| Surface | Skeleton | v2v (mm) | joints (mm) | largest coefficient (σ) | hip (°) | paper (mm) |
+|---|---|---|---|---|---|---|
+{table}
+
+With the priors the rows' order, from the largest error to the smallest, is {order_of(ours)} (without
+them: {order_of(plain)}; the paper's: {order_of(PAPER)}). A surface-only fit of a body that differs from the template only in stature (the training
+bodies' mean skeleton for {st['gain'] * 100:.0f} cm more stature: the attributes' least-squares slope on stature,
+on the template's surface) uses coefficients up to {st['none']['surface']:.1f}σ and a {st['none']['hip']:.0f}° hip
+rotation without the priors (v2v {st['none']['v2v']:.2f} mm), {st['prior']['surface']:.1f}σ and {st['prior']['hip']:.0f}° with them
+(v2v {st['prior']['v2v']:.2f} mm).
+"""
+
+
 def write_card(model, f):
     meta = model.meta
     build = meta["provenance"]["build"]
     curve_chart(f["curve"], IMG / "components-curve.png")
-    dec = f["decoupling"]
     curve_rows = "\n".join(f"| {r['components']} | {r['surface']} + {r['skeleton']} | {r['ours']:.2f} | {r['baseline']:.2f} |" for r in f["curve"])
     sizes = "\n".join(f"| `{name}` | {size:,} |" for name, size in f["files"].items())
     total = sum(f["files"].values())
@@ -100,23 +181,13 @@ angles (see "Learned parts" below and `docs/training.md`); no hair, teeth, tongu
 rigid.
 
 ## Measured
-All figures below are printed by `{COMMAND}` (it also rewrites this file and the pictures), fitting
-{f['evalBodies']} held-out bodies that the PCA never saw. Fits minimise vertex-to-vertex distance on every
-{f['fitStride']}th body vertex by Gauss-Newton, with translation and the rotations of the non-finger joints
-free for every model; errors are the mean distance over all 13,380 body vertices.
-
-### Decoupling (the paper's supplement table "mesh fitting error with shape and skeleton params")
-| Surface | Skeleton | v2v (mm) |
-|---|---|---|
-| {meta['shapeComponents']} components | - | {dec['surface only']:.2f} |
-| - | {meta['skeletonComponents']} components | {dec['skeleton only']:.2f} |
-| {meta['shapeComponents']} components | {meta['skeletonComponents']} components | {dec['both']:.2f} |
-
+{fitting_section(meta, f)}
 ### Error against number of components (the paper's Fig. 3 analog)
 Ours spends a budget of n coefficients as n - k surface + k skeleton components (k = min(16, n/2)).
 The baseline is built the SMPL way from the same training bodies: PCA over the raw meshes, joints
 regressed from vertices (least squares on the vertices near each joint), axis-aligned joint frames,
-the same skeleton tree and skin weights.
+the same skeleton tree and skin weights. Both are fitted with the priors above (the baseline's
+components, scaled to σ like ours, with λ_s).
 
 | n | ours (surface + skeleton) | ours v2v (mm) | baseline v2v (mm) |
 |---|---|---|---|
@@ -183,10 +254,14 @@ See `public/models/default/LICENSE.md`.
 """
     CARD.parent.mkdir(parents=True, exist_ok=True)
     CARD.write_text(text)
-    # In the repository's markdown format, which its lint checks (biome comes with `npm ci`).
+    biome_format(CARD)
+
+
+def biome_format(path):
+    """Rewrite ``path`` in the repository's format, which its lint checks (biome comes with `npm ci`)."""
     biome = REPO / "node_modules" / ".bin" / "biome"
     if biome.exists():
-        subprocess.run([str(biome), "format", "--write", str(CARD)], check=True, capture_output=True)
+        subprocess.run([str(biome), "format", "--write", str(path)], check=True, capture_output=True)
 
 
 def main():
