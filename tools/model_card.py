@@ -50,6 +50,12 @@ def learned_section():
         return ""
 
 
+def decoupling_section():
+    """Issue 11's measurements of the decoupling (tools/atlas_check, from docs/decoupling-check.json)."""
+    from tools.atlas_check.card import card_section
+    return card_section()
+
+
 ROWS = ("surface only", "skeleton only", "both")
 PAPER = {"surface only": 6.47, "skeleton only": 3.17, "both": 2.48}
 
@@ -223,7 +229,7 @@ components, scaled to σ like ours, with λ_s).
 {sizes}
 | total | {total:,} |
 
-## Pictures
+""" + decoupling_section() + f"""## Pictures
 The template (front and side, with its skeleton):
 
 ![template](img/model/template.png)

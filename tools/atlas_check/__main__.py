@@ -8,7 +8,8 @@ from pathlib import Path
 from tools.atlas_check import folds, measures, midline, report, span
 from tools.atlas_ref.io import load_model
 
-DEFAULT_MODEL = Path(__file__).resolve().parents[2] / "public" / "models" / "default"
+REPO = Path(__file__).resolve().parents[2]
+DEFAULT_MODEL = REPO / "public" / "models" / "default"
 
 
 def parse(argv):
@@ -25,7 +26,12 @@ def parse(argv):
 
 def run(args):
     model = load_model(args.model)
-    figures, seconds = {"model": str(args.model), "version": model.meta.get("version")}, {}
+    # Named relative to the repository where it lies inside it, so that committed figures carry no
+    # machine's paths; the model files' hashes tie the figures to the files measured.
+    where = args.model.resolve()
+    shown = str(where.relative_to(REPO)) if where.is_relative_to(REPO) else str(where)
+    hashes = {name: info.get("sha256") for name, info in model.meta.get("files", {}).items()}
+    figures, seconds = {"model": shown, "modelFiles": hashes, "version": model.meta.get("version")}, {}
     print(f"atlas_check of {args.model} (format version {figures['version']})", flush=True)
     steps = (
         ("span", lambda: span.measure_span(model), report.span_lines),
@@ -42,6 +48,9 @@ def run(args):
     figures["seconds"] = seconds
     if args.json:
         args.json.write_text(json.dumps(figures, indent=1) + "\n")
+        # A figures file in docs/ must pass the repository's lint (npm test runs biome on docs/).
+        from tools.model_card import biome_format
+        biome_format(args.json)
     return figures
 
 

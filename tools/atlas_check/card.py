@@ -1,0 +1,63 @@
+"""The model card's "Decoupling in substance" section, from the figures `python -m tools.atlas_check --json
+docs/decoupling-check.json` measured on the committed model ('' where that file is absent)."""
+import json
+from pathlib import Path
+
+import numpy as np
+
+from tools.atlas_check.report import FOLD_GOAL, LABELS, MEASURE_GOAL_MM, MIDLINE_GOAL_MM, SPAN_GOAL
+
+REPO = Path(__file__).resolve().parent.parent.parent
+FIGURES = REPO / "docs" / "decoupling-check.json"
+COMMAND = "tools/.venv/bin/python -m tools.atlas_check --json docs/decoupling-check.json"
+
+
+def _met(ok):
+    return "met" if ok else "**not met**"
+
+
+def _fold_row(level, c):
+    ok = c["priorMax"] == c["singleTotal"] == c["allMin"] == c["allMax"] == FOLD_GOAL
+    return (f"| Inverted quads at `{level}`: {c['priorBodies']:,} skeleton-prior bodies (max / mean per body); "
+            f"each attribute alone at min and max (all); all at min; all at max | 0 | "
+            f"{c['priorMax']:,} / {c['priorMean']:.1f}; {c['singleTotal']:,}; {c['allMin']:,}; {c['allMax']:,} | "
+            f"{_met(ok)} |")
+
+
+def card_section(figures=FIGURES):
+    """Markdown for the card; '' before the figures exist."""
+    path = Path(figures)
+    if not path.exists():
+        return ""
+    f = json.loads(path.read_text())
+    span, sweep, folds, midline = f["span"], f["measures"], f["folds"], f["midline"]
+    changes = {key: 1e3 * float(np.max(sweep["changes"][key])) for key in LABELS}
+    worst_measure = " / ".join(f"{changes[key]:.1f}" for key in LABELS)
+    rows = [
+        f"| Surface basis' variance in the span of the {span['rank']} attribute fields (random field: "
+        f"{100 * span['randomFraction']:.2f} %) | ≤ {100 * SPAN_GOAL:.0f} % | {100 * span['fraction']:.1f} % | "
+        f"{_met(span['fraction'] <= SPAN_GOAL)} |",
+        f"| Largest change by one surface component at ±{sweep['sigma']}σ: "
+        f"{' / '.join(LABELS.values())} | ≤ {MEASURE_GOAL_MM:.0f} mm | {worst_measure} mm | "
+        f"{_met(max(changes.values()) <= MEASURE_GOAL_MM)} |",
+        *(_fold_row(level, by["corners"]) for level, by in folds.items()),
+    ]
+    if midline["worst"] is not None:
+        w = midline["joints"][midline["worst"]]
+        shares = ", ".join(f"`{g}` {mm:.1f} mm" for g, mm in w["groupsMm"].items())
+        rows.append(f"| Pose correctives of one lateral joint at its limits, on the other side more than 5 cm from "
+                    f"the midline (worst: `{midline['worst']}`, {w['verticesOver1mm']} vertices over 1 mm; by group: "
+                    f"{shares}) | ≤ {MIDLINE_GOAL_MM:.0f} mm | {w['maxMm']:.1f} mm | "
+                    f"{_met(w['maxMm'] <= MIDLINE_GOAL_MM)} |")
+    return f"""## Decoupling in substance
+
+Measured by `{COMMAND}` ({f['seconds']['folds'] + f['seconds']['span'] + f['seconds']['measures'] + f['seconds']['midline']:.0f} s),
+which evaluates the model through the reference `tools/atlas_ref` only, independently of the build;
+the definitions are in the docstrings of `tools/atlas_check/`. The joints never move with the surface
+(by construction, above); these figures ask whether the surface basis and the skeleton's edits also
+stay out of each other's way in what they do to the mesh. Today's model does not: the goals are those of
+the model's next version.
+
+| measure | goal | measured | |
+| ------- | ---- | -------- | - |
+""" + "\n".join(rows) + "\n\n"
