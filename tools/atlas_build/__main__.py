@@ -1,6 +1,11 @@
-"""Build the default model: ``python -m tools.atlas_build [--bodies N] [--out DIR]``.
+"""Build the default model: ``python -m tools.atlas_build [--bodies N] [--out DIR] [--samples FILE]
+[--surface-off-skeleton]``.
 
-Deterministic for a given seed and body count; see tools/README.md for the run time."""
+Deterministic for a given seed, body count and options; see tools/README.md for the run time.
+``--surface-off-skeleton`` builds the surface basis from the residuals' part outside the span of the
+skeletal attributes' vertex fields and of the stature extents (issue 11; ``tools/atlas_build/decouple.py``);
+off by default, so that the default build reproduces the committed model. ``--samples`` says where the
+build's samples for ``tools.evaluate`` go: a scratch build should not overwrite those of the committed model."""
 import argparse
 import json
 from pathlib import Path
@@ -41,8 +46,16 @@ def main():
     parser.add_argument("--test-bodies", type=int, default=BuildConfig.test_bodies, help="held-out bodies")
     parser.add_argument("--seed", type=int, default=BuildConfig.seed)
     parser.add_argument("--out", type=Path, default=REPO / "public" / "models" / "default")
+    parser.add_argument("--samples", type=Path, default=CACHE_DIR / "build" / "samples.npz",
+                        help="where the samples for tools.evaluate go (default: %(default)s, the committed model's)")
+    parser.add_argument("--surface-off-skeleton", action="store_true",
+                        help="remove from the soft-tissue residuals, before the surface PCA, their part in the span of "
+                             "the 76 attributes' vertex fields (at the mean body, plain Euclidean metric) and of the "
+                             "vertical extents of crown and soles, so that no surface component moves the body as a "
+                             "skeleton edit would (issue 11); off by default")
     args = parser.parse_args()
-    config = BuildConfig(bodies=args.bodies, test_bodies=args.test_bodies, seed=args.seed)
+    config = BuildConfig(bodies=args.bodies, test_bodies=args.test_bodies, seed=args.seed,
+                         surface_off_skeleton=args.surface_off_skeleton)
     b = run(config)
     b["expression_names"] = EXPRESSION_NAMES
     names = b["keypoints"]["face"][0]
@@ -52,11 +65,14 @@ def main():
     b["eye_lod_vertices"] = eye_counts
     lods = [{"name": n, "subdivisions": l, "vertices": int(counts[l][0]), "faces": int(counts[l][1]),
              "bodyVertices": int(counts[l][0] - eye_counts[l]), "stored": False} for n, l in LOD_NAMES.items()]
-    meta = write(b, args.out, provenance(config), lods)
-    cache = CACHE_DIR / "build"
-    cache.mkdir(parents=True, exist_ok=True)
+    built = provenance(config)
+    if config.surface_off_skeleton:
+        # Only when on: the default build's model.json stays byte for byte the committed one.
+        built["build"]["surfaceOffSkeleton"] = True
+    meta = write(b, args.out, built, lods)
+    args.samples.parent.mkdir(parents=True, exist_ok=True)
     # The wall time stays out of model.json, which must come out byte for byte the same every run.
-    np.savez(cache / "samples.npz", build_seconds=b["seconds"], posed=b["posed"], heads=b["heads"], bodies=config.bodies,
+    np.savez(args.samples, build_seconds=b["seconds"], posed=b["posed"], heads=b["heads"], bodies=config.bodies,
              train_ell=b["train_fit"][0], test_ell=b["test_fit"][0],
              train_theta=b["train_fit"][1], test_theta=b["test_fit"][1],
              train_tau=b["train_fit"][2], test_tau=b["test_fit"][2],

@@ -1,11 +1,17 @@
 """The build, stage by stage: sample bodies -> template skeleton and fits -> inverse LBS ->
-PCA bases -> expressions and keypoints. ``run`` returns everything the writer stores."""
+PCA bases -> expressions and keypoints. ``run`` returns everything the writer stores.
+
+``BuildConfig.surface_off_skeleton`` (off by default, so that the default build reproduces the committed
+model): before the surface PCA, the residuals lose their part in the span of the skeletal attributes'
+vertex fields and of the stature extents (``decouple``), so that no surface component does what a
+skeleton edit does. It costs reconstruction: the build logs the held-out residuals' error either way."""
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import attributes as at
+from . import decouple
 from . import keypoints as kp
 from . import makehuman as mh
 from . import skeleton as sk
@@ -28,6 +34,7 @@ class BuildConfig:
     seed: int = 20250613
     shape_components: int = 128
     skeleton_components: int = 16
+    surface_off_skeleton: bool = False
 
 
 def mesh_layout(base, groups):
@@ -72,6 +79,18 @@ def mirror_vertices(x, vertex_mirror):
     return x[..., vertex_mirror, :] * np.array([-1.0, 1.0, 1.0])
 
 
+def log_reconstruction(template, basis, rest_test, span, log):
+    """Held-out residuals' reconstruction by the surface basis alone (the skeleton as the joint fit left it),
+    and with a span removed, of their part outside it (what the basis is meant to model)."""
+    error = decouple.reconstruction_error(template, basis, rest_test, mh.BODY_VERTEX_COUNT)
+    line = f"  held-out residuals reconstructed by {len(basis)} surface components: mean {error * 1e3:.3f} mm"
+    if span is not None:
+        rows = template.reshape(-1) + span.remove(rest_test.reshape(len(rest_test), -1) - template.reshape(-1))
+        outside = decouple.reconstruction_error(template, basis, rows.reshape(rest_test.shape), mh.BODY_VERTEX_COUNT)
+        line += f"; their part outside the skeleton's span: {outside * 1e3:.3f} mm"
+    log(line)
+
+
 def run(config, log=print):
     start = time.time()
     root = unpacked_root()
@@ -110,7 +129,15 @@ def run(config, log=print):
 
     log("stage 4/5: PCA bases (training bodies and their mirror images)")
     surface = np.concatenate([rest_train, mirror_vertices(rest_train, vertex_mirror)])
-    template, shape_basis, shape_ratio = pca(surface.reshape(len(surface), -1), config.shape_components)
+    surface = surface.reshape(len(surface), -1)
+    span = None
+    if config.surface_off_skeleton:
+        span = decouple.skeleton_span(rig, skin_idx, skin_w, surface.mean(0).reshape(-1, 3), mh.BODY_VERTEX_COUNT)
+        surface, removed = decouple.soft_tissue_only(surface, span)
+        log(f"  surface off the skeleton: {100 * removed:.1f} % of the residuals' variance lay in the span of "
+            f"the attribute fields and stature extents (rank {span.rank}) and is removed")
+    template, shape_basis, shape_ratio = pca(surface, config.shape_components)
+    log_reconstruction(template.reshape(-1, 3), shape_basis.reshape(len(shape_basis), -1, 3), rest_test, span, log)
     attr_mirror = at.attribute_mirror(table)
     ell_all = np.concatenate([train_fit[0], train_fit[0][:, attr_mirror]])
     skel_mean, skel_basis, skel_ratio = pca(ell_all, config.skeleton_components)
