@@ -19,11 +19,10 @@ import json
 from pathlib import Path
 
 import numpy as np
-import scipy.sparse as sp
 
 from tools.atlas_ref import forward as fw
 from tools.atlas_ref.io import load_model
-from tools.atlas_ref.subdivision import edge_table, lod_levels_skin, lod_stencil, subdivide, subdivide_uvs
+from tools.atlas_ref.subdivision import edge_table, lod_levels_skin, lod_stencil, skin_matrix, subdivide, subdivide_uvs
 from tools.gpu_bench.levels import build_levels
 
 REPO = Path(__file__).resolve().parent.parent
@@ -101,13 +100,6 @@ def small_mesh_fixture(name, vertices, faces):
             "subdivided": (stencil @ vertices).tolist()}
 
 
-def skin_matrix(model):
-    """[V,J] the base skin weights as a sparse matrix."""
-    idx = model.t["skin.indices"].astype(np.int64)
-    rows = np.repeat(np.arange(len(idx)), idx.shape[1])
-    return sp.csr_matrix((model.t["skin.weights"].ravel(), (rows, idx.ravel())), shape=(len(idx), len(model.parents)))
-
-
 def template_lod_fixture(model, rng):
     faces = model.t["mesh.faces"].astype(np.int64)
     x = model.t["template.vertices"]
@@ -117,7 +109,7 @@ def template_lod_fixture(model, rng):
     for lod in model.meta["lods"][1:]:
         stencil, children = lod_stencil(faces, count, lod["subdivisions"])
         # Also rows that more than 8 joints reach, where keeping the 8 largest weights matters.
-        reach = np.diff((stencil @ skin_matrix(model)).tocsr().indptr)
+        reach = np.diff((stencil @ skin_matrix(model.t["skin.indices"], model.t["skin.weights"], len(model.parents))).tocsr().indptr)
         crowded = np.flatnonzero(reach > 8)
         rows = np.unique(np.concatenate([[0, 1, count - 1, count, stencil.shape[0] - 1],
                                          rng.choice(stencil.shape[0], 40, replace=False),

@@ -112,6 +112,11 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
     return this.mesh.level;
   }
 
+  /** Vertex count of the level drawn (its subdivided mesh, before the split at texture seams). */
+  get vertexCount(): number {
+    return this.mesh.vertexCount;
+  }
+
   /** Switches the level of detail; parameters carry over. */
   setLevel(level: LevelName): void {
     // Both meshes carry their last inputs over to the new level themselves.

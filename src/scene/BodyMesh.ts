@@ -57,6 +57,11 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
     return this.evaluator.levelName;
   }
 
+  /** Vertex count of the level drawn (its subdivided mesh, before the split at texture seams). */
+  get vertexCount(): number {
+    return this.model.level(this.level).level.mesh.vertexCount;
+  }
+
   /** Switches the level of detail; the shape, expression and pose carry over. */
   setLevel(level: LevelName): void {
     if (level === this.level) return;

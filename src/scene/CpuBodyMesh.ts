@@ -41,6 +41,12 @@ export class CpuBodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
     return this.levelName;
   }
 
+  /** Vertex count of the level drawn (its subdivided mesh, before the split at texture seams). */
+  get vertexCount(): number {
+    const levels = this.evaluator.levels;
+    return levels[levels.length - 1].mesh.vertexCount;
+  }
+
   /** The evaluator's rig after the last update (joint positions, attributes). */
   get rig(): CpuEvaluator['rig'] {
     return this.evaluator.rig;

@@ -1,5 +1,4 @@
 import { useEffect, useRef, useState } from 'react';
-import type { LevelName } from '../model/lod';
 import type { Body } from '../scene/Body';
 import { Customizer } from './Customizer';
 import type { ShownBody } from './showDefaultModel';
@@ -22,12 +21,9 @@ const message = (error: unknown) => (error instanceof Error ? error.message : St
 export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
   const canvasRef = useRef<HTMLCanvasElement>(null);
   const [shown, setShown] = useState<ShownBody | null>(null);
-  const [level, setLevel] = useState<LevelName>('base');
-  // Replaces the status line until the next level switch: starting, a failure, a rejected change.
-  const [notice, setNotice] = useState<{ text: string; failed: boolean } | null>({
-    text: 'Starting the renderer…',
-    failed: false,
-  });
+  // What the body shows (its level and vertex count), or what failed; a failure stays until the next
+  // level switch.
+  const [status, setStatus] = useState({ text: 'Starting the renderer…', failed: false });
   useEffect(() => {
     const canvas = canvasRef.current;
     if (!canvas) return;
@@ -38,7 +34,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
       try {
         viewer = await Viewer.create(canvas, device);
       } catch (error) {
-        setNotice({ text: `The renderer failed to start: ${message(error)}`, failed: true });
+        setStatus({ text: `The renderer failed to start: ${message(error)}`, failed: true });
         return;
       }
       if (cancelled) {
@@ -50,19 +46,18 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
       try {
         result = await onReady(viewer);
       } catch (error) {
-        if (!cancelled) setNotice({ text: `The body model could not be loaded: ${message(error)}`, failed: true });
+        if (!cancelled) setStatus({ text: `The body model could not be loaded: ${message(error)}`, failed: true });
         return;
       }
       body = result.body;
       if (cancelled) return;
       result.body.addEventListener('error', ({ error }) =>
-        setNotice({
+        setStatus({
           text: `That change could not be shown (${message(error)}); the body keeps its last shape.`,
           failed: true,
         }),
       );
-      setLevel(result.body.level);
-      setNotice(null);
+      setStatus({ text: result.describe(), failed: false });
       setShown(result);
     };
     start();
@@ -76,18 +71,15 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
     <div className="workspace">
       <div className="viewer">
         <canvas ref={canvasRef} data-testid="viewer-canvas" />
-        <div className="status" data-testid="viewer-status" role={notice?.failed ? 'alert' : 'status'}>
-          {notice ? notice.text : shown?.describe(level)}
+        <div className="status" data-testid="viewer-status" role={status.failed ? 'alert' : 'status'}>
+          {status.text}
         </div>
       </div>
       {shown && (
         <Customizer
           body={shown.body}
           attributes={shown.body.model.meta.skeletalAttributes}
-          onLevelChange={(next) => {
-            setLevel(next);
-            setNotice(null);
-          }}
+          onLevelChange={() => setStatus({ text: shown.describe(), failed: false })}
         />
       )}
     </div>

@@ -2,7 +2,6 @@ import { BodyModelGpu } from '../gpu/BodyModelGpu';
 import { Kinematics } from '../kinematics/Kinematics';
 import { toCpuSource } from '../model/cpu/cpuModelSource';
 import { loadModel } from '../model/loadModel';
-import type { LevelName } from '../model/lod';
 import { Body } from '../scene/Body';
 import { createEyeMaterial } from '../scene/eyeMaterial';
 import { createSkinMaterial, loadSkinMasks } from '../scene/skinMaterial';
@@ -15,8 +14,8 @@ export const DEFAULT_MODEL_URL = `${import.meta.env.BASE_URL}models/default/mode
 export interface ShownBody {
   /** The body, in its rest pose. */
   body: Body;
-  /** A status line for the page, with the vertex count of the level `level`. */
-  describe(level: LevelName): string;
+  /** A status line for the page: the model, the level the body draws and its vertex count. */
+  describe(): string;
 }
 
 /**
@@ -41,13 +40,8 @@ export async function showDefaultModel(viewer: Viewer): Promise<ShownBody> {
   const where = body.backend === 'webgpu' ? 'WebGPU' : 'CPU (wasm) + WebGL';
   return {
     body,
-    describe: (level) => {
-      const vertices = level === 'base' ? model.counts.V : model.meta.lods.find((l) => l.name === level)?.vertices;
-      const detail =
-        typeof vertices === 'number'
-          ? `${vertices.toLocaleString('en')} vertices (${level} detail)`
-          : `${level} detail`;
-      return `${model.meta.name} model: ${detail}, ${model.counts.J} joints, loaded in ${ms} ms, evaluated on ${where}`;
-    },
+    describe: () =>
+      `${model.meta.name} model: ${body.vertexCount.toLocaleString('en')} vertices (${body.level} detail), ` +
+      `${model.counts.J} joints, loaded in ${ms} ms, evaluated on ${where}`,
   };
 }

@@ -7,23 +7,23 @@ describe('the app as `npm start` serves it', () => {
 
   it('starts the WebGPU viewer, draws the body and asks nothing of other origins', async () => {
     const foreign: string[] = [];
-    const { page, errors, close } = await app.open(webgpuArgs, async (page) => {
-      const origin = new URL(app.url()).origin;
-      page.on('request', (r) => {
-        const u = r.url();
-        if (!u.startsWith(origin) && !u.startsWith('data:') && !u.startsWith('blob:')) foreign.push(u);
-      });
-    });
-    try {
-      const status = await waitForBody(page);
-      expect(await page.getByTestId('gpu-unavailable').count()).toBe(0);
-      expect(status).toMatch(/evaluated on WebGPU/);
-      expect(status).not.toMatch(/failed|lost|could not/i);
-      await expectBodyDrawn(page);
-      expect(errors).toEqual([]);
-      expect(foreign).toEqual([]);
-    } finally {
-      await close();
-    }
+    await app.withPage(
+      webgpuArgs,
+      async (page) => {
+        const status = await waitForBody(page);
+        expect(await page.getByTestId('gpu-unavailable').count()).toBe(0);
+        expect(status).toMatch(/evaluated on WebGPU/);
+        expect(status).not.toMatch(/failed|lost|could not/i);
+        await expectBodyDrawn(page);
+        expect(foreign).toEqual([]);
+      },
+      async (page) => {
+        const origin = new URL(app.url()).origin;
+        page.on('request', (r) => {
+          const u = r.url();
+          if (!u.startsWith(origin) && !u.startsWith('data:') && !u.startsWith('blob:')) foreign.push(u);
+        });
+      },
+    );
   });
 });

@@ -5,6 +5,7 @@ import {
   drawnOver,
   expectBodyDrawn,
   expectLevelSwitching,
+  expectTallerFromSlider,
   fetchJointLimitsDegrees,
   fetchModelJson,
   pictureProblem,
@@ -23,8 +24,7 @@ describe('the customizer on WebGPU', () => {
   const app = serveApp();
 
   it('a skeletal attribute slider reshapes the body; the overlay draws bones white at rest, red when lengthened', async () => {
-    const { page, errors, close } = await app.open(webgpuArgs);
-    try {
+    await app.withPage(webgpuArgs, async (page) => {
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
       await expectBodyDrawn(page);
       const rest = await settledCanvas(page);
@@ -37,13 +37,8 @@ describe('the customizer on WebGPU', () => {
       // what each colour counts where it is expected.
       expect(bonesAtRest.filter(isWhite).length).toBeGreaterThan(71);
       expect(bonesAtRest.filter(isRed).length).toBeLessThan(37);
-      await page.getByText('Skeletal attributes').click();
-      await page.getByLabel('scale.body', { exact: true }).fill('0.2');
-      await expect
-        .poll(async () => (await readCanvas(page)).topOfBody(), { timeout: 20_000 })
-        .toBeLessThan(rest.topOfBody() - 0.03);
+      await expectTallerFromSlider(page, rest);
       const taller = await settledCanvas(page);
-      expect(pictureProblem(taller)).toBe('');
       await page.getByLabel('skeleton', { exact: true }).uncheck();
       await expect
         .poll(async () => changedPixels(taller, await readCanvas(page)), { timeout: 20_000 })
@@ -52,17 +47,13 @@ describe('the customizer on WebGPU', () => {
       // Measured 369 red and 0 white pixels: 15 % longer bones are drawn at 60 % of full red.
       expect(bonesLonger.filter(isRed).length).toBeGreaterThan(36);
       expect(bonesLonger.filter(isWhite).length).toBeLessThan(72);
-      expect(errors).toEqual([]);
-    } finally {
-      await close();
-    }
+    });
   });
 
   it('pose sliders span each joint limit in the served model files, lower and upper', async () => {
     const model = await fetchModelJson(app.url());
     const limits = await fetchJointLimitsDegrees(app.url(), model);
-    const { page, errors, close } = await app.open(webgpuArgs);
-    try {
+    await app.withPage(webgpuArgs, async (page) => {
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
       await page.getByText('Pose', { exact: true }).click();
       // The same float32 radians, in degrees by the same formula: equal exactly (measured so).
@@ -88,15 +79,11 @@ describe('the customizer on WebGPU', () => {
           )
           .toEqual(expected);
       }
-      expect(errors).toEqual([]);
-    } finally {
-      await close();
-    }
+    });
   });
 
   it('expression and pose sliders change the picture; Reset brings the rest picture back', async () => {
-    const { page, errors, close } = await app.open(webgpuArgs);
-    try {
+    await app.withPage(webgpuArgs, async (page) => {
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
       await expectBodyDrawn(page);
       const rest = await settledCanvas(page);
@@ -120,23 +107,16 @@ describe('the customizer on WebGPU', () => {
       await expect.poll(async () => changedPixels(rest, await readCanvas(page)), { timeout: 20_000 }).toBe(0);
       expect(changedPixels(rest, await settledCanvas(page))).toBe(0);
       expect(await page.getByLabel('jawOpen', { exact: true }).inputValue()).toBe('0');
-      expect(errors).toEqual([]);
-    } finally {
-      await close();
-    }
+    });
   });
 
   it("the level picker switches base, high, ultra and back; the status line gives each level's vertex count", async () => {
     const model = await fetchModelJson(app.url());
-    const { page, errors, close } = await app.open(webgpuArgs);
-    try {
+    await app.withPage(webgpuArgs, async (page) => {
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
       // Measured 1,008 (high) and 1,199 (ultra) pixels changed from base by the smoother surface (SwiftShader,
       // default model); 10x margin.
       await expectLevelSwitching(page, model, 100);
-      expect(errors).toEqual([]);
-    } finally {
-      await close();
-    }
+    });
   });
 });

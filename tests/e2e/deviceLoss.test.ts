@@ -1,7 +1,7 @@
 import type { Page } from 'playwright-core';
 import { describe, expect, it } from 'vitest';
 import { webgpuArgs } from '../support/chromium.mjs';
-import { expectBodyDrawn, readCanvas, serveApp, statusText, waitForBody } from './support';
+import { expectBodyDrawn, expectTallerFromSlider, serveApp, statusText, waitForBody } from './support';
 
 /** Destroys the app's GPU device through its development hook, as a driver reset would lose it. */
 async function loseDevice(page: Page): Promise<void> {
@@ -13,8 +13,7 @@ describe('a lost GPU device', () => {
   const app = serveApp();
 
   it('is recreated: a message, the body drawn again, and a slider still reshapes it', async () => {
-    const { page, errors, close } = await app.open(webgpuArgs);
-    try {
+    await app.withPage(webgpuArgs, async (page) => {
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
       await expectBodyDrawn(page);
       await loseDevice(page);
@@ -23,22 +22,13 @@ describe('a lost GPU device', () => {
       expect(await notice.textContent()).toMatch(/lost \(destroyed\).*recreated/);
       await expect.poll(() => statusText(page), { timeout: 60_000 }).toMatch(/evaluated on WebGPU/);
       const redrawn = await expectBodyDrawn(page);
-      // The customizer now drives the body on the new device: 2^0.2 taller.
-      await page.getByText('Skeletal attributes').click();
-      await page.getByLabel('scale.body', { exact: true }).fill('0.2');
-      await expect
-        .poll(async () => (await readCanvas(page)).topOfBody(), { timeout: 30_000 })
-        .toBeLessThan(redrawn.topOfBody() - 0.03);
-      await expectBodyDrawn(page);
-      expect(errors).toEqual([]);
-    } finally {
-      await close();
-    }
+      // The customizer now drives the body on the new device.
+      await expectTallerFromSlider(page, redrawn);
+    });
   });
 
   it('where no new device can be had, says so and draws the body on the CPU + WebGL fallback', async () => {
-    const { page, errors, close } = await app.open(webgpuArgs);
-    try {
+    await app.withPage(webgpuArgs, async (page) => {
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
       await page.evaluate(() => {
         GPUAdapter.prototype.requestDevice = () => Promise.reject(new Error('refused by the test'));
@@ -52,9 +42,6 @@ describe('a lost GPU device', () => {
       expect(text).toMatch(/CPU .*WebGL/);
       await expect.poll(() => statusText(page), { timeout: 60_000 }).toMatch(/evaluated on CPU \(wasm\) \+ WebGL/);
       await expectBodyDrawn(page);
-      expect(errors).toEqual([]);
-    } finally {
-      await close();
-    }
+    });
   });
 });

@@ -49,25 +49,24 @@ describe('failures the page explains instead of going blank', () => {
   const app = serveApp();
 
   it.each(BROKEN)('$what: the status line says the model could not be loaded and names the file', async (broken) => {
-    const { page, errors, close } = await app.open(webgpuArgs, async (page) => {
-      await page.route(`**/models/default/${broken.file}`, broken.serve);
-    });
-    try {
-      const status = await waitForBody(page);
-      expect(status).toMatch(/^The body model could not be loaded: /);
-      expect(status).toMatch(broken.says);
-      expect(await page.getByTestId('viewer-status').getAttribute('role')).toBe('alert');
-      await expectShown(page, broken.says);
-      expect(await page.getByTestId('customizer').count()).toBe(0);
-      expect(errors).toEqual([]);
-    } finally {
-      await close();
-    }
+    await app.withPage(
+      webgpuArgs,
+      async (page) => {
+        const status = await waitForBody(page);
+        expect(status).toMatch(/^The body model could not be loaded: /);
+        expect(status).toMatch(broken.says);
+        expect(await page.getByTestId('viewer-status').getAttribute('role')).toBe('alert');
+        await expectShown(page, broken.says);
+        expect(await page.getByTestId('customizer').count()).toBe(0);
+      },
+      async (page) => {
+        await page.route(`**/models/default/${broken.file}`, broken.serve);
+      },
+    );
   });
 
   it('a component that throws while rendering: the error boundary shows its message instead of a blank page', async () => {
-    const { page, errors, close } = await app.open(webgpuArgs);
-    try {
+    await app.withPage(webgpuArgs, async (page) => {
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
       // A slider's value label is rendered with toFixed; a throwing one stands for any render-time bug.
       await page.evaluate(() => {
@@ -83,9 +82,6 @@ describe('failures the page explains instead of going blank', () => {
         .toMatch(/ATLAS Web stopped because of an error/);
       expect(await alert.textContent()).toMatch(/toFixed broken by the test.*Reload the page/);
       expect(await alert.isVisible(), 'the message is visible').toBe(true);
-      expect(errors).toEqual([]);
-    } finally {
-      await close();
-    }
+    });
   });
 });

@@ -138,7 +138,7 @@ export async function waitForBody(page: Page): Promise<string> {
 }
 
 /** An open app page in its own Chromium, with the page's uncaught errors collected. */
-export interface AppPage {
+interface AppPage {
   /** The page, at the app's URL. */
   page: Page;
   /** Messages of uncaught exceptions in the page. */
@@ -149,11 +149,12 @@ export interface AppPage {
 
 /**
  * Serves the app for the file's tests (`beforeAll`/`afterAll`) as `npm start` does, and opens pages
- * of it in a fresh Chromium with `args`.
+ * of it in a fresh Chromium with `args`: `withPage` runs a test on one, checks that the page threw
+ * no uncaught exception and closes it.
  */
 export function serveApp(): {
   url(): string;
-  open(args: string[], prepare?: (page: Page) => Promise<void>): Promise<AppPage>;
+  withPage(args: string[], test: (page: Page) => Promise<void>, prepare?: (page: Page) => Promise<void>): Promise<void>;
 } {
   let server: ViteDevServer | undefined;
   let url = '';
@@ -163,23 +164,46 @@ export function serveApp(): {
   afterAll(async () => {
     await server?.close();
   });
+  const open = async (args: string[], prepare?: (page: Page) => Promise<void>): Promise<AppPage> => {
+    const browser = await launchChromium(args);
+    try {
+      const page = await browser.context.newPage();
+      const errors: string[] = [];
+      page.on('pageerror', (e) => errors.push(e.message));
+      await prepare?.(page);
+      await page.goto(url);
+      return { page, errors, close: browser.close };
+    } catch (error) {
+      await browser.close();
+      throw error;
+    }
+  };
   return {
     url: () => url,
-    open: async (args, prepare) => {
-      const browser = await launchChromium(args);
+    // Every test's page must also end without an uncaught exception, whatever else it checks.
+    withPage: async (args, test, prepare) => {
+      const { page, errors, close } = await open(args, prepare);
       try {
-        const page = await browser.context.newPage();
-        const errors: string[] = [];
-        page.on('pageerror', (e) => errors.push(e.message));
-        await prepare?.(page);
-        await page.goto(url);
-        return { page, errors, close: browser.close };
-      } catch (error) {
-        await browser.close();
-        throw error;
+        await test(page);
+        expect(errors, 'uncaught exceptions in the page').toEqual([]);
+      } finally {
+        await close();
       }
     },
   };
+}
+
+/**
+ * Sets `scale.body` to 0.2 from the customizer and waits until the body is 2^0.2 taller than in
+ * `rest`: its head more than 3 % of the canvas higher. Returns the picture then.
+ */
+export async function expectTallerFromSlider(page: Page, rest: CanvasPixels): Promise<CanvasPixels> {
+  await page.getByText('Skeletal attributes').click();
+  await page.getByLabel('scale.body', { exact: true }).fill('0.2');
+  await expect
+    .poll(async () => (await readCanvas(page)).topOfBody(), { timeout: 30_000 })
+    .toBeLessThan(rest.topOfBody() - 0.03);
+  return expectBodyDrawn(page);
 }
 
 /** The served `model.json`, as the app fetches it. */

@@ -21,10 +21,10 @@ Catmull-Clark steps of the rest surface skinned with that level's own weights (d
 "Levels of detail"; tools/atlas_ref/subdivision.py).
 """
 import numpy as np
-import scipy.sparse as sp
 
 from tools.atlas_ref import forward as fw
 from tools.atlas_ref import subdivision as sd
+from tools.atlas_ref.subdivision import skin_matrix
 
 PRIOR_RANGE = 2.5
 BATCH = 32
@@ -51,12 +51,6 @@ def inverted_faces(rest_normals, vertices, quads):
 def inverted_area_normals(rest_area_normals, vertices, quads):
     """[..., F] bool: quads of ``vertices`` [..., V, 3] whose area normal turned against ``rest_area_normals`` [F,3]."""
     return np.einsum("...fx,fx->...f", area_normals(vertices, quads), rest_area_normals) <= 0
-
-
-def skin_matrix(indices, weights, joints):
-    """[V, J] sparse skin weights from the ``skin.indices`` / ``skin.weights`` layout [V, 8]."""
-    rows = np.repeat(np.arange(len(indices)), indices.shape[1])
-    return sp.csr_matrix((weights.ravel(), (rows, indices.ravel().astype(np.int64))), shape=(len(indices), joints))
 
 
 def skin_batch(skin, rest, transforms):

@@ -106,13 +106,17 @@ def lod_stencil(faces, vertex_count, levels):
     return stencil, faces
 
 
+def skin_matrix(indices, weights, joints):
+    """[V, J] sparse skin weights from the file's ``skin.indices`` / ``skin.weights`` layout [V, 8]."""
+    rows = np.repeat(np.arange(len(indices)), indices.shape[1])
+    return sp.csr_matrix((weights.ravel(), (rows, indices.ravel().astype(np.int64))), shape=(len(indices), joints))
+
+
 def lod_skin(stencil, indices, weights, joints, count=8):
     """Skin weights one subdivision step finer: blend the coarser level's kept weights through the
     step's ``stencil``, keep the ``count`` largest per vertex (ties: lower joint index first),
     renormalise. Returns (indices uint16, weights)."""
-    rows = np.repeat(np.arange(len(indices)), indices.shape[1])
-    dense = sp.csr_matrix((weights.ravel(), (rows, indices.ravel().astype(np.int64))), shape=(len(indices), joints))
-    blended = (stencil @ dense).toarray()
+    blended = (stencil @ skin_matrix(indices, weights, joints)).toarray()
     order = np.lexsort((np.broadcast_to(np.arange(joints), blended.shape), -blended), axis=1)[:, :count]
     w = np.take_along_axis(blended, order, axis=1)
     w = w / w.sum(axis=1, keepdims=True)
