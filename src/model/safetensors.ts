@@ -91,7 +91,7 @@ export function parseSafetensors(file: string, buffer: ArrayBuffer): Map<string,
   return tensors;
 }
 
-/** Converts IEEE half-precision bits to a float. */
+/** Converts IEEE half-precision bits (binary16: sign, 5 exponent bits, 10 fraction bits) to a float. */
 export function halfToFloat(h: number): number {
   const sign = h & 0x8000 ? -1 : 1;
   const exponent = (h >> 10) & 0x1f;
@@ -99,6 +99,26 @@ export function halfToFloat(h: number): number {
   if (exponent === 0) return sign * 2 ** -14 * (fraction / 1024);
   if (exponent === 31) return fraction ? Number.NaN : sign * Number.POSITIVE_INFINITY;
   return sign * 2 ** (exponent - 15) * (1 + fraction / 1024);
+}
+
+let halfTable: Float32Array | null = null;
+
+/**
+ * Widens float16 values to float32, exactly (every binary16 value, subnormals included, is a float32
+ * value; NaNs come out as NaN). Through a 65,536-entry table built once: 5.2 M values of `shape.basis` in
+ * a few tens of milliseconds, where calling {@link halfToFloat} per value takes several times longer.
+ * @param half `[n]` binary16 bit patterns
+ * @returns `[n]` the same values as float32
+ */
+export function decodeHalf(half: Uint16Array): Float32Array {
+  if (!halfTable) {
+    halfTable = new Float32Array(65536);
+    for (let h = 0; h < 65536; h++) halfTable[h] = halfToFloat(h);
+  }
+  const table = halfTable;
+  const out = new Float32Array(half.length);
+  for (let i = 0; i < half.length; i++) out[i] = table[half[i]];
+  return out;
 }
 
 /**
@@ -120,10 +140,7 @@ export function tensorValues(
     }
     case 'F16': {
       const b = aligned(2);
-      const half = new Uint16Array(b.buffer, b.byteOffset, count);
-      const out = new Float32Array(count);
-      for (let i = 0; i < count; i++) out[i] = halfToFloat(half[i]);
-      return out;
+      return decodeHalf(new Uint16Array(b.buffer, b.byteOffset, count));
     }
     case 'I32': {
       const b = aligned(4);
