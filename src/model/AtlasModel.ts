@@ -35,8 +35,12 @@ export interface KeypointSet {
   weights: Float32Array;
 }
 
-type Spec = { dtype: TensorDtype; shape: (c: ModelCounts) => number[] };
+/** A tensor's expected element type: one dtype, or `float` for F32 or F16 (widened to F32 at load). */
+type Expected = TensorDtype | 'float';
+type Spec = { dtype: Expected; shape: (c: ModelCounts) => number[] };
 const F32 = 'F32';
+// Format version 2 stores these as F16 (docs/model-format.md, "Precision"); version 1 as F32.
+const FLOAT = 'float';
 const TENSORS: Record<string, Spec> = {
   'template.vertices': { dtype: F32, shape: (c) => [c.V, 3] },
   'mesh.faces': { dtype: 'U32', shape: (c) => [c.F, 4] },
@@ -51,9 +55,9 @@ const TENSORS: Record<string, Spec> = {
   'attributes.joint': { dtype: 'I32', shape: (c) => [c.A] },
   'attributes.directions': { dtype: F32, shape: (c) => [c.A, 3] },
   'skeleton.basis': { dtype: F32, shape: (c) => [c.K, c.A] },
-  'shape.basis': { dtype: F32, shape: (c) => [c.S, c.V, 3] },
+  'shape.basis': { dtype: FLOAT, shape: (c) => [c.S, c.V, 3] },
   'expression.vertexIndices': { dtype: 'U32', shape: (c) => [c.Ve] },
-  'expression.basis': { dtype: F32, shape: (c) => [c.E, c.Ve, 3] },
+  'expression.basis': { dtype: FLOAT, shape: (c) => [c.E, c.Ve, 3] },
 };
 
 /**
@@ -86,6 +90,52 @@ export class AtlasModel {
     files: Map<string, ArrayBuffer>,
     skipped: ReadonlySet<string> = new Set(),
   ): AtlasModel {
+    return AtlasModel.build(meta, files, skipped, new Map());
+  }
+
+  /**
+   * The mean body of a model from its core file alone, to draw while the rest streams in: everything
+   * `model.safetensors` holds (template, mesh, skin, skeleton, attributes, keypoints), no surface
+   * components or expressions (S = E = Ve = 0, empty bases that move nothing) and no learned parts.
+   * Its `meta` is `meta` with those counts, `learned` all `null` and only the core files listed.
+   * @param meta the full model's `model.json`
+   * @param files the core file, `model.safetensors` (every tensor but the bases and the learned ones);
+   *   tensors of files not given are left out
+   * @throws ModelFormatError as {@link AtlasModel.fromFiles}
+   */
+  static core(meta: ModelMeta, files: Map<string, ArrayBuffer>): AtlasModel {
+    const V = meta.mesh.vertices;
+    const empty: Record<string, { dtype: TensorDtype; shape: number[] }> = {
+      'shape.basis': { dtype: F32, shape: [0, V, 3] },
+      'expression.vertexIndices': { dtype: 'U32', shape: [0] },
+      'expression.basis': { dtype: F32, shape: [0, 0, 3] },
+    };
+    const tensors: ModelMeta['tensors'] = {};
+    for (const [name, where] of Object.entries(meta.tensors)) {
+      if (!(name in empty) && files.has(where.file)) tensors[name] = where;
+    }
+    const standIns = new Map<string, RawTensor>();
+    for (const [name, t] of Object.entries(empty)) {
+      tensors[name] = { file: '(none)', ...t };
+      standIns.set(name, { ...t, bytes: new Uint8Array(0) });
+    }
+    const coreMeta: ModelMeta = {
+      ...meta,
+      shapeComponents: 0,
+      expressions: [],
+      learned: { poseCorrectives: null, posePrior: null, handPoseSpace: null, jointLimits: null },
+      tensors,
+      files: Object.fromEntries(Object.entries(meta.files).filter(([name]) => files.has(name))),
+    };
+    return AtlasModel.build(coreMeta, files, new Set(), standIns);
+  }
+
+  private static build(
+    meta: ModelMeta,
+    files: Map<string, ArrayBuffer>,
+    skipped: ReadonlySet<string>,
+    standIns: ReadonlyMap<string, RawTensor>,
+  ): AtlasModel {
     const parsed = new Map<string, Map<string, RawTensor>>();
     const others = new Map<string, ArrayBuffer>();
     for (const [name, info] of Object.entries(meta.files)) {
@@ -105,7 +155,7 @@ export class AtlasModel {
     const raw = (name: string): RawTensor => {
       const where = meta.tensors[name];
       if (!where) throw new ModelFormatError('model.json', `tensors.${name}`, 'is missing');
-      const t = parsed.get(where.file)?.get(name);
+      const t = parsed.get(where.file)?.get(name) ?? standIns.get(name);
       if (!t) throw new ModelFormatError(where.file, name, 'is missing from the file');
       if (t.dtype !== where.dtype || t.shape.join(',') !== where.shape.join(',')) {
         throw new ModelFormatError(
@@ -188,9 +238,11 @@ export class AtlasModel {
     };
   }
 
-  private check(name: string, t: RawTensor, dtype: TensorDtype, shape: number[]): ReturnType<typeof tensorValues> {
+  private check(name: string, t: RawTensor, dtype: Expected, shape: number[]): ReturnType<typeof tensorValues> {
     const file = this.meta.tensors[name]?.file ?? '?';
-    if (t.dtype !== dtype) throw new ModelFormatError(file, name, `dtype ${t.dtype}, expected ${dtype}`);
+    const ok = dtype === FLOAT ? t.dtype === 'F32' || t.dtype === 'F16' : t.dtype === dtype;
+    if (!ok)
+      throw new ModelFormatError(file, name, `dtype ${t.dtype}, expected ${dtype === FLOAT ? 'F32 or F16' : dtype}`);
     if (t.shape.join(',') !== shape.join(',')) {
       throw new ModelFormatError(file, name, `shape [${t.shape}], expected [${shape}] from the counts in model.json`);
     }
@@ -234,7 +286,7 @@ export class AtlasModel {
     const { poseCorrectives: pc, jointLimits: jl, handPoseSpace: hp } = this.meta.learned;
     if (pc) {
       const { groups: G, hiddenWidth: H, outputWidth: C, neighbourEntries: N, vertexEntries: E } = pc;
-      const specs: [string, TensorDtype, number[]][] = [
+      const specs: [string, Expected, number[]][] = [
         ['groupJointStart', 'U32', [G + 1]],
         ['groupJoints', 'U32', [N]],
         ['w1', F32, [H * 6 * N]],
@@ -243,7 +295,7 @@ export class AtlasModel {
         ['b2', F32, [G, C]],
         ['groupVertexStart', 'U32', [G + 1]],
         ['groupVertices', 'U32', [E]],
-        ['P', F32, [E, 3, C]],
+        ['P', FLOAT, [E, 3, C]],
       ];
       for (const [n, dtype, shape] of specs)
         this.check(`poseCorrectives.${n}`, raw(`poseCorrectives.${n}`), dtype, shape);

@@ -1,5 +1,5 @@
 import { AtlasModel } from './AtlasModel';
-import { parseModelMeta } from './modelMeta';
+import { type ModelMeta, parseModelMeta } from './modelMeta';
 import { ModelFormatError } from './safetensors';
 
 /** Reads one file of a model folder as bytes; replaceable for Node or for tests. */
@@ -29,6 +29,69 @@ async function sha256(bytes: ArrayBuffer): Promise<string> {
   return Array.from(digest, (b) => b.toString(16).padStart(2, '0')).join('');
 }
 
+/** The file that holds the mean body (template, mesh, skin, skeleton): read first by {@link loadModelProgressive}. */
+export const CORE_FILE = 'model.safetensors';
+
+/** Options of {@link loadModelProgressive}. */
+export interface LoadModelProgressiveOptions extends LoadModelOptions {
+  /**
+   * Called with {@link AtlasModel.core} (the mean body, no bases) as soon as `model.json` and
+   * {@link CORE_FILE} are in, while the other files are still arriving. An exception it throws rejects
+   * the load.
+   */
+  onCore?: (core: AtlasModel) => void;
+}
+
+const failure = (file: string, error: unknown): never => {
+  throw new ModelFormatError(
+    file,
+    '(file)',
+    `could not be read (${error instanceof Error ? error.message : String(error)})`,
+  );
+};
+
+async function readMeta(modelJsonUrl: URL, read: ModelFileReader): Promise<ModelMeta> {
+  const jsonBytes = await read(modelJsonUrl).catch((e) => failure('model.json', e));
+  let raw: unknown;
+  try {
+    raw = JSON.parse(new TextDecoder().decode(jsonBytes));
+  } catch (error) {
+    throw new ModelFormatError('model.json', '(file)', `is not valid JSON (${String(error)})`);
+  }
+  return parseModelMeta('model.json', raw);
+}
+
+/** Reads one listed file and checks its size and (unless `verifyHashes: false`) its sha256. */
+async function readFile(
+  modelJsonUrl: URL,
+  name: string,
+  info: { bytes: number; sha256: string },
+  options: LoadModelOptions,
+): Promise<ArrayBuffer> {
+  const read = options.read ?? fetchBytes;
+  const bytes = await read(new URL(name, modelJsonUrl)).catch((e) => failure(name, e));
+  if (bytes.byteLength !== info.bytes) {
+    throw new ModelFormatError(
+      name,
+      '(file)',
+      `is ${bytes.byteLength} bytes, model.json says ${info.bytes} (truncated or replaced?)`,
+    );
+  }
+  if (options.verifyHashes !== false && info.sha256 && (await sha256(bytes)) !== info.sha256) {
+    throw new ModelFormatError(name, '(file)', 'does not match its sha256 in model.json (corrupted?)');
+  }
+  return bytes;
+}
+
+/** The files `loadModel` reads (all, or the safetensors only with `graphs: false`) and those it skips. */
+function filesToRead(meta: ModelMeta, options: LoadModelOptions) {
+  const wanted = Object.entries(meta.files).filter(
+    ([name]) => options.graphs !== false || name.endsWith('.safetensors'),
+  );
+  const skipped = new Set(Object.keys(meta.files).filter((name) => !wanted.some(([w]) => w === name)));
+  return { wanted, skipped };
+}
+
 /**
  * Loads a model folder: `model.json`, then every safetensors file it lists, in parallel. Checks
  * sizes, hashes, and every tensor (see {@link AtlasModel.fromFiles}).
@@ -36,42 +99,41 @@ async function sha256(bytes: ArrayBuffer): Promise<string> {
  * @throws ModelFormatError naming the file and the field for anything wrong with the model
  */
 export async function loadModel(modelJsonUrl: URL, options: LoadModelOptions = {}): Promise<AtlasModel> {
-  const read = options.read ?? fetchBytes;
-  const fail = (file: string, error: unknown): never => {
-    throw new ModelFormatError(
-      file,
-      '(file)',
-      `could not be read (${error instanceof Error ? error.message : String(error)})`,
-    );
-  };
-  const jsonBytes = await read(modelJsonUrl).catch((e) => fail('model.json', e));
-  let raw: unknown;
-  try {
-    raw = JSON.parse(new TextDecoder().decode(jsonBytes));
-  } catch (error) {
-    throw new ModelFormatError('model.json', '(file)', `is not valid JSON (${String(error)})`);
-  }
-  const meta = parseModelMeta('model.json', raw);
+  const meta = await readMeta(modelJsonUrl, options.read ?? fetchBytes);
+  const { wanted, skipped } = filesToRead(meta, options);
   const files = new Map<string, ArrayBuffer>();
-  const wanted = Object.entries(meta.files).filter(
-    ([name]) => options.graphs !== false || name.endsWith('.safetensors'),
-  );
-  const skipped = new Set(Object.keys(meta.files).filter((name) => !wanted.some(([w]) => w === name)));
   await Promise.all(
-    wanted.map(async ([name, info]) => {
-      const bytes = await read(new URL(name, modelJsonUrl)).catch((e) => fail(name, e));
-      if (bytes.byteLength !== info.bytes) {
-        throw new ModelFormatError(
-          name,
-          '(file)',
-          `is ${bytes.byteLength} bytes, model.json says ${info.bytes} (truncated or replaced?)`,
-        );
-      }
-      if (options.verifyHashes !== false && info.sha256 && (await sha256(bytes)) !== info.sha256) {
-        throw new ModelFormatError(name, '(file)', 'does not match its sha256 in model.json (corrupted?)');
-      }
-      files.set(name, bytes);
-    }),
+    wanted.map(async ([name, info]) => files.set(name, await readFile(modelJsonUrl, name, info, options))),
   );
+  return AtlasModel.fromFiles(meta, files, skipped);
+}
+
+/**
+ * Loads a model folder in two steps, so that a viewer can draw the mean body from the first ~0.6 MB
+ * (gzip): `model.json` and {@link CORE_FILE} first, handed to `onCore` as {@link AtlasModel.core}; then
+ * the bases and learned parts (requested once the core file is in, so that they do not share its
+ * bandwidth), and the whole model as {@link loadModel} gives it.
+ * @param modelJsonUrl URL of the folder's `model.json`
+ * @returns the whole model
+ * @throws ModelFormatError naming the file and the field; a failure after `onCore` leaves what
+ *   `onCore` was given intact
+ */
+export async function loadModelProgressive(
+  modelJsonUrl: URL,
+  options: LoadModelProgressiveOptions = {},
+): Promise<AtlasModel> {
+  const meta = await readMeta(modelJsonUrl, options.read ?? fetchBytes);
+  const { wanted, skipped } = filesToRead(meta, options);
+  const coreInfo = meta.files[CORE_FILE];
+  if (!coreInfo) throw new ModelFormatError('model.json', `files.${CORE_FILE}`, 'is missing');
+  const core = await readFile(modelJsonUrl, CORE_FILE, coreInfo, options);
+  const rest = wanted
+    .filter(([name]) => name !== CORE_FILE)
+    .map(async ([name, info]) => [name, await readFile(modelJsonUrl, name, info, options)] as const);
+  // Settled before any await below, so that a failure of a later file is never unhandled.
+  const later = Promise.all(rest);
+  later.catch(() => {});
+  options.onCore?.(AtlasModel.core(meta, new Map([[CORE_FILE, core]])));
+  const files = new Map<string, ArrayBuffer>([[CORE_FILE, core], ...(await later)]);
   return AtlasModel.fromFiles(meta, files, skipped);
 }

@@ -48,7 +48,12 @@ describe('float16 decoding', () => {
     if (!t) throw new Error('missing basis');
     const values = tensorValues('bases.safetensors', 'basis', t);
     expect(values).toBeInstanceOf(Float32Array);
-    expect(mismatches(values as Float32Array, Float32Array.from(bits, (h) => want[h]))).toEqual([]);
+    expect(
+      mismatches(
+        values as Float32Array,
+        Float32Array.from(bits, (h) => want[h]),
+      ),
+    ).toEqual([]);
   });
 
   it('reads F16 data at an odd 2-byte offset (copies rather than misaligned views)', () => {

@@ -12,7 +12,12 @@ from .skeleton import mirror_name
 FORMAT_VERSION = 1
 CORE_FILE = "model.safetensors"
 BASES_FILE = "bases.safetensors"
-_CODES = {np.dtype("float32"): "F32", np.dtype("int32"): "I32", np.dtype("uint32"): "U32", np.dtype("uint16"): "U16"}
+_CODES = {np.dtype("float32"): "F32", np.dtype("float16"): "F16", np.dtype("int32"): "I32", np.dtype("uint32"): "U32",
+          np.dtype("uint16"): "U16"}
+# Stored as IEEE float16 (round to nearest): the two dense bases, 95 % of the bytes. Measured by
+# ``python -m tools.atlas_check.precision`` (docs/model-format.md, "Precision"): at most 0.04 mm of vertex
+# error over 200 bodies from the prior; the template, skin weights and skeleton stay float32.
+HALF_TENSORS = ("shape.basis", "expression.basis")
 SCALE_RANGE_FLOOR = 0.5       # log2 units: at least x0.71 .. x1.41 on every scale slider
 LENGTH_RANGE_FLOOR = 0.25     # fraction of the rest bone length on every bone-length slider
 RANGE_STDS = 4.0
@@ -25,6 +30,18 @@ def attribute_ranges(table, rig, ell):
     floor = np.where(rig.attr_is_scale, SCALE_RANGE_FLOOR, LENGTH_RANGE_FLOOR * bone)
     half = np.maximum(RANGE_STDS * std, floor)
     return np.round(-half, 4), np.round(half, 4)
+
+
+def float16_errors(b):
+    """Vertex error (mm) of the float16 bases against their float32 values, on bodies from the prior
+    (tools/atlas_check/precision.py): ``{bodies, seed, "shape.basis": {maxMm, meanMm}, ...}``."""
+    from tools.atlas_check import precision as pr
+
+    n, seed = pr.BODIES, pr.SEED
+    shape, expr = b["shape_basis"], b["expr_basis"]
+    return {"bodies": n, "seed": seed,
+            "shape.basis": pr.basis_error_mm(shape, pr.surface_coefficients(n, len(shape), seed)),
+            "expression.basis": pr.basis_error_mm(expr, pr.expression_coefficients(n, len(expr), seed))}
 
 
 def tensors_of(b):
@@ -51,10 +68,12 @@ def tensors_of(b):
         core[f"keypoints.{name}.indices"] = indices
         core[f"keypoints.{name}.weights"] = weights
     bases = {
-        "shape.basis": b["shape_basis"].astype(np.float32),
+        # Through float32 (the values version 1 stored), so that the recorded error is against those.
+        "shape.basis": b["shape_basis"].astype(np.float32).astype(np.float16),
         "expression.vertexIndices": b["expr_idx"].astype(np.uint32),
-        "expression.basis": b["expr_basis"].astype(np.float32),
+        "expression.basis": b["expr_basis"].astype(np.float32).astype(np.float16),
     }
+    assert all(bases[n].dtype == np.float16 for n in HALF_TENSORS)
     return {**{k: (v, CORE_FILE) for k, v in core.items()}, **{k: (v, BASES_FILE) for k, v in bases.items()}}
 
 
@@ -101,6 +120,7 @@ def model_json(b, tensors, files, provenance, lods):
             "shapeExplainedVariance": float(b["shape_ratio"][: len(b["shape_basis"])].sum()),
             "skeletonExplainedVariance": float(b["skel_ratio"][: len(b["skel_basis"])].sum()),
             "skeletonMeanMaxAbs": float(np.abs(b["skel_mean"]).max()),
+            "float16": float16_errors(b),
         },
         "tensors": {name: {"file": f, "dtype": _CODES[a.dtype], "shape": list(a.shape)} for name, (a, f) in tensors.items()},
         "files": files,

@@ -13,7 +13,11 @@ from tools.atlas_ref.io import _NUMPY_DTYPE, Model
 
 LEARNED_FILE = "learned.safetensors"
 ONNX_FILES = ("pose_correctives.onnx", "pose_prior_encoder.onnx", "pose_prior_decoder.onnx")
-CODES = {np.dtype("float32"): "F32", np.dtype("uint32"): "U32", np.dtype("int32"): "I32"}
+CODES = {np.dtype("float32"): "F32", np.dtype("float16"): "F16", np.dtype("uint32"): "U32", np.dtype("int32"): "I32"}
+# Stored as IEEE float16 (round to nearest): the corrective basis P, 86 % of learned.safetensors. Its
+# vertex error is measured by ``python -m tools.atlas_check.precision`` (docs/model-format.md,
+# "Precision"); the networks' weights and everything else stay float32.
+HALF_TENSORS = ("poseCorrectives.P",)
 LICENSE_BEGIN = "<!-- learned parts: written by tools/atlas_learn -->"
 LICENSE_END = "<!-- end of learned parts -->"
 CMU_SOURCE = {
@@ -45,6 +49,20 @@ def base_model(directory):
     return Model(meta, tensors)
 
 
+def float16_errors(directory, tensors):
+    """Vertex error (mm) of a float16 ``poseCorrectives.P`` against its float32 values, over random poses
+    inside the joint limits (tools/atlas_check/precision.py): ``{bodies, seed, maxMm, meanMm}``.
+    ``tensors``: the learned tensors as trained, before the rounding."""
+    from tools.atlas_check import precision as pr
+
+    base = base_model(directory)
+    model = Model(base.meta, {**base.t, **{k: np.asarray(v, np.float64) if v.dtype.kind == "f" else v
+                                            for k, v in tensors.items()}})
+    poses = pr.limit_poses(tensors["jointLimits.lower"], tensors["jointLimits.upper"], pr.BODIES, pr.SEED)
+    return {"bodies": pr.BODIES, "seed": pr.SEED,
+            **pr.corrective_error_mm(model, tensors["poseCorrectives.P"], poses)}
+
+
 def _digest(path):
     data = path.read_bytes()
     return {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
@@ -54,7 +72,13 @@ def write(directory, meta, tensors, graphs, learned, provenance):
     """Writes the files and returns the new model.json dict. ``tensors``: name -> array for
     learned.safetensors; ``graphs``: file name -> onnx.ModelProto; ``learned``: the section."""
     directory = Path(directory)
-    save_file({k: np.ascontiguousarray(v) for k, v in tensors.items()}, str(directory / LEARNED_FILE),
+    if learned.get("poseCorrectives") and {"poseCorrectives.P", "jointLimits.lower"} <= tensors.keys():
+        pc = {**learned["poseCorrectives"], "float16": float16_errors(directory, tensors)}
+        learned = {**learned, "poseCorrectives": pc}
+    # Through float32 (the values version 1 stored), so that the recorded error is against those.
+    tensors = {k: np.ascontiguousarray(v, dtype=np.float32 if k in HALF_TENSORS else v.dtype).astype(
+        np.float16 if k in HALF_TENSORS else v.dtype) for k, v in tensors.items()}
+    save_file(tensors, str(directory / LEARNED_FILE),
               metadata={"format": "atlas-web-model", "part": "learned"})
     for name, graph in graphs.items():
         onnx.save(graph, str(directory / name))
