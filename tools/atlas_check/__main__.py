@@ -5,7 +5,7 @@ import sys
 import time
 from pathlib import Path
 
-from tools.atlas_check import folds, measures, midline, report, span
+from tools.atlas_check import folds, limits, measures, midline, report, span
 from tools.atlas_ref.io import load_model
 
 REPO = Path(__file__).resolve().parents[2]
@@ -39,6 +39,7 @@ def run(args):
         ("folds", lambda: folds.measure_folds(model, args.bodies, args.ultra_bodies or args.bodies, args.seed,
                                               tuple(args.levels.split(","))), report.fold_lines),
         ("midline", lambda: midline.measure_midline(model, seed=args.seed), report.midline_lines),
+        ("limits", lambda: limits.measure_limits(model, seed=args.seed), report.limits_lines),
     )
     for name, measure, lines in steps:
         start = time.perf_counter()

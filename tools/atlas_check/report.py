@@ -71,3 +71,15 @@ def midline_lines(midline):
             lines.append(f"   {name}: {v['maxMm']:.2f} mm, {v['verticesOver1mm']} vertices > 1 mm at "
                          f"{v['worstDegrees']} deg; by group (mm): {shares}")
     return lines
+
+
+def limits_lines(limits):
+    if "note" in limits:
+        return [f"5. Joint limits: not measured ({limits['note']})"]
+    lines = ["5. Joint limits (limb through the torso, goal 0 poses; shoulder spike: max edge stretch):"]
+    for chain, c in limits.items():
+        w = c["worst"]
+        lines.append(f"   {chain}: {c['posesInside']} of {c['poses']} poses put a limb vertex > 5 mm inside the torso "
+                     f"(most {c['verticesInside']}, deepest {c['depthMm']:.1f} mm; worst {w['pose']} at {w['degrees']} deg); "
+                     f"max edge stretch {c['stretch']:.2f}x, fold +{c['foldDegrees']:.0f} deg: {_verdict(c['posesInside'] == 0)}")
+    return lines
