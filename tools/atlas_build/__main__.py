@@ -1,10 +1,11 @@
 """Build the default model: ``python -m tools.atlas_build [--bodies N] [--out DIR] [--samples FILE]
-[--surface-off-skeleton]``.
+[--keep-skeleton-in-surface]``.
 
 Deterministic for a given seed, body count and options; see tools/README.md for the run time.
-``--surface-off-skeleton`` builds the surface basis from the residuals' part outside the span of the
-skeletal attributes' vertex fields and of the stature extents (issue 11; ``tools/atlas_build/decouple.py``);
-off by default, so that the default build reproduces the committed model. ``--samples`` says where the
+The surface basis is built from the residuals' part outside the span of the skeletal attributes' vertex
+fields and of the stature extents, with the crotch and acromions held (issue 11;
+``tools/atlas_build/decouple.py``, ``landmarks.py``); ``--keep-skeleton-in-surface`` builds it from the
+whole residuals instead (format version 1's basis), for comparison. ``--samples`` says where the
 build's samples for ``tools.evaluate`` go: a scratch build should not overwrite those of the committed model."""
 import argparse
 import json
@@ -48,14 +49,13 @@ def main():
     parser.add_argument("--out", type=Path, default=REPO / "public" / "models" / "default")
     parser.add_argument("--samples", type=Path, default=CACHE_DIR / "build" / "samples.npz",
                         help="where the samples for tools.evaluate go (default: %(default)s, the committed model's)")
-    parser.add_argument("--surface-off-skeleton", action="store_true",
-                        help="remove from the soft-tissue residuals, before the surface PCA, their part in the span of "
-                             "the 76 attributes' vertex fields (at the mean body, plain Euclidean metric) and of the "
-                             "vertical extents of crown and soles, so that no surface component moves the body as a "
-                             "skeleton edit would (issue 11); off by default")
+    parser.add_argument("--keep-skeleton-in-surface", action="store_true",
+                        help="build the surface basis from the whole residuals, skeleton part included (format "
+                             "version 1's basis; for comparison), instead of their part off the span of the 76 "
+                             "attributes' vertex fields and stature extents with crotch and acromions held (issue 11)")
     args = parser.parse_args()
     config = BuildConfig(bodies=args.bodies, test_bodies=args.test_bodies, seed=args.seed,
-                         surface_off_skeleton=args.surface_off_skeleton)
+                         surface_off_skeleton=not args.keep_skeleton_in_surface)
     b = run(config)
     b["expression_names"] = EXPRESSION_NAMES
     names = b["keypoints"]["face"][0]
@@ -66,9 +66,7 @@ def main():
     lods = [{"name": n, "subdivisions": l, "vertices": int(counts[l][0]), "faces": int(counts[l][1]),
              "bodyVertices": int(counts[l][0] - eye_counts[l]), "stored": False} for n, l in LOD_NAMES.items()]
     built = provenance(config)
-    if config.surface_off_skeleton:
-        # Only when on: the default build's model.json stays byte for byte the committed one.
-        built["build"]["surfaceOffSkeleton"] = True
+    built["build"]["surfaceOffSkeleton"] = config.surface_off_skeleton
     meta = write(b, args.out, built, lods)
     args.samples.parent.mkdir(parents=True, exist_ok=True)
     # The wall time stays out of model.json, which must come out byte for byte the same every run.

@@ -1,17 +1,18 @@
 """The build, stage by stage: sample bodies -> template skeleton and fits -> inverse LBS ->
 PCA bases -> expressions and keypoints. ``run`` returns everything the writer stores.
 
-``BuildConfig.surface_off_skeleton`` (off by default, so that the default build reproduces the committed
-model): before the surface PCA, the residuals lose their part in the span of the skeletal attributes'
-vertex fields and of the stature extents (``decouple``), so that no surface component does what a
-skeleton edit does. It costs reconstruction: the build logs the held-out residuals' error either way."""
+``BuildConfig.surface_off_skeleton`` (on by default since format version 2): before the surface PCA, the
+residuals lose their part in the span of the skeletal attributes' vertex fields and of the stature
+extents (``decouple``), and their crotch and acromion coordinates are held (``landmarks``), so that no
+surface component does what a skeleton edit does. It costs reconstruction: the build logs the held-out
+residuals' error either way."""
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import attributes as at
-from . import decouple
+from . import decouple, landmarks
 from . import keypoints as kp
 from . import makehuman as mh
 from . import skeleton as sk
@@ -34,7 +35,7 @@ class BuildConfig:
     seed: int = 20250613
     shape_components: int = 128
     skeleton_components: int = 16
-    surface_off_skeleton: bool = False
+    surface_off_skeleton: bool = True
 
 
 def mesh_layout(base, groups):
@@ -132,10 +133,15 @@ def run(config, log=print):
     surface = surface.reshape(len(surface), -1)
     span = None
     if config.surface_off_skeleton:
-        span = decouple.skeleton_span(rig, skin_idx, skin_w, surface.mean(0).reshape(-1, 3), mh.BODY_VERTEX_COUNT)
-        surface, removed = decouple.soft_tissue_only(surface, span)
+        mean = surface.mean(0).reshape(-1, 3)
+        span = decouple.skeleton_span(rig, skin_idx, skin_w, mean, mh.BODY_VERTEX_COUNT)
+        shoulders = rest_world(rig)[[index["upperarm01.L"], index["upperarm01.R"]], :3, 3]
+        held = landmarks.landmark_coordinates(mean, vertex_mirror, mh.BODY_VERTEX_COUNT, shoulders)
+        hold = landmarks.LandmarkHold.of(mean, held, mh.BODY_VERTEX_COUNT, span)
+        surface, removed = decouple.soft_tissue_only(surface, span, hold)
         log(f"  surface off the skeleton: {100 * removed:.1f} % of the residuals' variance lay in the span of "
-            f"the attribute fields and stature extents (rank {span.rank}) and is removed")
+            f"the attribute fields and stature extents (rank {span.rank}) and is removed; {len(held)} landmark "
+            f"coordinates (crotch, acromions) held")
     template, shape_basis, shape_ratio = pca(surface, config.shape_components)
     log_reconstruction(template.reshape(-1, 3), shape_basis.reshape(len(shape_basis), -1, 3), rest_test, span, log)
     attr_mirror = at.attribute_mirror(table)

@@ -1,5 +1,6 @@
 """A surface basis of soft tissue only (issue 11): what the skeleton explains is removed from the
-inverse-LBS residuals before the surface PCA (``python -m tools.atlas_build --surface-off-skeleton``).
+inverse-LBS residuals before the surface PCA (the default build since format version 2; ``python -m
+tools.atlas_build --keep-skeleton-in-surface`` builds without it).
 
 The joint fit sees MakeHuman's rig joints only, so a body's residual (its rest shape on the template
 skeleton minus the template) still holds changes a skeletal attribute would make: a head that grows
@@ -31,6 +32,10 @@ Choices, each measured on a 300 + 50 body build (seed 20250613):
   weight. The skeleton carries it only through large cancelling attribute changes that the non-linear
   skinning does not reproduce (without the joint weight the iteration does not converge); with it, the joints
   leave MakeHuman's by 4-9 mm on average (up to 179 mm) while 9-40 % of the residuals stays in the span.
+- Inseam and shoulder width are not in the span either (a thicker thigh lowers the crotch, a deltoid
+  widens the shoulders: 14.1 and 15.6 mm at ±2.5σ after the projection alone, 300 + 50 bodies):
+  ``landmarks.LandmarkHold`` holds the crotch and acromion coordinates with smooth bumps orthogonal to
+  the span (0.00 mm for both after it, the span's share stays 0).
 - Cost: held-out residuals are reconstructed to 5.15 mm instead of 0.46 mm with the skeleton the joint
   fit gave them (their part outside the span: 0.44 mm). What is lost lies in the skeleton's span, so a
   fit with all 76 attributes free gets it back (0.51 mm, linearised), the 16-component skeleton prior
@@ -151,16 +156,19 @@ def skeleton_span(rig, skin_idx, skin_w, template, body_vertices):
     return SkeletonSpan.of(template_fields(rig, skin_idx, skin_w, template), fixed=extent_mask(template, body_vertices))
 
 
-def soft_tissue_only(rows, span):
+def soft_tissue_only(rows, span, hold=None):
     """Rest shapes ``rows`` [N, V·3] (float64) with their deviation from the mean replaced, in place, by
-    its part outside ``span``; the mean is kept. Returns (rows, share of the deviations' energy removed)."""
+    its part outside ``span``, then with the landmark coordinates of ``hold`` (a
+    ``landmarks.LandmarkHold`` built with the same span, or None) brought back to the mean's; the mean
+    is kept. Returns (rows, share of the deviations' energy removed by the span)."""
     mean = rows.mean(axis=0)
     inside = total = 0.0
     for i in range(0, len(rows), CHUNK):
         deviation = rows[i : i + CHUNK] - mean
         a, t = span.energy(deviation)
         inside, total = inside + a, total + t
-        rows[i : i + CHUNK] = mean + span.remove(deviation)
+        kept = span.remove(deviation)
+        rows[i : i + CHUNK] = mean + (kept if hold is None else hold.remove(kept))
     return rows, inside / total if total > 0 else 0.0
 
 
