@@ -32,7 +32,9 @@ TABLE = {
     "eye.L": [("out", -35, 35), ("up", -30, 30), ("twist", -2, 2)],
     "clavicle.L": [("up", -10, 30), ("fwd", -15, 15), ("twist", -15, 15)],
     "shoulder01.L": [("up", -10, 15), ("fwd", -15, 15), ("twist", -15, 15)],
-    "upperarm01.L": [("fwd", -60, 170), ("out", -60, 140), ("twist", -45, 45)],
+    # fwd capped at 120 (clinically 170): this Euler axis is nearly vertical in the A-pose, so beyond ~125°
+    # the arm sweeps across the chest into it (tools/atlas_check/limits.py; docs/kinematics.md, "Limits").
+    "upperarm01.L": [("fwd", -60, 120), ("out", -60, 140), ("twist", -45, 45)],
     "upperarm02.L": TWIST_BONE,
     "lowerarm01.L": [("parent", -45, 110), ("out", -5, 5), ("twist", -5, 5)],
     "lowerarm02.L": [("twist", -80, 80), ("fwd", -2, 2), ("out", -2, 2)],

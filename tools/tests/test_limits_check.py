@@ -23,7 +23,7 @@ def test_the_rest_pose_has_no_limb_vertex_inside_the_torso(model, chain):
 
 
 def test_the_issue_arm_through_the_chest_is_seen(model):
-    # The issue's pose, upperarm01.L x = 170 deg: measured 104 arm vertices inside, 71 mm deep, edges
+    # The issue's pose, upperarm01.L x = 170 deg: measured 130 arm vertices inside, 71 mm deep, edges
     # stretched 5.3x; at 90 deg nothing is inside (stretch 2.6x).
     check = limits.Check(model, "shoulder")
     crossing = check.measure(_pose(model, upperarm01_L=(170, 0, 0)))
