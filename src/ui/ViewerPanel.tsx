@@ -1,5 +1,4 @@
 import { useEffect, useRef, useState } from 'react';
-import type { Body } from '../scene/Body';
 import { Customizer } from './Customizer';
 import type { ShownBody } from './showDefaultModel';
 import { Viewer } from './Viewer';
@@ -16,7 +15,9 @@ const message = (error: unknown) => (error instanceof Error ? error.message : St
 
 /**
  * A canvas with a {@link Viewer} on it, redrawn every frame, a status line (the level's vertex count,
- * or what failed) and the customizer.
+ * or what failed) and the customizer. Where `onReady` first shows a mean body (`ShownBody.next`), a
+ * "loading shape bases" notice stands in for the customizer until the whole body replaces it; if that
+ * fails, the mean body stays and the status line says why.
  */
 export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
   const canvasRef = useRef<HTMLCanvasElement>(null);
@@ -24,12 +25,24 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
   // What the body shows (its level and vertex count), or what failed; a failure stays until the next
   // level switch.
   const [status, setStatus] = useState({ text: 'Starting the renderer…', failed: false });
+  // The mean body is shown while the bases load: no customizer yet, a notice in its place.
+  const [waiting, setWaiting] = useState<string | null>(null);
   useEffect(() => {
     const canvas = canvasRef.current;
     if (!canvas) return;
     let viewer: Viewer | null = null;
-    let body: Body | null = null;
+    let current: ShownBody | null = null;
     let cancelled = false;
+    const show = (result: ShownBody) => {
+      current = result;
+      result.body.addEventListener('error', ({ error }) =>
+        setStatus({
+          text: `That change could not be shown (${message(error)}); the body keeps its last shape.`,
+          failed: true,
+        }),
+      );
+      setStatus({ text: result.describe(), failed: false });
+    };
     const start = async () => {
       try {
         viewer = await Viewer.create(canvas, device);
@@ -49,21 +62,36 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
         if (!cancelled) setStatus({ text: `The body model could not be loaded: ${message(error)}`, failed: true });
         return;
       }
-      body = result.body;
-      if (cancelled) return;
-      result.body.addEventListener('error', ({ error }) =>
-        setStatus({
-          text: `That change could not be shown (${message(error)}); the body keeps its last shape.`,
-          failed: true,
-        }),
-      );
-      setStatus({ text: result.describe(), failed: false });
-      setShown(result);
+      if (cancelled) {
+        result.dispose();
+        return;
+      }
+      show(result);
+      if (!result.next) {
+        setShown(result);
+        return;
+      }
+      setWaiting('Loading shape bases… The sliders appear when they have arrived.');
+      try {
+        const whole = await result.next;
+        if (cancelled) {
+          whole.dispose();
+          return;
+        }
+        show(whole);
+        setWaiting(null);
+        setShown(whole);
+      } catch (error) {
+        if (cancelled) return;
+        const text = `The shape bases could not be loaded: ${message(error)}. The mean body stays; reload to try again.`;
+        setStatus({ text, failed: true });
+        setWaiting(text);
+      }
     };
     start();
     return () => {
       cancelled = true;
-      body?.dispose();
+      (current as ShownBody | null)?.dispose();
       viewer?.dispose();
     };
   }, [device, onReady]);
@@ -75,6 +103,11 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
           {status.text}
         </div>
       </div>
+      {waiting && !shown && (
+        <aside className="customizer customizer-loading" data-testid="customizer-loading">
+          <p>{waiting}</p>
+        </aside>
+      )}
       {shown && (
         <Customizer
           body={shown.body}

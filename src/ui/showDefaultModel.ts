@@ -1,7 +1,9 @@
+import type { Material } from 'three/webgpu';
 import { BodyModelGpu } from '../gpu/BodyModelGpu';
 import { Kinematics } from '../kinematics/Kinematics';
+import type { AtlasModel } from '../model/AtlasModel';
 import { toCpuSource } from '../model/cpu/cpuModelSource';
-import { loadModel } from '../model/loadModel';
+import { loadModelProgressive } from '../model/loadModel';
 import { Body } from '../scene/Body';
 import { createEyeMaterial } from '../scene/eyeMaterial';
 import { createSkinMaterial, loadSkinMasks } from '../scene/skinMaterial';
@@ -16,32 +18,97 @@ export interface ShownBody {
   body: Body;
   /** A status line for the page: the model, the level the body draws and its vertex count. */
   describe(): string;
+  /** Frees the body and its GPU model (once; later calls do nothing). It stays in the scene. */
+  dispose(): void;
+  /**
+   * Only while `body` is the mean body drawn from the core file (no surface components, expressions
+   * or correctives yet): the whole body, which replaces it in the scene when the bases and learned
+   * parts have arrived. Rejects if they fail; the mean body then stays in the scene.
+   */
+  next?: Promise<ShownBody>;
+}
+
+/**
+ * A body of `model` in the viewer's backend (GPU where the viewer has WebGPU, else the CPU), and a
+ * function that frees it with its GPU model (the body is that model's only user; a second call does nothing).
+ */
+function createBody(viewer: Viewer, model: AtlasModel, kinematics: Kinematics, materials: Material[]) {
+  const source = toCpuSource(model);
+  if (!viewer.device) {
+    const body = Body.createCpu(model, source, kinematics, materials);
+    let freed = false;
+    return {
+      body,
+      free: () => {
+        if (!freed) body.dispose();
+        freed = true;
+      },
+    };
+  }
+  const gpuModel = new BodyModelGpu(viewer.device, source);
+  const body = Body.createGpu(model, gpuModel, source, viewer.renderer, kinematics, materials);
+  let freed = false;
+  return {
+    body,
+    free: () => {
+      if (freed) return;
+      freed = true;
+      body.dispose();
+      gpuModel.destroy();
+    },
+  };
 }
 
 /**
  * Loads the embedded default model into `viewer`'s scene as a {@link Body} in its rest pose: on the
- * GPU where the viewer has WebGPU, else evaluated on the CPU.
+ * GPU where the viewer has WebGPU, else evaluated on the CPU. Resolves as soon as the mean body is
+ * drawn from `model.json` and `model.safetensors` (~0.6 MB gzip); the returned `next` resolves with the
+ * whole body once the bases and learned parts (the other ~13 MB) are in.
  */
 export async function showDefaultModel(viewer: Viewer): Promise<ShownBody> {
   const started = performance.now();
-  const [model, masks, kinematics] = await Promise.all([
-    loadModel(new URL(DEFAULT_MODEL_URL, globalThis.location.href), { graphs: false }),
+  let coreArrived: (core: AtlasModel) => void = () => {};
+  const core = new Promise<AtlasModel>((resolve) => {
+    coreArrived = resolve;
+  });
+  const whole = loadModelProgressive(new URL(DEFAULT_MODEL_URL, globalThis.location.href), {
+    graphs: false,
+    onCore: (m) => coreArrived(m),
+  });
+  // Whichever settles first: the core model, or a failure before it (model.json, the core file).
+  const [coreModel, masks, kinematics] = await Promise.all([
+    Promise.race([core, whole.then(() => core)]),
     loadSkinMasks(),
     Kinematics.load(),
   ]);
-  const source = toCpuSource(model);
   const materials = [createSkinMaterial({ masks }).material, createEyeMaterial().material];
-  const body = viewer.device
-    ? Body.createGpu(model, new BodyModelGpu(viewer.device, source), source, viewer.renderer, kinematics, materials)
-    : Body.createCpu(model, source, kinematics, materials);
-  viewer.scene.add(body);
-  viewer.frameObject(body.boundingBox);
+  const where = (body: Body) => (body.backend === 'webgpu' ? 'WebGPU' : 'CPU (wasm) + WebGL');
+  const { body: mean, free } = createBody(viewer, coreModel, kinematics, materials);
   const ms = Math.round(performance.now() - started);
-  const where = body.backend === 'webgpu' ? 'WebGPU' : 'CPU (wasm) + WebGL';
-  return {
-    body,
+  // Worded without "evaluated on", which the status line says only of the whole body.
+  const first: ShownBody = {
+    body: mean,
+    dispose: free,
     describe: () =>
-      `${model.meta.name} model: ${body.vertexCount.toLocaleString('en')} vertices (${body.level} detail), ` +
-      `${model.counts.J} joints, loaded in ${ms} ms, evaluated on ${where}`,
+      `${coreModel.meta.name} model: the mean body, ${mean.vertexCount.toLocaleString('en')} vertices, drawn ` +
+      `on ${where(mean)} after ${ms} ms; loading shape bases…`,
   };
+  viewer.scene.add(mean);
+  viewer.frameObject(mean.boundingBox);
+  const next = whole.then((model) => {
+    const { body, free: freeBody } = createBody(viewer, model, kinematics, materials);
+    // Added before the mean body goes, so that no frame is drawn without a body.
+    viewer.scene.add(body);
+    viewer.scene.remove(mean);
+    free();
+    const loaded = Math.round(performance.now() - started);
+    return {
+      body,
+      dispose: freeBody,
+      describe: () =>
+        `${model.meta.name} model: ${body.vertexCount.toLocaleString('en')} vertices (${body.level} detail), ` +
+        `${model.counts.J} joints, loaded in ${loaded} ms, evaluated on ${where(body)}`,
+    };
+  });
+  return { ...first, next };
 }

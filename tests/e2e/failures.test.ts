@@ -11,6 +11,7 @@ interface BrokenFile {
   says: RegExp;
 }
 
+// A failing bases.safetensors comes after the mean body is drawn: tests/e2e/progressive.test.ts.
 const BROKEN: BrokenFile[] = [
   {
     what: 'a model.json that is not JSON',
@@ -30,12 +31,6 @@ const BROKEN: BrokenFile[] = [
       });
     },
     says: /model\.safetensors: \(file\): is \d+ bytes, model\.json says \d+ \(truncated or replaced\?\)/,
-  },
-  {
-    what: 'a missing bases.safetensors (404)',
-    file: 'bases.safetensors',
-    serve: (route) => route.fulfill({ status: 404, body: 'not found' }),
-    says: /bases\.safetensors: \(file\): could not be read \(HTTP 404\)/,
   },
 ];
 
