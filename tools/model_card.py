@@ -138,6 +138,28 @@ rotation without the priors (v2v {st['none']['v2v']:.2f} mm), {st['prior']['surf
 """
 
 
+def storage_text(meta, f):
+    """The card's storage line: the float16 tensors and their measured vertex error (format version 2,
+    recorded in model.json by the build and atlas_learn), or version 1's all-float32 note."""
+    h = meta["statistics"].get("float16")
+    if not h:
+        return (f"Storage: every tensor is float32. Storing `shape.basis` as float16 instead would halve it with a\n"
+                f"  per-entry error up to {f['float16'][0]:.1e} m and a vertex error up to {f['float16'][1] * 1e3:.2f} mm "
+                "with every coefficient at ±3;\n  the float32 files fit the 40 MB budget, so they are kept exact.")
+    pc = (meta["learned"].get("poseCorrectives") or {}).get("float16")
+    rows = [f"`shape.basis` {h['shape.basis']['maxMm']:.3f} mm (mean {h['shape.basis']['meanMm']:.4f})",
+            f"`expression.basis` {h['expression.basis']['maxMm']:.3f} mm (mean {h['expression.basis']['meanMm']:.4f}; "
+            "every expression at once, uniform in [0, 1])"]
+    if pc:
+        rows.append(f"the correctives' `poseCorrectives.P` {pc['maxMm']:.4f} mm (mean {pc['meanMm']:.5f}; "
+                    f"{pc['bodies']} poses uniform inside the joint limits)")
+    return (f"Storage: the bases and the correctives' `P` are float16 (IEEE binary16, rounded to nearest from the\n"
+            f"  float32 values), everything else float32 (template, skin weights, skeleton, networks). Largest vertex\n"
+            f"  error of the rounding over {h['bodies']} bodies from the prior (seed {h['seed']}, tools/atlas_check/precision.py,\n"
+            f"  goal ≤ 0.1 mm): {'; '.join(rows)}. The viewer widens them to float32 at load, so its GPU and\n"
+            "  CPU evaluators see the same values.")
+
+
 def write_card(model, f):
     meta = model.meta
     build = meta["provenance"]["build"]
@@ -219,9 +241,7 @@ components, scaled to σ like ours, with λ_s).
   cannot follow is left to the surface residual.
 - Explained variance: surface {ev['shapeExplainedVariance'] * 100:.3f} % with {meta['shapeComponents']} components,
   skeleton {ev['skeletonExplainedVariance'] * 100:.3f} % with {meta['skeletonComponents']}.
-- Storage: every tensor is float32. Storing `shape.basis` as float16 instead would halve it with a
-  per-entry error up to {f['float16'][0]:.1e} m and a vertex error up to {f['float16'][1] * 1e3:.2f} mm with every coefficient at ±3;
-  the float32 files fit the 40 MB budget, so they are kept exact.
+- {storage_text(meta, f)}
 
 ### Files
 | File | Bytes |
