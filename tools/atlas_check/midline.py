@@ -4,9 +4,10 @@ For every lateral joint (name ending ``.L``/``.R`` or ``_l``/``_r``; +x is the b
 of its joint limits, B^p(θ) from the reference (fw.pose_correctives) is evaluated and the largest
 displacement of the vertices lying more than ``MARGIN`` beyond the midline on the other side (template x) is
 taken. Such a vertex carries no skin weight of that joint's chain, so the paper's sparse masks should leave
-it exactly still. Points: the 8 corners of the joint's limit box, the 6 axis extremes (one angle at a
-limit, the others 0) and ``INTERIOR`` points drawn uniformly inside the box (seeded), duplicates removed
-(a DoF with lower = upper collapses corners).
+it exactly still. Points ("any point of the limits"): a ``GRID``³ grid over the joint's limit box (its 8
+corners, edge, face and inner points), the 6 axis extremes (one angle at a limit, the others 0) and
+``INTERIOR`` points drawn uniformly inside the box (seeded), duplicates removed (a DoF with lower = upper
+collapses the grid).
 """
 import numpy as np
 
@@ -16,6 +17,7 @@ from tools.atlas_ref.io import Model
 MARGIN = 0.05
 THRESHOLD = 1e-3
 INTERIOR = 16
+GRID = 4  # values per axis, limits included: 64 points, the corners and the thirds of every edge
 SIDES = {".L": 1.0, "_l": 1.0, ".R": -1.0, "_r": -1.0}
 
 
@@ -24,15 +26,18 @@ def side_of(name):
     return next((sign for suffix, sign in SIDES.items() if name.endswith(suffix)), 0.0)
 
 
-def limit_points(lower, upper, interior=INTERIOR, seed=0):
-    """[P,3] distinct angle triples: box corners, axis extremes, then ``interior`` uniform samples."""
+def limit_points(lower, upper, interior=INTERIOR, seed=0, grid=GRID):
+    """[P,3] distinct angle triples: the box's ``grid``³ grid (corners first), axis extremes, then
+    ``interior`` uniform samples."""
     lower, upper = np.asarray(lower, dtype=np.float64), np.asarray(upper, dtype=np.float64)
     corners = np.array([[(upper if (c >> d) & 1 else lower)[d] for d in range(3)] for c in range(8)])
+    steps = np.linspace(lower, upper, max(grid, 2))
+    lattice = np.stack(np.meshgrid(steps[:, 0], steps[:, 1], steps[:, 2], indexing="ij"), -1).reshape(-1, 3)
     axes = np.zeros((6, 3))
     for d in range(3):
         axes[2 * d, d], axes[2 * d + 1, d] = lower[d], upper[d]
     inside = np.random.default_rng(seed).uniform(lower, upper, (interior, 3))
-    points = np.concatenate([corners, axes, inside])
+    points = np.concatenate([corners, lattice, axes, inside])
     _, first = np.unique(points, axis=0, return_index=True)
     return points[np.sort(first)]
 
@@ -70,7 +75,7 @@ def group_shares(model, rotations, side, limit=THRESHOLD):
     return dict(sorted(shares.items(), key=lambda item: -item[1]))
 
 
-def measure_midline(model, interior=INTERIOR, seed=0):
+def measure_midline(model, interior=INTERIOR, seed=0, grid=GRID):
     """{joints: {name: {maxMm, verticesOver1mm, worstDegrees[, groupsMm]}}, worst} for every lateral joint;
     ``groupsMm`` (each corrective group's own share at the worst point) for the joints above 1 mm."""
     t = model.t
@@ -88,7 +93,7 @@ def measure_midline(model, interior=INTERIOR, seed=0):
         if world[j][0, 3] * side < 0:
             raise ValueError(f"joint {name} lies on the other side of the midline from its name")
         worst = (0.0, 0, None)
-        for point in limit_points(t["jointLimits.lower"][j], t["jointLimits.upper"][j], interior, seed + j):
+        for point in limit_points(t["jointLimits.lower"][j], t["jointLimits.upper"][j], interior, seed + j, grid):
             rotations = np.zeros((len(model.parents), 3))
             rotations[j] = point
             largest, over = cross_side(fw.pose_correctives(model, rotations), rest_x, side)

@@ -18,7 +18,7 @@ from . import onnx_export as ox
 from . import card
 from .fixtures import write_fixtures
 from .nn import pose_features
-from .symmetry import symmetric_export
+from .symmetry import tie, tied_export
 from tools.atlas_ref import forward as fw
 
 REPO = Path(__file__).resolve().parents[2]
@@ -28,7 +28,7 @@ SEED = 5
 CONFIG = {"stride": 4, "trainPoses": 1800, "randomPoses": 600, "heldOutPoses": 300, "heldOutRandom": 100,
           "hidden": 32, "output": 24, "epochs": 20, "batch": 32, "lr": 3e-3, "l1": 0.05,
           "linearEpochs": 20, "priorEpochs": 40, "priorBatch": 512, "priorLr": 5e-3, "priorBeta": 0.02,
-          "handComponents": 16}
+          "handComponents": 16, "symmetry": "tied"}  # symmetry: tied pairs, midline inputs (symmetry.py)
 QUICK = {"stride": 16, "trainPoses": 200, "randomPoses": 60, "heldOutPoses": 40, "heldOutRandom": 20,
          "epochs": 3, "linearEpochs": 3, "priorEpochs": 5}
 
@@ -86,18 +86,20 @@ def main():
     else:
         train_targets = dqs.dqs_targets(model, train_poses, body)
         held_targets = dqs.dqs_targets(model, held_poses, body)
-    group_list = masks.groups(names, parents)
+    group_list = masks.groups(names, parents, mirror)
     faces = model.t["mesh.faces"][: model.meta["mesh"]["parts"][0]["faceCount"]].astype(np.int64)
     init_masks = masks.initial_masks(model.t["template.vertices"][:body], faces,
                                      model.t["skin.indices"][:body].astype(np.int64), model.t["skin.weights"][:body],
-                                     world[:, :3, 3], group_list)
+                                     world[:, :3, 3], group_list, mirror)
+    vertex_mirror = model.t["mesh.mirror"].astype(np.int64)
+    units, apps, unit_of = tie(group_list, init_masks, mirror, vertex_mirror)
     f_train, f_held = pose_features(train_poses), pose_features(held_poses)
 
     stage("sparse non-linear correctives", timings)
-    ours = corr.train(group_list, init_masks, f_train, train_targets, cfg["hidden"], cfg["output"], False,
+    ours = corr.train(units, apps, f_train, train_targets, cfg["hidden"], cfg["output"], False,
                       cfg["epochs"], cfg["batch"], cfg["lr"], cfg["l1"], SEED)
     stage("sparse linear correctives (baseline)", timings)
-    linear = corr.train(group_list, init_masks, f_train, train_targets, cfg["hidden"], cfg["output"], True,
+    linear = corr.train(units, apps, f_train, train_targets, cfg["hidden"], cfg["output"], True,
                         cfg["linearEpochs"], cfg["batch"], cfg["lr"], cfg["l1"], SEED)
 
     stage("pose prior", timings)
@@ -108,8 +110,7 @@ def main():
     h_mean, h_comp, h_std, h_ratio = hands.hand_pca(hand_set, left, cfg["handComponents"])
 
     stage("export", timings)
-    tensors = symmetric_export(ours, group_list, init_masks, cfg["hidden"], cfg["output"], mirror,
-                               model.t["mesh.mirror"].astype(np.int64))
+    tensors = tied_export(ours, units, unit_of, group_list, cfg["hidden"], cfg["output"], mirror, vertex_mirror)
     tensors.update({"jointLimits.lower": lower.astype(np.float32), "jointLimits.upper": upper.astype(np.float32),
                     "handPose.mean": h_mean.astype(np.float32), "handPose.components": h_comp.astype(np.float32),
                     "handPose.std": h_std.astype(np.float32)})
@@ -147,17 +148,17 @@ def main():
         "priorTrainFrames": len(train_frames), "priorHeldFrames": len(held_frames),
         "heldOutError": {
             "none": measure.posed_error_mm(full, held_poses, np.zeros_like(held_targets), held_targets, body),
-            "linear": measure.posed_error_mm(full, held_poses, corr.predict(linear, group_list, init_masks, f_held, body),
+            "linear": measure.posed_error_mm(full, held_poses, corr.predict(linear, apps, f_held, body),
                                              held_targets, body),
             "nonLinearTrained": measure.posed_error_mm(
-                full, held_poses, corr.predict(ours, group_list, init_masks, f_held, body), held_targets, body),
+                full, held_poses, corr.predict(ours, apps, f_held, body), held_targets, body),
             "nonLinear": measure.posed_error_mm(full, held_poses, shipped_mm(full, held_poses, body), held_targets, body)},
         "trainError": {"nonLinear": measure.posed_error_mm(full, train_poses[:200], shipped_mm(
             full, train_poses[:200], body), train_targets[:200], body)},
         "artefacts": measure.artefacts(full, names, hinges, faces, body),
         "maskCounts": {names[j]: int(n) for (j, _), n in zip(group_list, np.diff(tensors["poseCorrectives.groupVertexStart"]))},
         "maskInitialCounts": {names[j]: int(len(v)) for (j, _), (v, _) in zip(group_list, init_masks)},
-        "linearMaskEntries": int(sum((p["a"] > 0).sum() for p in linear)),
+        "linearMaskEntries": int(sum((linear[k]["a"] > 0).sum() for k in unit_of)),
         "hands": {"components": int(len(h_comp)), "explained": h_ratio, "poses": int(len(hand_set))},
         "timings": {k: v for k, v in timings.items() if k != "_last"}, "trainingSeconds": seconds_training,
         "cores": 2,

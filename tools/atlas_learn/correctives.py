@@ -6,18 +6,44 @@ is exported as b2 = −W2 relu(b1). Offsets δ_g = φ(A_j) ⊙ (P_j h_g), φ = R
 vertices of the initial mask. Linear (the STAR-style baseline): δ_g = φ(A_j) ⊙ (P_j x_g), same mask.
 Loss: Σ_v ‖Σ_g δ_g − δ*‖² in mm² (mean over the batch) + λ Σ φ(A), with A clipped to ≤ 1 so that the
 L1 penalty cannot be dodged by scaling P up.
+
+Training works on *units* (one parameter set: W1, b1, W2, P, A) and *applications* (one evaluation of a
+unit). An application gathers its unit's inputs from ``joints``, optionally mirrored (x̃ = s ⊙ f, the
+mirror of a pose feature, nn.MIRROR_SIGNS), and adds its offsets at ``verts``, optionally mirrored
+(x component negated). symmetry.tie builds them so that a left/right pair shares one unit (the twin's
+application mirrored) and a midline joint is evaluated on the pose and on its mirror; ``untied`` gives
+one unit and one plain application per group.
 """
+from typing import NamedTuple
+
 import numpy as np
 
-from .nn import Adam, glorot
+from .nn import MIRROR_SIGNS, Adam, glorot
 
 MM = 1000.0  # targets are trained in millimetres
 
 
-def init_params(groups, masks, hidden, output, linear, rng):
-    """Parameters per group: list of dicts."""
+class App(NamedTuple):
+    """One evaluation of unit ``unit``: inputs from ``joints`` [n] (mirrored by MIRROR_SIGNS if ``signed``),
+    offsets added at ``verts`` [V_u] (the unit's mask rows, in order), x negated if ``flip``."""
+    unit: int
+    joints: np.ndarray
+    signed: bool
+    verts: np.ndarray
+    flip: bool
+
+
+def untied(groups, masks):
+    """(units [(neighbours, verts [V_g], values [V_g])], apps): one unit, one plain application per group."""
+    units = [(nb, verts, value) for (_, nb), (verts, value) in zip(groups, masks)]
+    apps = [App(k, np.asarray(nb), False, verts, False) for k, (nb, verts, _) in enumerate(units)]
+    return units, apps
+
+
+def init_params(units, hidden, output, linear, rng):
+    """Parameters per unit: list of dicts (a [V_u], P [3V_u, C or 6n], W1 [H,6n], b1 [H], W2 [C,H])."""
     out = []
-    for (j, nb), (verts, value) in zip(groups, masks):
+    for nb, verts, value in units:
         fin = 6 * len(nb)
         width = fin if linear else output
         p = {"a": value.astype(np.float64).copy(), "P": np.zeros((len(verts) * 3, width))}
@@ -38,51 +64,71 @@ def group_forward(p, x):
     return a1 @ p["W2"].T, (z1, a1)
 
 
-def predict(params, groups, masks, features, vertex_count):
+def app_inputs(app, features):
+    """[B,6n] the application's inputs from features [B,J,6]."""
+    x = features[:, app.joints]
+    if app.signed:
+        x = x * MIRROR_SIGNS
+    return x.reshape(len(features), -1)
+
+
+def app_raw(p, app, h):
+    """[B,V_u,3] P h of one application (before the mask), x negated for a mirrored one."""
+    raw = (h @ p["P"].T).reshape(len(h), len(app.verts), 3)
+    if app.flip:
+        raw = raw * np.array([-1.0, 1.0, 1.0])
+    return raw
+
+
+def predict(params, apps, features, vertex_count):
     """[B,V,3] offsets (training units: mm) for features [B,J,6]."""
     out = np.zeros((len(features), vertex_count, 3))
-    for p, (j, nb), (verts, _) in zip(params, groups, masks):
-        h, _ = group_forward(p, features[:, nb].reshape(len(features), -1))
-        raw = (h @ p["P"].T).reshape(len(features), len(verts), 3)
-        out[:, verts] += np.maximum(p["a"], 0)[None, :, None] * raw
+    for app in apps:
+        p = params[app.unit]
+        h, _ = group_forward(p, app_inputs(app, features))
+        out[:, app.verts] += np.maximum(p["a"], 0)[None, :, None] * app_raw(p, app, h)
     return out
 
 
-def loss_and_grads(params, groups, masks, features, targets, l1):
-    """Loss (mm² per sample + λ Σφ(A)) and per-group gradients for one batch."""
+def loss_and_grads(params, apps, features, targets, l1):
+    """Loss (mm² per sample + λ Σ φ(A) per application) and per-unit gradients for one batch."""
     b = len(features)
     cache, pred = [], np.zeros(targets.shape)
-    for p, (j, nb), (verts, _) in zip(params, groups, masks):
-        x = features[:, nb].reshape(b, -1)
+    for app in apps:
+        p = params[app.unit]
+        x = app_inputs(app, features)
         h, c = group_forward(p, x)
-        raw = (h @ p["P"].T).reshape(b, len(verts), 3)
+        raw = app_raw(p, app, h)
         m = np.maximum(p["a"], 0)
-        pred[:, verts] += m[None, :, None] * raw
+        pred[:, app.verts] += m[None, :, None] * raw
         cache.append((x, h, c, raw, m))
     r = pred - targets
     data = float(np.sum(r * r) / b)
-    reg = l1 * float(sum(np.maximum(p["a"], 0).sum() for p in params))
-    grads = []
-    for p, (j, nb), (verts, _), (x, h, c, raw, m) in zip(params, groups, masks, cache):
-        dpred = 2.0 * r[:, verts] / b
-        g = {"a": np.sum(dpred * raw, axis=(0, 2)) * (p["a"] > 0) + l1 * (p["a"] > 0)}
-        draw = (dpred * m[None, :, None]).reshape(b, -1)
-        g["P"] = draw.T @ h
+    reg = l1 * float(sum(np.maximum(params[app.unit]["a"], 0).sum() for app in apps))
+    grads = [{k: np.zeros_like(v) for k, v in p.items()} for p in params]
+    for app, (x, h, c, raw, m) in zip(apps, cache):
+        p, g = params[app.unit], grads[app.unit]
+        dpred = 2.0 * r[:, app.verts] / b
+        g["a"] += np.sum(dpred * raw, axis=(0, 2)) * (p["a"] > 0) + l1 * (p["a"] > 0)
+        draw = dpred * m[None, :, None]
+        if app.flip:  # raw = F (P h) with F = diag(−1, 1, 1), so d(P h) = F d(raw)
+            draw = draw * np.array([-1.0, 1.0, 1.0])
+        draw = draw.reshape(b, -1)
+        g["P"] += draw.T @ h
         if c is not None:
             z1, a1 = c
             dh = draw @ p["P"]
-            g["W2"] = dh.T @ a1
+            g["W2"] += dh.T @ a1
             da1 = dh @ p["W2"]
-            g["W1"] = (da1 * (z1 > 0)).T @ x
-            g["b1"] = np.sum(da1 * ((z1 > 0).astype(float) - (p["b1"] > 0)), axis=0)
-        grads.append(g)
+            g["W1"] += (da1 * (z1 > 0)).T @ x
+            g["b1"] += np.sum(da1 * ((z1 > 0).astype(float) - (p["b1"] > 0)), axis=0)
     return data + reg, data, grads
 
 
-def train(groups, masks, features, targets, hidden, output, linear, epochs, batch, lr, l1, seed, log=print):
-    """Trained parameters (list of dicts) on features [N,J,6] and targets [N,V,3] in metres."""
+def train(units, apps, features, targets, hidden, output, linear, epochs, batch, lr, l1, seed, log=print):
+    """Trained parameters (list of dicts, one per unit) on features [N,J,6] and targets [N,V,3] in metres."""
     rng = np.random.default_rng(seed)
-    params = init_params(groups, masks, hidden, output, linear, rng)
+    params = init_params(units, hidden, output, linear, rng)
     flat = {f"{g}.{k}": v for g, p in enumerate(params) for k, v in p.items()}
     opt = Adam(flat, lr)
     n = len(features)
@@ -93,7 +139,7 @@ def train(groups, masks, features, targets, hidden, output, linear, epochs, batc
         total = 0.0
         for s in range(max(1, n // batch)):
             idx = np.sort(order[s * batch:(s + 1) * batch])
-            _, data, grads = loss_and_grads(params, groups, masks, features[idx], targets[idx] * MM, l1)
+            _, data, grads = loss_and_grads(params, apps, features[idx], targets[idx] * MM, l1)
             lr_now = lr * 0.5 * (1 + np.cos(np.pi * step / steps))
             opt.step({f"{g}.{k}": v for g, gr in enumerate(grads) for k, v in gr.items()}, lr_now)
             for p in params:
@@ -107,7 +153,8 @@ def train(groups, masks, features, targets, hidden, output, linear, epochs, batc
 
 
 def export(params, groups, masks, hidden, output):
-    """The wasm/ONNX layout (wasm/src/correctives.rs): metres, mask folded into P, only φ(A) > 0."""
+    """The wasm/ONNX layout (wasm/src/correctives.rs) of untied groups (one unit each, ``untied``): metres,
+    mask folded into P, only φ(A) > 0."""
     gjs, gj, w1, b1, w2, b2, gvs, gv, pp = [0], [], [], [], [], [], [0], [], []
     for p, (j, nb), (verts, _) in zip(params, groups, masks):
         keep = p["a"] > 0

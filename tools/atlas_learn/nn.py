@@ -4,6 +4,9 @@ import numpy as np
 from tools.atlas_build.rotations import euler_xyz_to_matrix
 
 IDENTITY_6D = np.array([1.0, 0, 0, 0, 1.0, 0])
+# The mirror of a pose feature: with θ' the mirror pose (θ'_a = (θx, −θy, −θz) of the twin m(a)),
+# f_a(θ') = MIRROR_SIGNS ⊙ f_{m(a)}(θ) (R' = M R M with M = diag(−1, 1, 1) flips the signs of R10, R20, R01).
+MIRROR_SIGNS = np.array([1.0, -1.0, -1.0, -1.0, 1.0, 1.0])
 
 
 def pose_features(poses):

@@ -143,12 +143,16 @@ def test_skin_batch_blends_transforms_like_lbs():
 
 # --- 4. midline ----------------------------------------------------------------------------------
 
-def test_limit_points_are_corners_axis_extremes_and_interior_without_duplicates():
-    points = midline.limit_points([-1.0, -0.5, 0.0], [2.0, 0.5, 0.0], interior=0)
+def test_limit_points_are_a_grid_axis_extremes_and_interior_without_duplicates():
+    points = midline.limit_points([-1.0, -0.5, 0.0], [2.0, 0.5, 0.0], interior=0, grid=2)
     # A zero-width z axis folds 8 corners into 4, and its two axis extremes into the origin.
     assert len(points) == 4 + 4 + 1
     assert {tuple(p) for p in points} >= {(-1.0, -0.5, 0.0), (2.0, 0.5, 0.0), (2.0, 0.0, 0.0), (0.0, 0.0, 0.0)}
-    inside = midline.limit_points([-1.0, -0.5, -0.2], [2.0, 0.5, 0.3], interior=5)[14:]
+    # grid 4: x in {-1, 0, 1, 2}, y in {-1/2, -1/6, 1/6, 1/2}, z = 0 (16 points, the corners among them);
+    # of the 5 distinct axis extremes, (0, ±1/2, 0) lie on it, (-1, 0, 0), (2, 0, 0) and (0, 0, 0) do not.
+    grid = midline.limit_points([-1.0, -0.5, 0.0], [2.0, 0.5, 0.0], interior=0, grid=4)
+    assert len(grid) == 16 + 3 and {tuple(p) for p in grid} >= {(1.0, 0.5, 0.0), (0.0, 0.0, 0.0)}
+    inside = midline.limit_points([-1.0, -0.5, -0.2], [2.0, 0.5, 0.3], interior=5, grid=4)[64 + 6:]
     assert len(inside) == 5 and np.all(inside >= [-1.0, -0.5, -0.2]) and np.all(inside <= [2.0, 0.5, 0.3])
 
 

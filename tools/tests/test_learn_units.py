@@ -35,13 +35,14 @@ def test_corrective_gradients_match_finite_differences(linear):
     groups = [(0, [0, 1]), (1, [1, 2])]
     mk = [(np.array([0, 2, 3]), np.array([0.9, 0.5, 0.2])), (np.array([1, 2]), np.array([0.7, 0.6]))]
     feats, targets = rng.normal(size=(5, 3, 6)), rng.normal(size=(5, 4, 3))
-    params = corr.init_params(groups, mk, 4, 3, linear, rng)
+    units, apps = corr.untied(groups, mk)
+    params = corr.init_params(units, 4, 3, linear, rng)
     for p in params:
         for k in p:
             p[k] += rng.normal(0, 0.3, p[k].shape)
-    _, _, grads = corr.loss_and_grads(params, groups, mk, feats, targets, 0.1)
+    _, _, grads = corr.loss_and_grads(params, apps, feats, targets, 0.1)
     for g, p in enumerate(params):
-        err = _numeric_check(lambda: corr.loss_and_grads(params, groups, mk, feats, targets, 0.1)[0], p, grads[g], rng)
+        err = _numeric_check(lambda: corr.loss_and_grads(params, apps, feats, targets, 0.1)[0], p, grads[g], rng)
         # Measured 6.5e-8 (central differences, step 1e-6).
         assert err < 6e-7
 
@@ -63,7 +64,8 @@ def test_exported_corrective_is_zero_at_rest_and_outside_its_mask():
     rng = np.random.default_rng(2)
     groups = [(0, [0, 1]), (2, [2])]
     mk = [(np.array([3, 5]), np.array([0.8, 0.4])), (np.array([1, 5, 6]), np.array([0.6, 0.5, 0.1]))]
-    params = corr.init_params(groups, mk, 4, 3, False, rng)
+    units, apps = corr.untied(groups, mk)
+    params = corr.init_params(units, 4, 3, False, rng)
     for p in params:
         p["P"] = rng.normal(size=p["P"].shape)
     params[1]["a"][2] = -0.3  # a dead mask entry: not stored, receives nothing
@@ -77,7 +79,7 @@ def test_exported_corrective_is_zero_at_rest_and_outside_its_mask():
     for g in range(2):
         s, e = t["poseCorrectives.groupVertexStart"][g:g + 2]
         np.add.at(offsets, t["poseCorrectives.groupVertices"][s:e], t["poseCorrectives.P"][s:e] @ h[g])
-    want = corr.predict(params, groups, mk, feats, 8)[0] / corr.MM
+    want = corr.predict(params, apps, feats, 8)[0] / corr.MM
     # Measured 2.9e-10 m and 4.3e-9 (the exported tensors are float32).
     assert np.abs(offsets - want).max() < 3e-9
     assert np.all(offsets[[0, 2, 4, 6, 7]] == 0)
@@ -188,12 +190,13 @@ def test_hand_set_is_inside_the_limits_and_its_pca_is_orthonormal(model):
 
 def test_masks_start_inside_the_segment_and_never_on_the_eyes(model):
     names, parents = model.joint_names, model.parents
-    groups = masks.groups(names, parents)
+    mirror = np.array([j["mirror"] for j in model.meta["joints"]])
+    groups = masks.groups(names, parents, mirror)
     assert [names[j] for j, _ in groups if names[j] in masks.EXCLUDED] == []
     world = dqs.rest_world(model)
     mk = masks.initial_masks(model.t["template.vertices"][:BODY], model.t["mesh.faces"][:13378].astype(np.int64),
                              model.t["skin.indices"][:BODY].astype(np.int64), model.t["skin.weights"][:BODY],
-                             world[:, :3, 3], groups)
+                             world[:, :3, 3], groups, mirror)
     dom = masks.dominant_joint(model.t["skin.indices"][:BODY].astype(np.int64), model.t["skin.weights"][:BODY])
     for (j, nb), (verts, value) in zip(groups, mk):
         assert np.all(np.isin(dom[verts], nb)) and np.all((value > 0) & (value <= 1))
@@ -203,34 +206,3 @@ def test_six_d_round_trip():
     theta = np.random.default_rng(6).uniform(-1.2, 1.2, (50, 3))
     # Measured 2.2e-16.
     assert np.abs(matrices_from_6d(pose_features(theta)) - euler_xyz_to_matrix(theta)).max() < 2e-15
-
-
-def test_symmetric_export_gives_exactly_mirrored_offsets():
-    from tools.atlas_learn.fixtures import reference_mlp
-    from tools.atlas_learn.symmetry import symmetric_export
-    rng = np.random.default_rng(7)
-    # joints: 0 midline root-like, 1 midline, 2 left, 3 right (children of 1); vertices mirror in pairs
-    joint_mirror = np.array([0, 1, 3, 2])
-    vertex_mirror = np.array([1, 0, 3, 2, 4])
-    groups = [(1, [1, 2, 3]), (2, [2, 1]), (3, [3, 1])]
-    mk = [(np.array([0, 1, 4]), np.array([0.9, 0.4, 0.7])), (np.array([0, 2]), np.array([0.8, 0.5])),
-          (np.array([1, 3, 4]), np.array([0.6, 0.5, 0.2]))]
-    params = corr.init_params(groups, mk, 4, 3, False, rng)
-    for p in params:
-        p["P"] = rng.normal(size=p["P"].shape)
-    t = symmetric_export(params, groups, mk, 4, 3, joint_mirror, vertex_mirror)
-
-    def offsets(theta):
-        h = reference_mlp(t, pose_features(theta)[None])[0]
-        out = np.zeros((5, 3))
-        for g in range(len(groups)):
-            s, e = t["poseCorrectives.groupVertexStart"][g:g + 2]
-            np.add.at(out, t["poseCorrectives.groupVertices"][s:e], t["poseCorrectives.P"][s:e] @ h[g])
-        return out
-
-    theta = rng.normal(0, 0.5, (4, 3))
-    mirrored = retarget.mirror_poses(theta[None], joint_mirror)[0]
-    a, b = offsets(theta), offsets(mirrored)
-    # Measured 8.1e-4 m (P in mm / 1000) and 1.1e-19 m.
-    assert np.abs(a).max() > 1e-4
-    assert np.abs(b[vertex_mirror] * [-1, 1, 1] - a).max() < 1e-18
