@@ -10,7 +10,8 @@ from safetensors.numpy import load_file
 @dataclass(frozen=True)
 class Model:
     """A loaded model: ``meta`` is model.json; ``t`` maps tensor name -> numpy array
-    (floating tensors promoted to float64 so the reference is not limited by float32)."""
+    (floating tensors promoted to float64 so the reference is not limited by float32; the F16 tensors
+    of format version 2 are promoted exactly, to the same values the viewer widens them to)."""
 
     meta: dict
     t: dict
