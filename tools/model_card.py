@@ -153,11 +153,12 @@ def storage_text(meta, f):
     if pc:
         rows.append(f"the correctives' `poseCorrectives.P` {pc['maxMm']:.4f} mm (mean {pc['meanMm']:.5f}; "
                     f"{pc['bodies']} poses uniform inside the joint limits)")
+    listed = ";\n  ".join(rows)
     return (f"Storage: the bases and the correctives' `P` are float16 (IEEE binary16, rounded to nearest from the\n"
             f"  float32 values), everything else float32 (template, skin weights, skeleton, networks). Largest vertex\n"
             f"  error of the rounding over {h['bodies']} bodies from the prior (seed {h['seed']}, tools/atlas_check/precision.py,\n"
-            f"  goal ≤ 0.1 mm): {'; '.join(rows)}. The viewer widens them to float32 at load, so its GPU and\n"
-            "  CPU evaluators see the same values.")
+            f"  goal ≤ 0.1 mm): {listed}. The viewer widens them to float32 at load, so its GPU\n"
+            "  and CPU evaluators see the same values.")
 
 
 def write_card(model, f):
