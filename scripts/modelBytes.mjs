@@ -22,7 +22,8 @@ const sizeOf = (path) => {
 };
 const add = (a, b) => [a[0] + b[0], a[1] + b[1]];
 const mb = (n) => `${(n / 1e6).toFixed(2)} MB = ${(n / 2 ** 20).toFixed(2)} MiB`;
-const line = (label, [raw, gz]) => console.log(`${label.padEnd(44)} ${mb(raw).padStart(24)}  gzip ${mb(gz).padStart(24)}`);
+const line = (label, [raw, gz]) =>
+  console.log(`${label.padEnd(44)} ${mb(raw).padStart(24)}  gzip ${mb(gz).padStart(24)}`);
 
 const files = readdirSync(dir)
   .filter((f) => statSync(join(dir, f)).isFile())
@@ -43,7 +44,11 @@ let app = [0, 0];
 if (args.includes('--build')) {
   const { build } = await import('vite');
   const dist = mkdtempSync(join(tmpdir(), 'atlas-dist-'));
-  await build({ configFile: join(root, 'vite.config.ts'), logLevel: 'error', build: { outDir: dist, emptyOutDir: true } });
+  await build({
+    configFile: join(root, 'vite.config.ts'),
+    logLevel: 'error',
+    build: { outDir: dist, emptyOutDir: true },
+  });
   const walk = (d) => {
     for (const name of readdirSync(d)) {
       const path = join(d, name);
