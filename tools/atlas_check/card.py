@@ -44,7 +44,7 @@ def card_section(figures=FIGURES):
     ]
     if midline["worst"] is not None:
         w = midline["joints"][midline["worst"]]
-        shares = ", ".join(f"`{g}` {mm:.1f} mm" for g, mm in w["groupsMm"].items())
+        shares = ", ".join(f"`{g}` {mm:.1f} mm" for g, mm in w.get("groupsMm", {}).items()) or "none over 1 mm"
         rows.append(f"| Pose correctives of one lateral joint at its limits, on the other side more than 5 cm from "
                     f"the midline (worst: `{midline['worst']}`, {w['verticesOver1mm']} vertices over 1 mm; by group: "
                     f"{shares}) | ≤ {MIDLINE_GOAL_MM:.0f} mm | {w['maxMm']:.1f} mm | "

@@ -76,8 +76,9 @@ def group_shares(model, rotations, side, limit=THRESHOLD):
 
 
 def measure_midline(model, interior=INTERIOR, seed=0, grid=GRID):
-    """{joints: {name: {maxMm, verticesOver1mm, worstDegrees[, groupsMm]}}, worst} for every lateral joint;
-    ``groupsMm`` (each corrective group's own share at the worst point) for the joints above 1 mm."""
+    """{joints: {name: {maxMm, verticesOver1mm, worstDegrees, groupsMm}}, worst} for every lateral joint;
+    ``groupsMm``: each corrective group's own share at the worst point, for the joints above 1 mm (else
+    empty)."""
     t = model.t
     if "poseCorrectives.P" not in t or "jointLimits.lower" not in t:
         return {"joints": {}, "worst": None, "note": "the model has no pose correctives or no joint limits"}
@@ -101,9 +102,67 @@ def measure_midline(model, interior=INTERIOR, seed=0, grid=GRID):
                 worst = (largest, over, point)
         out[name] = {"maxMm": worst[0] * 1e3, "verticesOver1mm": worst[1],
                      "worstDegrees": None if worst[2] is None else np.degrees(worst[2]).round(2).tolist()}
+        out[name]["groupsMm"] = {}
         if worst[0] > THRESHOLD:
             rotations = np.zeros((len(model.parents), 3))
             rotations[j] = worst[2]
             out[name]["groupsMm"] = group_shares(model, rotations, side)
     top = max(out, key=lambda n: out[n]["maxMm"]) if out else None
     return {"joints": out, "worst": top}
+
+
+def worst_point(model, name, interior=INTERIOR, seed=0, grid=GRID):
+    """([J,3] the pose of joint ``name`` alone at the point of its limits (``limit_points``) where its
+    correctives move the other side most, largest displacement [m] there)."""
+    j = model.joint_names.index(name)
+    rest_x = model.t["template.vertices"][:, 0]
+    best = (-1.0, None)
+    lower, upper = model.t["jointLimits.lower"][j], model.t["jointLimits.upper"][j]
+    for point in limit_points(lower, upper, interior, seed + j, grid):
+        rotations = np.zeros((len(model.parents), 3))
+        rotations[j] = point
+        largest, _ = cross_side(fw.pose_correctives(model, rotations), rest_x, side_of(name))
+        if largest > best[0]:
+            best = (largest, rotations)
+    return best[1], best[0]
+
+
+def picture(models, labels, name, path, full_scale_mm=5.0, size=360):
+    """Front and back views of each model's upper body in the rest pose, each face coloured by the largest
+    corrective displacement of its vertices with joint ``name`` alone at its worst point of the limits
+    (skin colour 0, red ``full_scale_mm`` and more); blue lines at x = ±MARGIN. Saved to ``path``."""
+    from tools.atlas_build.render import frame_box, render, side_by_side
+
+    images, names = [], []
+    for model, label in zip(models, labels):
+        rotations, largest = worst_point(model, name)
+        body = model.meta["mesh"]["parts"][0]
+        v = model.t["template.vertices"][:body["vertexCount"]]
+        faces = model.t["mesh.faces"][:body["faceCount"]].astype(np.int64)
+        moved = np.linalg.norm(fw.pose_correctives(model, rotations)[:len(v)], axis=1) * 1e3
+        t = np.clip(moved[faces].max(axis=1) / full_scale_mm, 0, 1)[:, None]
+        colors = (1 - t) * np.array([205.0, 180, 160]) + t * np.array([230.0, 20, 20])
+        upper = v[v[:, 1] > np.percentile(v[:, 1], 55)]
+        degrees = np.degrees(rotations[model.joint_names.index(name)]).round().astype(int).tolist()
+        for flip, view in ((1.0, "front"), (-1.0, "back")):
+            x = v * [flip, 1, flip]
+            box = frame_box(upper * [flip, 1, flip], "front")
+            lines = [((s * MARGIN, upper[:, 1].min(), 1.0), (s * MARGIN, upper[:, 1].max(), 1.0), (40, 90, 220))
+                     for s in (-1, 1)]
+            images.append(render(x, faces, "front", size=size, box=box, face_colors=colors, bones=lines))
+            names.append(f"{label}, {view}\n{name} at {degrees} deg\nother side > 5 cm: {largest * 1e3:.1f} mm")
+    side_by_side(images, names).save(path)
+
+
+if __name__ == "__main__":
+    import argparse
+
+    from tools.atlas_ref.io import load_model
+
+    parser = argparse.ArgumentParser(description="picture of one lateral joint's correctives at its worst point")
+    parser.add_argument("--model", action="append", required=True, help="model folder (repeat to compare)")
+    parser.add_argument("--label", action="append", required=True, help="one label per --model")
+    parser.add_argument("--joint", default="clavicle.L")
+    parser.add_argument("--out", required=True)
+    args = parser.parse_args()
+    picture([load_model(m) for m in args.model], args.label, args.joint, args.out)

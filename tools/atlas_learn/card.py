@@ -73,8 +73,8 @@ comparison, its 1.82 → 1.61 mm on real scans):
 |---|---|
 | none (plain LBS) | {e['none']:.2f} |
 | sparse linear (STAR-style, same mask init and L1) | {e['linear']:.2f} |
-| sparse non-linear (ours, shipped: symmetrised, float32) | {e['nonLinear']:.2f} |
-| sparse non-linear, the trained networks before the symmetric export | {e.get('nonLinearTrained', e['nonLinear']):.2f} |
+| sparse non-linear (ours, shipped: tied mirror symmetry, float32) | {e['nonLinear']:.2f} |
+| sparse non-linear, the trained networks (float64) | {e.get('nonLinearTrained', e['nonLinear']):.2f} |
 
 Training error of the shipped correctives on 200 training poses: {figures['trainError']['nonLinear']:.2f} mm.
 
@@ -93,8 +93,9 @@ Cross-section: the smallest of 15 slices across the left forearm (15 %-85 % from
 
 ### Sparsity
 Each joint's corrective moves only the vertices of its mask; φ(A_j) is folded into `poseCorrectives.P`
-and only non-zero rows are stored; with the symmetric export a joint's stored rows are its trained mask
-united with its twin's, mirrored ({sum(figures['maskCounts'].values()):,} vertex entries of
+and only non-zero rows are stored; a left/right pair shares one trained mask on its side (the right
+joint's rows are the left's, mirrored), a midline joint's rows are its mask united with its mirror
+(docs/training.md, "Symmetry") ({sum(figures['maskCounts'].values()):,} vertex entries of
 {sum(figures['maskInitialCounts'].values()):,} in the initial masks; the linear baseline kept
 {figures['linearMaskEntries']:,}). Vertices outside a mask receive exactly zero
 (`tests/node/learned_correctives.test.ts`, `tools/tests/test_learn_model.py`, `tools/tests/test_learn_units.py`).
