@@ -108,7 +108,7 @@ export interface LearnedMeta {
 export interface ModelMeta {
   /** Always `atlas-web-model`. */
   format: 'atlas-web-model';
-  /** Format version (1). */
+  /** Format version (2). */
   version: number;
   /** Model name. */
   name: string;
@@ -147,8 +147,11 @@ export interface ModelMeta {
   provenance: Record<string, unknown>;
 }
 
-/** Format versions this loader reads. */
-export const SUPPORTED_VERSIONS = [1];
+/**
+ * Format versions this loader reads: 2 (F16 bases and correctives' P; docs/model-format.md, "Versions").
+ * Version 1 files are refused rather than read, so that an old model folder is rebuilt, not half-used.
+ */
+export const SUPPORTED_VERSIONS = [2];
 
 type Json = Record<string, unknown>;
 
@@ -272,7 +275,8 @@ export function parseModelMeta(file: string, raw: unknown): ModelMeta {
     throw new ModelFormatError(
       file,
       'version',
-      `${version} is not supported (this loader reads ${SUPPORTED_VERSIONS.join(', ')})`,
+      `${version} is not supported (this loader reads version ${SUPPORTED_VERSIONS.join(' or ')}; ` +
+        'rebuild the model with tools/build_model.sh)',
     );
   }
   const mesh = obj(file, 'mesh', m.mesh);

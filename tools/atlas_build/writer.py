@@ -9,7 +9,7 @@ from . import makehuman as mh
 from .keypoints import to_csr
 from .skeleton import mirror_name
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 CORE_FILE = "model.safetensors"
 BASES_FILE = "bases.safetensors"
 _CODES = {np.dtype("float32"): "F32", np.dtype("float16"): "F16", np.dtype("int32"): "I32", np.dtype("uint32"): "U32",
