@@ -123,6 +123,7 @@ export class Kinematics {
   createRig(d: SkeletonDescription): Rig {
     const J = d.parents.length;
     const A = d.attributeKinds.length;
+    const E = d.lengthJoints.length;
     const K = A === 0 ? 0 : d.skeletonBasis.length / A;
     if (!Number.isInteger(K)) throw new KinematicsError('createRig', 1);
     const arrays = [
@@ -131,12 +132,15 @@ export class Kinematics {
       d.restOffsets,
       d.attributeKinds,
       d.attributeJoints,
-      d.attributeDirections,
+      d.lengthStart,
+      d.lengthJoints,
+      d.lengthDirections,
       d.skeletonBasis,
       d.skeletonMean ?? null,
     ];
-    const handle = this.withCopies('createRig', arrays, [J, J * 3, J * 3, A, A, A * 3, K * A, A], (p, status) =>
-      this.exports.atlas_rig_new(J, p[0], p[1], p[2], A, p[3], p[4], p[5], K, p[6], p[7], status),
+    const lengths = [J, J * 3, J * 3, A, A, A + 1, E, E * 3, K * A, A];
+    const handle = this.withCopies('createRig', arrays, lengths, (p, status) =>
+      this.exports.atlas_rig_new(J, p[0], p[1], p[2], A, p[3], p[4], p[5], E, p[6], p[7], K, p[8], p[9], status),
     );
     return new Rig(this.exports, handle);
   }

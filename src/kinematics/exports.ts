@@ -4,7 +4,7 @@
  */
 
 /** Version of the ABI this wrapper speaks; must equal the crate's `ffi::ABI_VERSION`. */
-export const ABI_VERSION = 2;
+export const ABI_VERSION = 3;
 
 /** Messages of the crate's `KinematicsError::code()` values. */
 export const ERROR_TEXT: Readonly<Record<number, string>> = {
@@ -127,7 +127,10 @@ export interface KinematicsExports {
     attributeCount: number,
     kinds: number,
     attributeJoints: number,
-    directions: number,
+    lengthStart: number,
+    lengthEntryCount: number,
+    lengthJoints: number,
+    lengthDirections: number,
     componentCount: number,
     basis: number,
     mean: number,

@@ -21,6 +21,8 @@ export interface ModelCounts {
   E: number;
   /** Vertices the expressions move. */
   Ve: number;
+  /** Bone-length entries (`attributes.lengthStart[A]`, the length of `attributes.lengthJoints`). */
+  Le: number;
 }
 
 /** One keypoint set as a sparse matrix over `[J joints; V posed vertices]`. */
@@ -53,7 +55,10 @@ const TENSORS: Record<string, Spec> = {
   'skeleton.restRotations': { dtype: F32, shape: (c) => [c.J, 3] },
   'skeleton.restOffsets': { dtype: F32, shape: (c) => [c.J, 3] },
   'attributes.joint': { dtype: 'I32', shape: (c) => [c.A] },
-  'attributes.directions': { dtype: F32, shape: (c) => [c.A, 3] },
+  // Format version 2: a bone length moves one or more joints (CSR entries; docs/model-format.md).
+  'attributes.lengthStart': { dtype: 'U32', shape: (c) => [c.A + 1] },
+  'attributes.lengthJoints': { dtype: 'I32', shape: (c) => [c.Le] },
+  'attributes.lengthDirections': { dtype: F32, shape: (c) => [c.Le, 3] },
   'skeleton.basis': { dtype: F32, shape: (c) => [c.K, c.A] },
   'shape.basis': { dtype: FLOAT, shape: (c) => [c.S, c.V, 3] },
   'expression.vertexIndices': { dtype: 'U32', shape: (c) => [c.Ve] },
@@ -176,6 +181,7 @@ export class AtlasModel {
       K: meta.skeletonComponents,
       E: meta.expressions.length,
       Ve: raw('expression.vertexIndices').shape[0] ?? 0,
+      Le: raw('attributes.lengthJoints').shape[0] ?? 0,
     };
     const model = new AtlasModel(meta, counts, others);
     for (const [name, spec] of Object.entries(TENSORS)) model.check(name, raw(name), spec.dtype, spec.shape(counts));
@@ -330,6 +336,28 @@ export class AtlasModel {
     }
   }
 
+  /** The length entries' CSR: rising from 0 to Le, none for a scale, some for a length, joints in 1..J. */
+  private checkLengthEntries(): void {
+    const { A, J, Le } = this.counts;
+    this.monotone('attributes.lengthStart', Le);
+    const start = this.tensor('attributes.lengthStart');
+    if (A === 0 && (start[0] !== 0 || Le !== 0)) {
+      throw new ModelFormatError('model.safetensors', 'attributes.lengthStart', 'must be [0] without attributes');
+    }
+    // The root's offset is in world space, not a parent's frame: no entry moves it.
+    this.below('attributes.lengthJoints', J, 1);
+    this.meta.skeletalAttributes.forEach((a, i) => {
+      const entries = start[i + 1] - start[i];
+      if ((a.kind === 'scale') !== (entries === 0)) {
+        throw new ModelFormatError(
+          'model.safetensors',
+          'attributes.lengthStart',
+          `attribute ${i} (${a.name}, a ${a.kind}) has ${entries} length entries`,
+        );
+      }
+    });
+  }
+
   private checkRanges(): void {
     const { V, J, NUV } = this.counts;
     const below = (name: string, limit: number) => this.below(name, limit);
@@ -354,6 +382,7 @@ export class AtlasModel {
       if (attrJoint[i] !== a.joint)
         throw new ModelFormatError('model.safetensors', 'attributes.joint', `attribute ${i} disagrees with model.json`);
     });
+    this.checkLengthEntries();
     for (const set of Object.keys(this.meta.keypoints)) {
       below(`keypoints.${set}.indices`, J + V);
       const indptr = this.tensor(`keypoints.${set}.indptr`);

@@ -24,7 +24,7 @@ use std::alloc::{alloc_zeroed, dealloc, Layout};
 const ALIGN: usize = 16;
 
 /// Bumped whenever an export's signature or meaning changes; the TS wrapper checks it.
-pub const ABI_VERSION: u32 = 2;
+pub const ABI_VERSION: u32 = 3;
 
 /// The ABI version this module implements.
 #[no_mangle]
@@ -87,8 +87,9 @@ pub unsafe extern "C" fn atlas_skin_positions(
 
 /// Creates a rig from a skeleton description (layouts in `skeleton::SkeletonDesc`): `parents` `[J]`
 /// i32, `rest_rotations` and `rest_offsets` `[J,3]` f32, `kinds` and `attribute_joints` `[A]` u32,
-/// `directions` `[A,3]` f32, `basis` `[K,A]` f32, `mean` `[A]` f32 or null for zero. The inputs are
-/// copied; the rig starts in the zero pose, unlimited, in clamp mode.
+/// `length_start` `[A+1]` u32, `length_joints` `[E]` u32, `length_directions` `[E,3]` f32, `basis`
+/// `[K,A]` f32, `mean` `[A]` f32 or null for zero. The inputs are copied; the rig starts in the zero
+/// pose, unlimited, in clamp mode.
 ///
 /// # Safety
 /// See the module docs; `status` may be null.
@@ -101,13 +102,16 @@ pub unsafe extern "C" fn atlas_rig_new(
     attribute_count: usize,
     kinds: *const u32,
     attribute_joints: *const u32,
-    directions: *const f32,
+    length_start: *const u32,
+    length_entry_count: usize,
+    length_joints: *const u32,
+    length_directions: *const f32,
     component_count: usize,
     basis: *const f32,
     mean: *const f32,
     status: *mut i32,
 ) -> *mut Rig {
-    let (j, a, k) = (joint_count, attribute_count, component_count);
+    let (j, a, e, k) = (joint_count, attribute_count, length_entry_count, component_count);
     let built = (|| {
         let desc = SkeletonDesc {
             parents: slice(parents, j)?,
@@ -115,7 +119,9 @@ pub unsafe extern "C" fn atlas_rig_new(
             rest_offsets: slice(rest_offsets, j * 3)?,
             attribute_kinds: slice(kinds, a)?,
             attribute_joints: slice(attribute_joints, a)?,
-            attribute_directions: slice(directions, a * 3)?,
+            length_start: slice(length_start, a + 1)?,
+            length_joints: slice(length_joints, e)?,
+            length_directions: slice(length_directions, e * 3)?,
             component_count: k,
             basis: slice(basis, k * a)?,
             mean: if mean.is_null() { &[] } else { slice(mean, a)? },

@@ -9,7 +9,8 @@
 //! For an anchor q = T_j·y and an ancestor-or-self a of j (parent frame M_p, world axes ŵ):
 //! * pose angle θ_ak: ∂q = ŵ_ak × (q − p_a), with ŵ_x = M_p e_x, ŵ_y = M_p Rx e_y, ŵ_z = M_p Rx Ry e_z,
 //!   normalised (M_p is a rotation times a uniform scale);
-//! * bone length on a: ∂q = M_p t_e;  scale σ on a: ∂q = ln 2 · (q − p_a);
+//! * bone-length entry e on a (d_e): ∂q/∂ℓ += M_p d_e, summed over the length's entries on the chain;
+//!   scale σ on a: ∂q = ln 2 · (q − p_a);
 //! * root translation: ∂q = I;  PCA coefficient n: Σ_a ∂q/∂ℓ_a · K_{n,a}.
 //!
 //! Clamped angles and attributes get zero columns. Correctives and expressions are treated as constant
@@ -18,7 +19,6 @@
 use crate::affine::{DMat3, DVec3};
 use crate::error::KinematicsError;
 use crate::rig::Rig;
-use crate::skeleton::AttributeKind;
 use crate::skin::MAX_INFLUENCES;
 
 /// Skinning data of the vertices a keypoint set may name.
@@ -50,7 +50,8 @@ pub struct KeypointSet {
     /// `[N,3,P]` row-major: ∂(keypoint n, coordinate c)/∂(parameter p) at `(n·3 + c)·P + p`.
     jacobian: Vec<f32>,
     axes: Vec<[DVec3; 3]>,
-    attribute_world: Vec<DVec3>,
+    /// `[E]` world displacement per metre of every length entry, M_p d_e.
+    entry_world: Vec<DVec3>,
 }
 
 /// Parameter count P = 3J + 3 + K + A, columns in that order: pose angles (joint-major, x y z), root
@@ -115,7 +116,7 @@ impl KeypointSet {
             positions: vec![0.0; n * 3],
             jacobian: vec![0.0; n * 3 * parameter_count(rig)],
             axes: vec![[DVec3::ZERO; 3]; j_count],
-            attribute_world: vec![DVec3::ZERO; sk.attribute_count()],
+            entry_world: vec![DVec3::ZERO; sk.length_entries().len()],
         };
         set.anchor_start.push(0);
         for row in 0..n {
@@ -220,7 +221,7 @@ impl KeypointSet {
         Ok(())
     }
 
-    /// World rotation axes of every joint and world displacement of every bone-length attribute.
+    /// World rotation axes of every joint and world displacement of every bone-length entry.
     fn prepare_axes(&mut self, rig: &Rig) {
         let sk = rig.skeleton();
         for j in 0..sk.joint_count() {
@@ -236,11 +237,11 @@ impl KeypointSet {
                 v * (1.0 / v.length())
             });
         }
-        for (a, at) in sk.attributes().iter().enumerate() {
+        for (e, entry) in sk.length_entries().iter().enumerate() {
             let parent = sk
-                .parent(at.joint)
+                .parent(entry.joint)
                 .map_or(DMat3::IDENTITY, |p| rig.world[p].matrix3);
-            self.attribute_world[a] = parent.mul_vec3(at.direction);
+            self.entry_world[e] = parent.mul_vec3(entry.direction);
         }
     }
 
@@ -275,14 +276,18 @@ impl KeypointSet {
                     add(ai * 3 + k, self.axes[ai][k].cross(d));
                 }
             }
-            for &attr in sk.attributes_of(ai) {
+            let scales = sk
+                .scales_of(ai)
+                .iter()
+                .map(|&attr| (attr, d * core::f64::consts::LN_2));
+            let lengths = sk
+                .lengths_of(ai)
+                .iter()
+                .map(|&e| (sk.length_entries()[e].attribute, self.entry_world[e]));
+            for (attr, v) in scales.chain(lengths) {
                 if !rig.attribute_active[attr] {
                     continue;
                 }
-                let v = match sk.attributes()[attr].kind {
-                    AttributeKind::Scale => d * core::f64::consts::LN_2,
-                    AttributeKind::BoneLength => self.attribute_world[attr],
-                };
                 add(attribute_col + attr, v);
                 for (m, &b) in sk.basis_t[attr * k_count..(attr + 1) * k_count]
                     .iter()

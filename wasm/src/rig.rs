@@ -10,7 +10,7 @@
 
 use crate::affine::{DAffine3, DMat3, DVec3};
 use crate::error::KinematicsError;
-use crate::skeleton::{AttributeKind, Skeleton};
+use crate::skeleton::Skeleton;
 use crate::trig::sin_cos;
 
 /// Bound on transform entries: leaves room for G = T·T0^-1 to stay finite in `f32`.
@@ -325,12 +325,12 @@ impl Rig {
             let rotation = DMat3::from_euler_sin_cos(sc[0], sc[1], sc[2]);
             let mut log_scale = 0.0;
             let mut offset = sk.rest_offsets[j];
-            for &a in sk.attributes_of(j) {
-                let at = &sk.attributes[a];
-                match at.kind {
-                    AttributeKind::Scale => log_scale += self.scratch_attributes[a],
-                    AttributeKind::BoneLength => offset += at.direction * self.scratch_attributes[a],
-                }
+            for &a in sk.scales_of(j) {
+                log_scale += self.scratch_attributes[a];
+            }
+            for &e in sk.lengths_of(j) {
+                let entry = &sk.length_entries[e];
+                offset += entry.direction * self.scratch_attributes[entry.attribute];
             }
             let parent = sk.parent(j);
             if parent.is_none() {

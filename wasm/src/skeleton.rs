@@ -3,9 +3,12 @@
 //! A skeleton of J joints lists the root first and every parent before its children. Joint `a` has a
 //! rest rotation θ̄_a (XYZ Euler, radians) and a rest offset t̄_a (metres, in the parent's frame; the
 //! root's in world space). Each of the A attributes is either a *scale* σ, which multiplies its
-//! joint's local space (and so the subtree and the skin it drives) by 2^σ, or a *bone length* t,
-//! which moves its joint by t·t_e along a fixed direction t_e given in the parent's frame. Several
-//! attributes may act on one joint; their effects add. ℓ = mean + Σ_n β^k_n K_n + δℓ.
+//! joint's local space (and so the subtree and the skin it drives) by 2^σ, or a *bone length* ℓ,
+//! which moves one or more joints through its *length entries*: entry e moves joint j_e's rest offset
+//! by ℓ·d_e, d_e fixed and given in j_e's parent frame (t̄_j ← t̄_j + Σ_e ℓ_a d_e). A length spread
+//! over a segment with a twist joint has two entries, one per bone, whose shares sum to 1 (format
+//! version 2, docs/kinematics.md). Several attributes may act on one joint; their effects add.
+//! ℓ = mean + Σ_n β^k_n K_n + δℓ.
 
 use crate::affine::{DAffine3, DMat3, DVec3};
 use crate::error::KinematicsError;
@@ -15,7 +18,7 @@ use crate::error::KinematicsError;
 pub enum AttributeKind {
     /// log2 scale of the joint's local space (code 0).
     Scale,
-    /// Metres along the attribute's direction, added to the joint's rest offset (code 1).
+    /// Metres, moving its entries' joints' rest offsets by ℓ·d_e (code 1).
     BoneLength,
 }
 
@@ -35,9 +38,19 @@ impl AttributeKind {
 pub struct Attribute {
     /// Scale or bone length.
     pub kind: AttributeKind,
-    /// The joint it acts on.
+    /// The joint it names: the joint a scale scales; a length's segment end joint (for the UI; the
+    /// joints a length moves are its entries').
     pub joint: usize,
-    /// t_e in the parent's frame (bone lengths; zero for scales).
+}
+
+/// One entry of a bone length: the joint whose rest offset it moves, and by how much per metre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LengthEntry {
+    /// The bone-length attribute it belongs to.
+    pub attribute: usize,
+    /// The joint whose rest offset t̄ it moves (never the root).
+    pub joint: usize,
+    /// d_e: displacement per metre of the attribute, in the joint's parent frame.
     pub direction: DVec3,
 }
 
@@ -52,10 +65,15 @@ pub struct SkeletonDesc<'a> {
     pub rest_offsets: &'a [f32],
     /// `[A]` attribute kinds: 0 scale, 1 bone length.
     pub attribute_kinds: &'a [u32],
-    /// `[A]` joint each attribute acts on.
+    /// `[A]` joint each attribute names (a scale's joint; a length's segment end joint).
     pub attribute_joints: &'a [u32],
-    /// `[A,3]` bone-length directions t_e in the parent's frame (ignored for scales).
-    pub attribute_directions: &'a [f32],
+    /// `[A+1]` CSR starts of the length entries: attribute a owns entries
+    /// `length_start[a]..length_start[a + 1]`; 0 first, non-decreasing, E last; scales own none.
+    pub length_start: &'a [u32],
+    /// `[E]` joint each length entry moves (0 < joint < J).
+    pub length_joints: &'a [u32],
+    /// `[E,3]` d_e per entry: displacement per metre of its attribute, in the joint's parent frame.
+    pub length_directions: &'a [f32],
     /// K, the number of skeleton PCA components.
     pub component_count: usize,
     /// `[K,A]` PCA basis: row n is K_n.
@@ -71,15 +89,23 @@ pub struct Skeleton {
     pub(crate) rest_rotations: Vec<DMat3>,
     pub(crate) rest_offsets: Vec<DVec3>,
     pub(crate) attributes: Vec<Attribute>,
+    /// `[E]` every length entry, in attribute order (attribute a's are `length_start[a]..[a + 1]`).
+    pub(crate) length_entries: Vec<LengthEntry>,
+    /// `[A+1]` the CSR starts of `length_entries`.
+    pub(crate) length_start: Vec<usize>,
     /// `[K,A]`: the PCA basis, row n = K_n.
     pub(crate) basis: Vec<f64>,
     /// `[A,K]`: the basis transposed, so one attribute's K coefficients are contiguous.
     pub(crate) basis_t: Vec<f64>,
     pub(crate) mean: Vec<f64>,
     pub(crate) component_count: usize,
-    /// CSR of the attributes acting on each joint: `joint_attributes[start[j]..start[j + 1]]`.
-    pub(crate) joint_attribute_start: Vec<usize>,
-    pub(crate) joint_attributes: Vec<usize>,
+    /// CSR of the scale attributes on each joint: `joint_scales[joint_scale_start[j]..[j + 1]]`.
+    pub(crate) joint_scale_start: Vec<usize>,
+    pub(crate) joint_scales: Vec<usize>,
+    /// CSR of the length entries moving each joint: `joint_lengths[joint_length_start[j]..[j + 1]]`
+    /// holds indices into `length_entries`.
+    pub(crate) joint_length_start: Vec<usize>,
+    pub(crate) joint_lengths: Vec<usize>,
     /// T_j(θ̄, t̄, 0, 0, 0)^-1: world to joint j's rest frame.
     pub(crate) rest_world_inverse: Vec<DAffine3>,
 }
@@ -88,31 +114,60 @@ fn all_finite(s: &[f32]) -> bool {
     s.iter().all(|x| x.is_finite())
 }
 
+/// CSR of `items` grouped by `key(item)` over `0..groups`: `(start [groups+1], indices)`, each
+/// group's indices in ascending order.
+fn group_by(count: usize, groups: usize, key: impl Fn(usize) -> usize) -> (Vec<usize>, Vec<usize>) {
+    let mut start = vec![0usize; groups + 1];
+    for i in 0..count {
+        start[key(i) + 1] += 1;
+    }
+    for g in 0..groups {
+        start[g + 1] += start[g];
+    }
+    let mut fill = start.clone();
+    let mut members = vec![0usize; count];
+    for i in 0..count {
+        members[fill[key(i)]] = i;
+        fill[key(i)] += 1;
+    }
+    (start, members)
+}
+
 impl Skeleton {
     /// Validates `desc` and precomputes the rest pose.
     ///
     /// # Errors
-    /// `LengthMismatch` when an array's length disagrees with J, A or K; `NonFinite` for NaN or
-    /// infinity; `InvalidParents` unless joint 0 is the only root and parents precede children;
-    /// `InvalidAttribute` for an unknown kind or a joint index ≥ J.
+    /// `LengthMismatch` when an array's length disagrees with J, A, E or K, or `length_start` is not a
+    /// CSR table (0 first, non-decreasing, E last); `NonFinite` for NaN or infinity; `InvalidParents`
+    /// unless joint 0 is the only root and parents precede children; `InvalidAttribute` for an unknown
+    /// kind, an attribute joint ≥ J, a length entry's joint outside 1..J, a scale with length entries
+    /// or a length without any.
     pub fn new(desc: &SkeletonDesc) -> Result<Skeleton, KinematicsError> {
         let j_count = desc.parents.len();
         let a_count = desc.attribute_kinds.len();
+        let e_count = desc.length_joints.len();
         let k_count = desc.component_count;
         if j_count == 0
             || desc.rest_rotations.len() != j_count * 3
             || desc.rest_offsets.len() != j_count * 3
             || desc.attribute_joints.len() != a_count
-            || desc.attribute_directions.len() != a_count * 3
+            || desc.length_start.len() != a_count + 1
+            || desc.length_directions.len() != e_count * 3
             || desc.basis.len() != k_count * a_count
             || !(desc.mean.is_empty() || desc.mean.len() == a_count)
         {
             return Err(KinematicsError::LengthMismatch);
         }
+        let csr_ok = desc.length_start[0] == 0
+            && desc.length_start[a_count] as usize == e_count
+            && desc.length_start.windows(2).all(|w| w[0] <= w[1]);
+        if !csr_ok {
+            return Err(KinematicsError::LengthMismatch);
+        }
         for s in [
             desc.rest_rotations,
             desc.rest_offsets,
-            desc.attribute_directions,
+            desc.length_directions,
             desc.basis,
             desc.mean,
         ] {
@@ -131,36 +186,37 @@ impl Skeleton {
             return Err(KinematicsError::InvalidParents);
         }
         let mut attributes = Vec::with_capacity(a_count);
+        let mut length_entries = Vec::with_capacity(e_count);
         for a in 0..a_count {
             let kind =
                 AttributeKind::from_code(desc.attribute_kinds[a]).ok_or(KinematicsError::InvalidAttribute)?;
             let joint = desc.attribute_joints[a] as usize;
-            if joint >= j_count {
+            let entries = desc.length_start[a] as usize..desc.length_start[a + 1] as usize;
+            // A scale that also moved joints, or a length that moved none, is a corrupt table.
+            if joint >= j_count || (kind == AttributeKind::Scale) != entries.is_empty() {
                 return Err(KinematicsError::InvalidAttribute);
             }
-            let direction = match kind {
-                AttributeKind::Scale => DVec3::ZERO,
-                AttributeKind::BoneLength => DVec3::from_slice(&desc.attribute_directions[a * 3..]),
-            };
-            attributes.push(Attribute {
-                kind,
-                joint,
-                direction,
-            });
+            for e in entries {
+                let entry_joint = desc.length_joints[e] as usize;
+                // The root's offset is in world space, not a parent's frame: no entry may move it.
+                if entry_joint == 0 || entry_joint >= j_count {
+                    return Err(KinematicsError::InvalidAttribute);
+                }
+                length_entries.push(LengthEntry {
+                    attribute: a,
+                    joint: entry_joint,
+                    direction: DVec3::from_slice(&desc.length_directions[e * 3..]),
+                });
+            }
+            attributes.push(Attribute { kind, joint });
         }
-        let mut joint_attribute_start = vec![0usize; j_count + 1];
-        for at in &attributes {
-            joint_attribute_start[at.joint + 1] += 1;
-        }
-        for j in 0..j_count {
-            joint_attribute_start[j + 1] += joint_attribute_start[j];
-        }
-        let mut fill = joint_attribute_start.clone();
-        let mut joint_attributes = vec![0usize; a_count];
-        for (a, at) in attributes.iter().enumerate() {
-            joint_attributes[fill[at.joint]] = a;
-            fill[at.joint] += 1;
-        }
+        let scales: Vec<usize> = (0..a_count)
+            .filter(|&a| attributes[a].kind == AttributeKind::Scale)
+            .collect();
+        let (joint_scale_start, scale_members) =
+            group_by(scales.len(), j_count, |i| attributes[scales[i]].joint);
+        let joint_scales = scale_members.iter().map(|&i| scales[i]).collect();
+        let (joint_length_start, joint_lengths) = group_by(e_count, j_count, |e| length_entries[e].joint);
         let mut basis_t = vec![0.0; a_count * k_count];
         for n in 0..k_count {
             for a in 0..a_count {
@@ -190,6 +246,8 @@ impl Skeleton {
             rest_rotations,
             rest_offsets,
             attributes,
+            length_entries,
+            length_start: desc.length_start.iter().map(|&x| x as usize).collect(),
             basis: desc.basis.iter().map(|&x| f64::from(x)).collect(),
             basis_t,
             mean: if desc.mean.is_empty() {
@@ -198,8 +256,10 @@ impl Skeleton {
                 desc.mean.iter().map(|&x| f64::from(x)).collect()
             },
             component_count: k_count,
-            joint_attribute_start,
-            joint_attributes,
+            joint_scale_start,
+            joint_scales,
+            joint_length_start,
+            joint_lengths,
             rest_world_inverse: rest_world.iter().map(DAffine3::inverse).collect(),
         })
     }
@@ -220,13 +280,25 @@ impl Skeleton {
     pub fn parent(&self, j: usize) -> Option<usize> {
         usize::try_from(self.parents[j]).ok()
     }
-    /// The attributes acting on joint `j`.
-    pub fn attributes_of(&self, j: usize) -> &[usize] {
-        &self.joint_attributes[self.joint_attribute_start[j]..self.joint_attribute_start[j + 1]]
+    /// The scale attributes scaling joint `j` (attribute indices, ascending).
+    pub fn scales_of(&self, j: usize) -> &[usize] {
+        &self.joint_scales[self.joint_scale_start[j]..self.joint_scale_start[j + 1]]
+    }
+    /// The length entries moving joint `j` (indices into [`Skeleton::length_entries`], ascending).
+    pub fn lengths_of(&self, j: usize) -> &[usize] {
+        &self.joint_lengths[self.joint_length_start[j]..self.joint_length_start[j + 1]]
     }
     /// The attribute table.
     pub fn attributes(&self) -> &[Attribute] {
         &self.attributes
+    }
+    /// Every length entry, in attribute order.
+    pub fn length_entries(&self) -> &[LengthEntry] {
+        &self.length_entries
+    }
+    /// The length entries of attribute `a` (none for a scale).
+    pub fn entries_of(&self, a: usize) -> &[LengthEntry] {
+        &self.length_entries[self.length_start[a]..self.length_start[a + 1]]
     }
     /// Whether `j` is `ancestor` or lies below it.
     pub fn is_in_subtree(&self, j: usize, ancestor: usize) -> bool {
@@ -245,11 +317,14 @@ impl Skeleton {
 mod tests {
     use super::*;
 
+    /// A description with zero rest frames and one length entry per length, on its own joint.
     fn desc<'a>(
         parents: &'a [i32],
         zeros: &'a [f32],
         kinds: &'a [u32],
         joints: &'a [u32],
+        start: &'a [u32],
+        entry_joints: &'a [u32],
     ) -> SkeletonDesc<'a> {
         SkeletonDesc {
             parents,
@@ -257,7 +332,9 @@ mod tests {
             rest_offsets: &zeros[..parents.len() * 3],
             attribute_kinds: kinds,
             attribute_joints: joints,
-            attribute_directions: &zeros[..kinds.len() * 3],
+            length_start: start,
+            length_joints: entry_joints,
+            length_directions: &zeros[..entry_joints.len() * 3],
             component_count: 0,
             basis: &[],
             mean: &[],
@@ -267,32 +344,92 @@ mod tests {
     #[test]
     fn rejects_bad_trees_kinds_and_lengths() {
         let z = [0.0f32; 30];
-        assert!(Skeleton::new(&desc(&[-1, 0, 1], &z, &[0, 1], &[0, 2])).is_ok());
+        assert!(Skeleton::new(&desc(&[-1, 0, 1], &z, &[0, 1], &[0, 2], &[0, 0, 1], &[2])).is_ok());
         for parents in [&[0, 0, 1][..], &[-1, 2, 0], &[-1, -1, 1], &[-1, 0, 2]] {
-            let e = Skeleton::new(&desc(parents, &z, &[], &[])).unwrap_err();
+            let e = Skeleton::new(&desc(parents, &z, &[], &[], &[0], &[])).unwrap_err();
             assert_eq!(e, KinematicsError::InvalidParents, "{parents:?}");
         }
-        let e = Skeleton::new(&desc(&[-1, 0], &z, &[2], &[0])).unwrap_err();
+        let e = Skeleton::new(&desc(&[-1, 0], &z, &[2], &[0], &[0, 0], &[])).unwrap_err();
         assert_eq!(e, KinematicsError::InvalidAttribute);
-        let e = Skeleton::new(&desc(&[-1, 0], &z, &[0], &[2])).unwrap_err();
+        let e = Skeleton::new(&desc(&[-1, 0], &z, &[0], &[2], &[0, 0], &[])).unwrap_err();
         assert_eq!(e, KinematicsError::InvalidAttribute);
-        let mut d = desc(&[-1, 0], &z, &[0], &[1]);
+        let mut d = desc(&[-1, 0], &z, &[0], &[1], &[0, 0], &[]);
         d.rest_offsets = &z[..5];
         assert_eq!(Skeleton::new(&d).unwrap_err(), KinematicsError::LengthMismatch);
         let mut bad = [0.0f32; 6];
         bad[4] = f32::INFINITY;
-        let mut d = desc(&[-1, 0], &z, &[0], &[1]);
+        let mut d = desc(&[-1, 0], &z, &[0], &[1], &[0, 0], &[]);
         d.rest_offsets = &bad;
+        assert_eq!(Skeleton::new(&d).unwrap_err(), KinematicsError::NonFinite);
+        let mut d = desc(&[-1, 0], &z, &[1], &[1], &[0, 1], &[1]);
+        d.length_directions = &bad[3..];
         assert_eq!(Skeleton::new(&d).unwrap_err(), KinematicsError::NonFinite);
     }
 
     #[test]
-    fn groups_attributes_by_joint() {
+    fn rejects_bad_length_entries() {
         let z = [0.0f32; 30];
-        let s = Skeleton::new(&desc(&[-1, 0, 1], &z, &[0, 1, 1], &[2, 0, 2])).unwrap();
-        assert_eq!(s.attributes_of(0), &[1]);
-        assert_eq!(s.attributes_of(1), &[] as &[usize]);
-        assert_eq!(s.attributes_of(2), &[0, 2]);
+        let (parents, kinds, joints) = (&[-1, 0, 1][..], &[1, 0][..], &[2, 1][..]);
+        let new = |start: &[u32], entry_joints: &[u32]| {
+            Skeleton::new(&desc(parents, &z, kinds, joints, start, entry_joints)).map(|_| ())
+        };
+        assert_eq!(new(&[0, 2, 2], &[1, 2]), Ok(()));
+        use KinematicsError::{InvalidAttribute, LengthMismatch};
+        assert_eq!(new(&[0, 2], &[1, 2]), Err(LengthMismatch), "A+1 starts");
+        assert_eq!(new(&[1, 2, 2], &[1, 2]), Err(LengthMismatch), "starts at 0");
+        assert_eq!(
+            new(&[0, 2, 1], &[1, 2]),
+            Err(LengthMismatch),
+            "non-decreasing, E last"
+        );
+        assert_eq!(new(&[0, 2, 3], &[1, 2]), Err(LengthMismatch), "E last");
+        let mut d = desc(parents, &z, kinds, joints, &[0, 2, 2], &[1, 2]);
+        d.length_directions = &z[..3];
+        assert_eq!(Skeleton::new(&d).unwrap_err(), LengthMismatch, "[E,3] directions");
+        assert_eq!(
+            new(&[0, 2, 2], &[1, 3]),
+            Err(InvalidAttribute),
+            "an entry's joint < J"
+        );
+        assert_eq!(
+            new(&[0, 2, 2], &[0, 2]),
+            Err(InvalidAttribute),
+            "no entry moves the root"
+        );
+        assert_eq!(
+            new(&[0, 1, 2], &[1, 2]),
+            Err(InvalidAttribute),
+            "a scale with an entry"
+        );
+        assert_eq!(
+            new(&[0, 0, 0], &[]),
+            Err(InvalidAttribute),
+            "a length without entries"
+        );
+    }
+
+    #[test]
+    fn groups_scales_and_entries_by_joint() {
+        let z = [0.0f32; 30];
+        let d = desc(
+            &[-1, 0, 1],
+            &z,
+            &[0, 1, 1, 0],
+            &[2, 2, 1, 0],
+            &[0, 0, 2, 3, 3],
+            &[1, 2, 2],
+        );
+        let s = Skeleton::new(&d).unwrap();
+        assert_eq!(s.scales_of(0), &[3]);
+        assert_eq!(s.scales_of(1), &[] as &[usize]);
+        assert_eq!(s.scales_of(2), &[0]);
+        assert_eq!(s.lengths_of(0), &[] as &[usize]);
+        assert_eq!(s.lengths_of(1), &[0]);
+        assert_eq!(s.lengths_of(2), &[1, 2]);
+        let owners: Vec<usize> = s.length_entries().iter().map(|e| e.attribute).collect();
+        assert_eq!(owners, [1, 1, 2]);
+        assert_eq!(s.entries_of(1).len(), 2);
+        assert!(s.entries_of(0).is_empty() && s.entries_of(3).is_empty());
         assert!(s.is_in_subtree(2, 1) && s.is_in_subtree(1, 1) && !s.is_in_subtree(0, 1));
     }
 }

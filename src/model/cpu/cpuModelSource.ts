@@ -31,8 +31,8 @@ export function correctivesOf(model: AtlasModel): CorrectiveSet | undefined {
 
 /**
  * The CPU evaluator's view of a loaded model: the GPU path's source (same arrays, no copies) plus the
- * skeleton (`skeleton.parents`/`restRotations`/`restOffsets`/`basis`, `attributes.joint`/`directions`,
- * kinds from `skeletalAttributes[].kind`), the attributes' slider ranges as their limits, and where the
+ * skeleton (`skeleton.parents`/`restRotations`/`restOffsets`/`basis`, `attributes.joint`, the length
+ * entries `attributes.lengthStart`/`lengthJoints`/`lengthDirections`, kinds from `skeletalAttributes[].kind`), the attributes' slider ranges as their limits, and where the
  * model has them its joint limits (`learned.jointLimits`) and pose correctives (`learned.poseCorrectives`).
  */
 export function toCpuSource(model: AtlasModel): CpuModelSource {
@@ -46,7 +46,9 @@ export function toCpuSource(model: AtlasModel): CpuModelSource {
       restOffsets: model.f32('skeleton.restOffsets'),
       attributeKinds: Uint32Array.from(attrs, (a) => (a.kind === 'scale' ? 0 : 1)),
       attributeJoints: Uint32Array.from(model.tensor('attributes.joint')),
-      attributeDirections: model.f32('attributes.directions'),
+      lengthStart: model.tensor('attributes.lengthStart') as Uint32Array,
+      lengthJoints: Uint32Array.from(model.tensor('attributes.lengthJoints')),
+      lengthDirections: model.f32('attributes.lengthDirections'),
       skeletonBasis: model.f32('skeleton.basis'),
     },
     attributeMin: Float32Array.from(attrs, (a) => a.min),

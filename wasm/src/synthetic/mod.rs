@@ -1,8 +1,10 @@
 //! Deterministic synthetic bodies for tests and benchmarks (feature `synthetic`; never in the app's
 //! module). The skeleton has the real model's shape — 79 joints (spine, neck, head, jaw, eyes, arms with
 //! thumbs and four 4-bone fingers, legs), 16 scales and 60 bone lengths, a 16-component PCA — with
-//! random rest frames, mirrored exactly left to right so mirror properties can be tested. The mesh has
-//! realistic sizes, not a body's geometry.
+//! random rest frames, mirrored exactly left to right so mirror properties can be tested. As in format
+//! version 2, the four lengths that end past a twist joint (forearm, lower arm, thigh, shin) spread
+//! over both bones of their segment; every other length has one entry. The mesh has realistic sizes,
+//! not a body's geometry.
 
 use crate::affine::DVec3;
 use crate::skeleton::SkeletonDesc;
@@ -44,8 +46,12 @@ pub struct SyntheticSkeleton {
     pub attribute_kinds: Vec<u32>,
     /// `[A]`
     pub attribute_joints: Vec<u32>,
-    /// `[A,3]`
-    pub attribute_directions: Vec<f32>,
+    /// `[A+1]` CSR starts of the length entries.
+    pub length_start: Vec<u32>,
+    /// `[E]`
+    pub length_joints: Vec<u32>,
+    /// `[E,3]`
+    pub length_directions: Vec<f32>,
     /// `[K,A]`
     pub basis: Vec<f32>,
     /// `[A]`
@@ -65,7 +71,9 @@ impl SyntheticSkeleton {
             rest_offsets: &self.rest_offsets,
             attribute_kinds: &self.attribute_kinds,
             attribute_joints: &self.attribute_joints,
-            attribute_directions: &self.attribute_directions,
+            length_start: &self.length_start,
+            length_joints: &self.length_joints,
+            length_directions: &self.length_directions,
             component_count: self.basis.len() / self.attribute_kinds.len().max(1),
             basis: &self.basis,
             mean: &self.mean,
@@ -135,7 +143,8 @@ impl Builder {
         }
     }
 
-    /// Adds an attribute (a pair for paired joints). `axis` None: a bone length along t̄.
+    /// Adds an attribute (a pair for paired joints). A length with `axis` None acts along t̄, spread
+    /// over the segment when the joint's parent is a twist joint (a name ending in 02).
     fn attribute(&mut self, kind: u32, joint: &str, axis: Option<[f32; 3]>, paired: bool) {
         let sides: &[(&str, f32)] = if paired {
             &[(".L", 1.0), (".R", -1.0)]
@@ -145,18 +154,18 @@ impl Builder {
         let first = self.s.attribute_kinds.len();
         for &(suffix, m) in sides {
             let j = self.s.joint(&format!("{joint}{suffix}"));
-            let dir = match (kind, axis) {
-                (0, _) => [0.0; 3],
-                (_, Some(a)) => [m * a[0], a[1], a[2]],
-                (_, None) => {
-                    let t = DVec3::from_slice(&self.s.rest_offsets[j * 3..]);
-                    let n = t * (1.0 / t.length());
-                    [n.x as f32, n.y as f32, n.z as f32]
-                }
+            let entries: Vec<(usize, [f32; 3])> = match (kind, axis) {
+                (0, _) => vec![],
+                (_, Some(a)) => vec![(j, [m * a[0], a[1], a[2]])],
+                (_, None) => self.spread(j),
             };
             self.s.attribute_kinds.push(kind);
             self.s.attribute_joints.push(j as u32);
-            self.s.attribute_directions.extend(dir);
+            for (entry_joint, d) in entries {
+                self.s.length_joints.push(entry_joint as u32);
+                self.s.length_directions.extend(d);
+            }
+            self.s.length_start.push(self.s.length_joints.len() as u32);
         }
         if paired {
             self.s.attribute_mirror.extend([first + 1, first]);
@@ -164,7 +173,30 @@ impl Builder {
             self.s.attribute_mirror.push(first);
         }
     }
+
+    /// A length's entries along the rest offsets: `[(j, unit t̄_j)]`, or past a twist joint w
+    /// `[(w, s_w unit t̄_w), (j, s_j unit t̄_j)]` with s = |t̄| / (|t̄_w| + |t̄_j|).
+    fn spread(&self, j: usize) -> Vec<(usize, [f32; 3])> {
+        let offset = |k: usize| DVec3::from_slice(&self.s.rest_offsets[k * 3..]);
+        let along = |k: usize, share: f64| {
+            let d = offset(k) * (share / offset(k).length());
+            (k, [d.x as f32, d.y as f32, d.z as f32])
+        };
+        let w = self.s.parents[j] as usize;
+        let twist = self.s.names[w].trim_end_matches(".L").trim_end_matches(".R");
+        if !TWIST_JOINTS.contains(&twist) {
+            return vec![along(j, 1.0)];
+        }
+        let total = offset(w).length() + offset(j).length();
+        vec![
+            along(w, offset(w).length() / total),
+            along(j, offset(j).length() / total),
+        ]
+    }
 }
+
+/// The twist joints in the middle of a length's segment (spread.md: the names ending in 02).
+const TWIST_JOINTS: [&str; 4] = ["upperarm02", "lowerarm02", "upperleg02", "lowerleg02"];
 
 /// The 79-joint, 76-attribute synthetic skeleton with K = 16 (deterministic for a `seed`).
 pub fn skeleton(seed: u64) -> SyntheticSkeleton {
@@ -175,7 +207,9 @@ pub fn skeleton(seed: u64) -> SyntheticSkeleton {
         rest_offsets: vec![],
         attribute_kinds: vec![],
         attribute_joints: vec![],
-        attribute_directions: vec![],
+        length_start: vec![0],
+        length_joints: vec![],
+        length_directions: vec![],
         basis: vec![],
         mean: vec![],
         joint_mirror: vec![],

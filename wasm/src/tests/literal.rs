@@ -92,14 +92,15 @@ pub fn world(s: &SyntheticSkeleton, x: &Inputs) -> Vec<M4> {
             let mut sigma = 0.0;
             let mut t = f(&s.rest_offsets, a);
             for (k, &joint) in s.attribute_joints.iter().enumerate() {
-                if joint as usize != a {
-                    continue;
-                }
-                if s.attribute_kinds[k] == 0 {
+                if s.attribute_kinds[k] == 0 && joint as usize == a {
                     sigma += ell[k];
-                } else {
-                    let d = f(&s.attribute_directions, k);
-                    (0..3).for_each(|c| t[c] += ell[k] * d[c]);
+                }
+                // t̄_a + Σ_e ℓ_k d_e over attribute k's length entries that name joint a.
+                for e in s.length_start[k] as usize..s.length_start[k + 1] as usize {
+                    if s.length_joints[e] as usize == a {
+                        let d = f(&s.length_directions, e);
+                        (0..3).for_each(|c| t[c] += ell[k] * d[c]);
+                    }
                 }
             }
             if a == 0 {

@@ -3,6 +3,7 @@
 
 mod evaluator;
 mod jacobian;
+mod lengths;
 mod literal;
 mod properties;
 

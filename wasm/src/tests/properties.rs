@@ -117,16 +117,24 @@ fn a_scale_scales_exactly_its_subtree_by_two_to_the_sigma() {
     }
 }
 
+/// Lengths with one entry; the two-entry ones (spread over a twist joint) are in `lengths`.
 #[test]
 fn a_bone_length_moves_exactly_its_joint_and_descendants_rigidly() {
     let (_, mut rig) = synthetic_rig(6);
     random_pose(&mut rig, 9);
     let before = joints(&rig);
     let sk = rig.skeleton().clone();
+    let mut checked = 0;
     for (a, at) in sk.attributes().iter().enumerate() {
-        if at.kind != AttributeKind::BoneLength {
+        if at.kind != AttributeKind::BoneLength || sk.entries_of(a).len() != 1 {
             continue;
         }
+        assert_eq!(
+            sk.entries_of(a)[0].joint,
+            at.joint,
+            "a one-entry length moves its own joint"
+        );
+        checked += 1;
         rig.buffer_mut(RigBuffer::AttributeOffsets)[a] = 0.05;
         rig.update().unwrap();
         let after = joints(&rig);
@@ -147,6 +155,7 @@ fn a_bone_length_moves_exactly_its_joint_and_descendants_rigidly() {
         }
         rig.buffer_mut(RigBuffer::AttributeOffsets)[a] = 0.0;
     }
+    assert_eq!(checked, 60 - 8, "all lengths but the four spread pairs");
 }
 
 fn mirror(v: DVec3) -> DVec3 {
