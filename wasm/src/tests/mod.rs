@@ -6,6 +6,7 @@ mod jacobian;
 mod lengths;
 mod literal;
 mod properties;
+mod skeleton;
 
 use crate::rig::{Rig, RigBuffer};
 use crate::skeleton::Skeleton;
