@@ -18,7 +18,7 @@ import numpy as np
 from tools.atlas_build import evaluation as ev
 from tools.atlas_build.fitting import residual_weights
 from tools.atlas_build.figures import component_picture, keypoint_picture, template_picture
-from tools.atlas_build.kinematics import Rig, skin as lbs, skinning_transforms
+from tools.atlas_build.kinematics import rig_from_model, skin as lbs, skinning_transforms
 from tools.atlas_build.pca import pca
 from tools.atlas_build.sources import CACHE_DIR
 from tools.atlas_ref import forward as fw
@@ -35,12 +35,6 @@ BODY = 13380
 GRID = (0.0, 0.001, 0.003, 0.01, 0.03)
 # The stature-only body of the card: the training bodies' mean skeleton for this much more stature.
 STATURE_GAIN = 0.10
-
-
-def rig_of(model):
-    t = model.t
-    return Rig(model.parents, t["skeleton.restRotations"], t["skeleton.restOffsets"], t["attributes.joint"].astype(int),
-               np.array([a["kind"] == "scale" for a in model.meta["skeletalAttributes"]]), t["attributes.directions"])
 
 
 def v2v_mm(x, target):
@@ -188,7 +182,7 @@ def main():
     validation = np.arange(bodies + held_out - args.validation_bodies, bodies + held_out)
     as_bodies = lambda idx: [(samples["posed"][i].astype(np.float64), samples["heads"][i]) for i in idx]
     targets = [t for t, _ in as_bodies(test)]
-    rig = rig_of(model)
+    rig = rig_from_model(model)
     skin = np.zeros((len(model.t["template.vertices"]), len(model.parents)))
     np.put_along_axis(skin, model.t["skin.indices"].astype(np.int64), model.t["skin.weights"], axis=1)
     posed_joints = ev.pose_joints(model.joint_names, model.parents)

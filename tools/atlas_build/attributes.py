@@ -2,7 +2,8 @@
 
 A scale σ multiplies its joint's local space, and so its subtree and the skin it drives, by
 2^σ. A bone length t moves its joint by t metres along a fixed unit direction t_e given in
-the parent's frame (added to the rest offset t̄). The list names 16 part scales — body,
+the parent's frame (added to the rest offset t̄); one that ends below a twist joint spreads the t
+metres over both halves of its segment (``length_entries``). The list names 16 part scales — body,
 head, each hand, each foot, each finger of each hand — so 60 bone lengths complete the 76.
 """
 import numpy as np
@@ -59,17 +60,37 @@ def attribute_table():
     return rows
 
 
-def bone_directions(table, names, parents, frames, t_bar):
-    """[A,3] unit direction t_e of each attribute in its joint's parent frame (0 for scales)."""
+# MakeHuman's twist joints: a length whose end joint hangs from one acts on the whole segment
+# (parent of the twist joint -> twist joint -> end joint), not on the distal half alone.
+TWIST_JOINTS = ("upperarm02", "lowerarm02", "upperleg02", "lowerleg02")
+
+
+def length_entries(table, names, parents, frames, t_bar):
+    """The bone lengths as a CSR list of entries (docs/model-format.md): start [A+1] (attribute a owns
+    entries start[a] .. start[a+1]-1; scales none), joints [E] (the joint whose rest offset t̄ the entry
+    moves) and directions [E,3] (its displacement per metre of the attribute, in that joint's parent frame).
+
+    A length whose end joint hangs from a twist joint has two entries, the twist joint and the end joint,
+    each along its own offset with share s = |t̄| / (|t̄_twist| + |t̄_end|): the shares sum to 1, so the
+    segment's path grows by ℓ and the twist joint keeps its fraction of it (the skin between the two
+    halves stretches evenly). Every other length has one unit entry along t̄ or its world axis."""
     index = {n: i for i, n in enumerate(names)}
-    dirs = np.zeros((len(table), 3))
-    for a, (_, kind, joint, axis) in enumerate(table):
-        if kind != "boneLength":
-            continue
-        j = index[joint]
-        d = t_bar[j] if axis is None else frames[parents[j]].T @ axis
-        dirs[a] = d / np.linalg.norm(d)
-    return dirs
+    start, joints, dirs = [0], [], []
+    for _, kind, joint, axis in table:
+        if kind == "boneLength":
+            j = index[joint]
+            p = parents[j]
+            if axis is None and names[p].split(".")[0] in TWIST_JOINTS:
+                path = np.linalg.norm(t_bar[p]) + np.linalg.norm(t_bar[j])
+                for k in (p, j):
+                    joints.append(k)
+                    dirs.append(t_bar[k] / path)  # = s_k · unit(t̄_k)
+            else:
+                d = t_bar[j] if axis is None else frames[p].T @ axis
+                joints.append(j)
+                dirs.append(d / np.linalg.norm(d))
+        start.append(len(joints))
+    return np.array(start, dtype=np.int64), np.array(joints, dtype=np.int64), np.array(dirs).reshape(-1, 3)
 
 
 def attribute_mirror(table):

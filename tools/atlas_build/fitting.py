@@ -4,7 +4,8 @@
 Unknowns per body: ℓ [A], a rotation of every joint that has children, and the root shift
 τ [3]. Gauss-Newton on Σ_j w_j |p_j - p*_j|² + SCALE_RIDGE Σ σ² + RIDGE (Σ (t / L)² + Σ |ω|²) with
 the analytic Jacobian of the joint positions: a rotation ω about joint a moves its subtree
-by ω × (p_j - p_a); a scale σ_a by ln2 (p_j - p_a); a bone length t_e by W_parent(a) t_e;
+by ω × (p_j - p_a); a scale σ_a by ln2 (p_j - p_a); a bone length by Σ_e W_parent(j_e) d_e
+over its entries (each moving joint j_e's subtree);
 τ by the identity. The weak ridge measures lengths relative to their rest bone length L,
 so a uniform change of size is explained by one scale rather than by 60 lengths, and it
 keeps what the joints cannot see (e.g. a twist about a bone) at zero. Scales cost more:
@@ -48,11 +49,13 @@ def _jacobian(rig, world, active, below):
     cols = []
     for a, j in enumerate(rig.attr_joint):
         if rig.attr_is_scale[a]:
-            col = np.log(2.0) * (pos - pos[:, j : j + 1])
-        else:
-            parent_rot = world[:, rig.parents[j], :3, :3]
-            col = np.broadcast_to((parent_rot @ rig.attr_dir[a])[:, None], pos.shape)
-        cols.append(col * below[j][None, :, None])
+            cols.append(np.log(2.0) * (pos - pos[:, j : j + 1]) * below[j][None, :, None])
+            continue
+        col = np.zeros_like(pos)
+        for e in range(rig.length_start[a], rig.length_start[a + 1]):
+            k = rig.length_joints[e]
+            col += (world[:, rig.parents[k], :3, :3] @ rig.length_dirs[e])[:, None] * below[k][None, :, None]
+        cols.append(col)
     for a in np.flatnonzero(active):
         rel = (pos - pos[:, a : a + 1]) * below[a][None, :, None]
         for k in range(3):

@@ -12,18 +12,48 @@ class Rig:
     """Template skeleton and attribute definitions.
 
     parents [J]; theta_bar, t_bar [J,3] (supplement §C); attr_joint [A]; attr_is_scale [A]
-    bool; attr_dir [A,3] unit t_e in the parent frame (zero for scales)."""
+    bool; the bone lengths' entries (``attributes.length*`` of docs/model-format.md): length_start
+    [A+1] (attribute a owns entries length_start[a] .. length_start[a+1]-1, none for scales),
+    length_joints [E] and length_dirs [E,3] (t̄_j += ℓ_a d_e, d_e in joint j's parent frame)."""
 
     parents: np.ndarray
     theta_bar: np.ndarray
     t_bar: np.ndarray
     attr_joint: np.ndarray
     attr_is_scale: np.ndarray
-    attr_dir: np.ndarray
+    length_start: np.ndarray
+    length_joints: np.ndarray
+    length_dirs: np.ndarray
 
     @property
     def joint_count(self):
         return len(self.parents)
+
+    @property
+    def length_attribute(self):
+        """[E] the attribute of each length entry."""
+        return np.repeat(np.arange(self.attr_is_scale.size), np.diff(self.length_start))
+
+    def length_offsets(self):
+        """[A,J,3] ∂t̄_j/∂ℓ_a: every entry's direction at its joint, summed."""
+        out = np.zeros((self.attr_is_scale.size, self.joint_count, 3))
+        np.add.at(out, (self.length_attribute, self.length_joints), self.length_dirs)
+        return out
+
+
+def rig_from_model(model):
+    """The build's Rig of a loaded model (``tools.atlas_ref.io.Model``: ``meta`` and tensors ``t``)."""
+    t = model.t
+    return Rig(
+        parents=t["skeleton.parents"].astype(np.int64),
+        theta_bar=t["skeleton.restRotations"],
+        t_bar=t["skeleton.restOffsets"],
+        attr_joint=t["attributes.joint"].astype(np.int64),
+        attr_is_scale=np.array([a["kind"] == "scale" for a in model.meta["skeletalAttributes"]]),
+        length_start=t["attributes.lengthStart"].astype(np.int64),
+        length_joints=t["attributes.lengthJoints"].astype(np.int64),
+        length_dirs=t["attributes.lengthDirections"],
+    )
 
 
 def local_matrices(rig, ell, theta, tau):
@@ -37,11 +67,7 @@ def local_matrices_from_rotations(rig, ell, pose, tau):
     scale_of_joint = np.zeros((rig.attr_is_scale.size, joints))
     scale_of_joint[np.flatnonzero(rig.attr_is_scale), rig.attr_joint[rig.attr_is_scale]] = 1.0
     log_scale = ell @ scale_of_joint
-    lengths = np.where(rig.attr_is_scale, 0.0, ell)
-    move = np.zeros((n, joints, 3))
-    for a in np.flatnonzero(~rig.attr_is_scale):
-        move[:, rig.attr_joint[a]] += lengths[:, a, None] * rig.attr_dir[a]
-    offset = rig.t_bar[None] + move
+    offset = rig.t_bar[None] + np.einsum("na,ajk->njk", ell, rig.length_offsets())
     offset[:, 0] += tau
     rot = pose @ euler_xyz_to_matrix(rig.theta_bar)[None]
     local = np.zeros((n, joints, 4, 4))

@@ -15,13 +15,16 @@ def make_rig(names, parents, heads, frames, table):
     heads, frames = sk.symmetrize(names, heads, frames)
     theta_bar, t_bar = sk.rest_pose(parents, heads, frames)
     index = {n: i for i, n in enumerate(names)}
+    start, joints, dirs = at.length_entries(table, names, parents, frames, t_bar)
     return Rig(
         parents=parents,
         theta_bar=theta_bar,
         t_bar=t_bar,
         attr_joint=np.array([index[row[2]] for row in table]),
         attr_is_scale=np.array([row[1] == "scale" for row in table]),
-        attr_dir=at.bone_directions(table, names, parents, frames, t_bar),
+        length_start=start,
+        length_joints=joints,
+        length_dirs=dirs,
     )
 
 

@@ -59,7 +59,9 @@ def tensors_of(b):
         "skeleton.restRotations": rig.theta_bar.astype(np.float32),
         "skeleton.restOffsets": rig.t_bar.astype(np.float32),
         "attributes.joint": rig.attr_joint.astype(np.int32),
-        "attributes.directions": rig.attr_dir.astype(np.float32),
+        "attributes.lengthStart": rig.length_start.astype(np.uint32),
+        "attributes.lengthJoints": rig.length_joints.astype(np.int32),
+        "attributes.lengthDirections": rig.length_dirs.astype(np.float32),
         "skeleton.basis": b["skel_basis"].astype(np.float32),
     }
     for name, (_, rows) in b["keypoints"].items():

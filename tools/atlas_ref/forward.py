@@ -3,7 +3,7 @@
     X̃ = X̄ + Σ β^s_n S_n + Σ β^f_n F_n + B^p(θ)              (eq. 1; B^p when the model has it)
     B^p = Σ_g φ(A_j) ⊙ (P_j h_g),  h_g = W2 relu(W1 x_g + b1) + b2   (paper §3.3, sparse non-linear)
     ℓ = σ ⊕ t = Σ β^k_n K_n + δℓ                             (skeleton blend shape + direct edits)
-    L_a = [ 2^σ(a) R(θ_a) R(θ̄_a) | Σ_e t_e d_e + t̄_a (+ τ at the root) ]
+    L_j = [ 2^σ(j) R(θ_j) R(θ̄_j) | t̄_j + Σ_{e: joint e = j} ℓ_{a(e)} d_e (+ τ at the root) ]
     T_j = Π_{a ∈ K(j)} L_a        G_j = T_j(θ, ℓ) · T_j(0, 0)^-1
     x_i = Σ_k ω_ik G_{j_ik} x̃_i                              (LBS, up to 8 influences)
 
@@ -17,7 +17,8 @@ from tools.atlas_build.rotations import euler_xyz_to_matrix
 # What the joints are computed from, besides model.json's skeletalAttributes and the parameters
 # skeleton, attributes, rotations and translation: the template skeleton. No surface tensor.
 SKELETON_TENSORS = ("skeleton.parents", "skeleton.restRotations", "skeleton.restOffsets", "skeleton.basis",
-                    "attributes.joint", "attributes.directions")
+                    "attributes.joint", "attributes.lengthStart", "attributes.lengthJoints",
+                    "attributes.lengthDirections")
 
 
 def identity_params(model):
@@ -83,7 +84,11 @@ def local_transforms(model, ell, rotations, translation):
     is_scale = np.array([a["kind"] == "scale" for a in model.meta["skeletalAttributes"]])
     joint_of = t["attributes.joint"].astype(np.int64)
     np.add.at(scale, joint_of[is_scale], ell[is_scale])
-    np.add.at(offset, joint_of[~is_scale], ell[~is_scale, None] * t["attributes.directions"][~is_scale])
+    # A bone length moves every joint its entries name (both halves of a segment split by a twist joint).
+    start = t["attributes.lengthStart"].astype(np.int64)
+    entry_attribute = np.repeat(np.arange(len(ell)), np.diff(start))
+    moved = t["attributes.lengthJoints"].astype(np.int64)
+    np.add.at(offset, moved, ell[entry_attribute, None] * t["attributes.lengthDirections"])
     offset[0] += translation
     rot = euler_xyz_to_matrix(rotations) @ euler_xyz_to_matrix(t["skeleton.restRotations"])
     local = np.zeros((joints, 4, 4))

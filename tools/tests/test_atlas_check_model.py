@@ -44,15 +44,18 @@ def test_the_body_scale_field_is_ln2_times_the_offset_from_the_root(model):
 
 
 @pytest.mark.parametrize("name", ["length.upperleg.L", "length.spine.chest", "length.index.metacarpal.R"])
-def test_a_length_field_is_the_skin_mass_of_its_subtree_along_the_bone(model, name):
+def test_a_length_field_is_the_skin_mass_of_its_subtrees_along_its_entries(model, name):
+    # Σ over the attribute's entries e: the skin mass on joint e's subtree times R_parent(e) d_e.
     a = _attribute(model, name)
-    joint = int(model.t["attributes.joint"][a])
-    parent = model.parents[joint]
-    direction = _rest_world(model)[parent, :3, :3] @ model.t["attributes.directions"][a]
-    inside = _subtree(model, joint)[model.t["skin.indices"].astype(np.int64)]
-    mass = (model.t["skin.weights"] * inside).sum(axis=1, keepdims=True)
+    start = model.t["attributes.lengthStart"].astype(np.int64)
+    expected = np.zeros_like(model.t["template.vertices"])
+    for e in range(start[a], start[a + 1]):
+        joint = int(model.t["attributes.lengthJoints"][e])
+        direction = _rest_world(model)[model.parents[joint], :3, :3] @ model.t["attributes.lengthDirections"][e]
+        inside = _subtree(model, joint)[model.t["skin.indices"].astype(np.int64)]
+        expected += (model.t["skin.weights"] * inside).sum(axis=1, keepdims=True) * direction
     # Measured 6.4e-13 (lengths act linearly: rounding only).
-    assert np.abs(_field(model, name) - mass * direction).max() < 6e-12
+    assert np.abs(_field(model, name) - expected).max() < 6e-12
 
 
 def test_skin_batch_equals_the_reference_lbs(model):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from tools.atlas_build import decouple as dc
-from tools.atlas_build.kinematics import Rig
+from tools.atlas_build.kinematics import rig_from_model
 from tools.atlas_check.span import displacement_fields
 
 BODY = 13380
@@ -12,9 +12,7 @@ BODY = 13380
 
 @pytest.fixture(scope="module")
 def rig(model):
-    t = model.t
-    return Rig(model.parents, t["skeleton.restRotations"], t["skeleton.restOffsets"], t["attributes.joint"].astype(int),
-               np.array([a["kind"] == "scale" for a in model.meta["skeletalAttributes"]]), t["attributes.directions"])
+    return rig_from_model(model)
 
 
 @pytest.fixture(scope="module")

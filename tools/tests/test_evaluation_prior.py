@@ -15,7 +15,8 @@ PARENTS = np.array([-1, 0, 1, 2])
 def leg():
     """(model, rig, dense skin weights [V,J]) of the synthetic leg."""
     rig = Rig(PARENTS, np.zeros((4, 3)), np.array([[0, 1.0, 0], [0, 0, 0], [0, -0.5, 0], [0, -0.5, 0]]),
-              np.array([2, 3]), np.array([False, False]), np.array([[0, -1.0, 0], [0, -1.0, 0]]))
+              np.array([2, 3]), np.array([False, False]), np.array([0, 1, 2]), np.array([2, 3]),
+              np.array([[0, -1.0, 0], [0, -1.0, 0]]))
     y = np.repeat(np.linspace(1.0, -0.1, 23), 8)
     angle = np.tile(np.linspace(0, 2 * np.pi, 8, endpoint=False), 23)
     vertices = np.stack([0.06 * np.cos(angle), y, 0.06 * np.sin(angle)], axis=1)

@@ -5,7 +5,7 @@ import pytest
 
 from tools.atlas_build import decouple as dc
 from tools.atlas_build import landmarks as lm
-from tools.atlas_build.kinematics import Rig, rest_world
+from tools.atlas_build.kinematics import rest_world, rig_from_model
 from tools.atlas_check import measures
 
 BODY = 13380
@@ -14,8 +14,7 @@ BODY = 13380
 @pytest.fixture(scope="module")
 def setup(model):
     t = model.t
-    rig = Rig(model.parents, t["skeleton.restRotations"], t["skeleton.restOffsets"], t["attributes.joint"].astype(int),
-              np.array([a["kind"] == "scale" for a in model.meta["skeletalAttributes"]]), t["attributes.directions"])
+    rig = rig_from_model(model)
     template = t["template.vertices"]
     mirror = t["mesh.mirror"].astype(np.int64)
     names = model.joint_names

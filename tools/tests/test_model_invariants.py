@@ -73,11 +73,15 @@ def test_template_mesh_and_bases_are_symmetric(model):
     # Measured 5.4e-18 m (midline vertices a float32 step off x = 0).
     assert np.abs(x[mirror] * MIRROR - x).max() < 5e-17
     attr_mirror = np.array([a["mirror"] for a in model.meta["skeletalAttributes"]])
-    d = model.t["attributes.directions"]
     joint_mirror = np.array([j["mirror"] for j in model.meta["joints"]])
     assert np.all(joint_mirror[model.t["attributes.joint"]] == model.t["attributes.joint"][attr_mirror])
-    # Measured 0.
-    assert np.abs(d[attr_mirror] * MIRROR - d).max() < 1e-15
+    start, joints = model.t["attributes.lengthStart"].astype(np.int64), model.t["attributes.lengthJoints"]
+    d = model.t["attributes.lengthDirections"]
+    for a, m in enumerate(attr_mirror):
+        mine, twin = slice(start[a], start[a + 1]), slice(start[m], start[m + 1])
+        assert np.array_equal(joint_mirror[joints[mine]], joints[twin])
+        # Measured 0.
+        assert np.abs(d[twin] * MIRROR - d[mine]).max(initial=0.0) < 1e-15
 
 
 def test_zero_parameters_give_the_template(model):
@@ -139,20 +143,27 @@ def test_a_scale_scales_exactly_its_subtree(model, name):
     assert np.abs(scaled[inside, :3, :3] - 2**0.3 * rest[inside, :3, :3]).max() < 4e-15
 
 
-@pytest.mark.parametrize("name", ["length.upperarm.L", "length.spine.chest", "length.hip.width.R", "length.index.proximal.L"])
-def test_a_bone_length_moves_exactly_its_joints_subtree(model, name):
+@pytest.mark.parametrize("name", ["length.upperarm.L", "length.lowerleg.R", "length.spine.chest", "length.hip.width.R",
+                                  "length.index.proximal.L"])
+def test_a_bone_length_moves_exactly_its_entries_subtrees(model, name):
+    # Each entry e translates the subtree of its joint by ℓ R_parent d_e; nothing rotates, nothing else moves.
     a = [x["name"] for x in model.meta["skeletalAttributes"]].index(name)
-    joint = model.meta["skeletalAttributes"][a]["joint"]
+    start = model.t["attributes.lengthStart"].astype(np.int64)
+    entries = range(start[a], start[a + 1])
     ell = np.zeros(76)
     ell[a] = 0.02
     rest, moved = _joints(model, np.zeros(76)), _joints(model, ell)
-    inside = _subtree(model, joint)
+    shift, inside = np.zeros((len(model.parents), 3)), np.zeros(len(model.parents), dtype=bool)
+    for e in entries:
+        joint = int(model.t["attributes.lengthJoints"][e])
+        below = _subtree(model, joint)
+        shift[below] += 0.02 * rest[model.parents[joint], :3, :3] @ model.t["attributes.lengthDirections"][e]
+        inside |= below
+    assert len(entries) == (2 if name.split(".")[1] in ("upperarm", "lowerleg") else 1)
     assert np.array_equal(rest[~inside], moved[~inside])
-    parent_rot = rest[model.parents[joint], :3, :3]
-    shift = 0.02 * parent_rot @ model.t["attributes.directions"][a]
     # Measured 1.1e-16 m.
-    assert np.abs(moved[inside, :3, 3] - (rest[inside, :3, 3] + shift)).max() < 1e-15
-    assert np.array_equal(moved[inside, :3, :3], rest[inside, :3, :3])
+    assert np.abs(moved[:, :3, 3] - (rest[:, :3, 3] + shift)).max() < 1e-15
+    assert np.array_equal(moved[:, :3, :3], rest[:, :3, :3])
 
 
 def test_keypoint_rows_are_convex_combinations(model):

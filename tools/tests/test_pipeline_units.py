@@ -3,7 +3,7 @@ largest difference measured; where that is 0, a few float64 steps."""
 import numpy as np
 
 from tools.atlas_build import phenotype as ph
-from tools.atlas_build.kinematics import Rig, skin, skinning_transforms, unskin, world_matrices, local_matrices
+from tools.atlas_build.kinematics import rig_from_model, skin, skinning_transforms, unskin, world_matrices, local_matrices
 from tools.atlas_build.pca import pca, project
 from tools.atlas_build.rotations import euler_xyz_to_matrix, matrix_to_euler_xyz, matrix_to_rotvec, rotvec_to_matrix
 from tools.atlas_build.skinning import top_influences
@@ -26,8 +26,7 @@ def test_rotvec_round_trip():
 
 def test_batched_kinematics_match_the_reference(model):
     t = model.t
-    rig = Rig(model.parents, t["skeleton.restRotations"], t["skeleton.restOffsets"], t["attributes.joint"].astype(int),
-              np.array([a["kind"] == "scale" for a in model.meta["skeletalAttributes"]]), t["attributes.directions"])
+    rig = rig_from_model(model)
     rng = np.random.default_rng(2)
     p = fw.identity_params(model)
     p["attributes"] = rng.normal(0, 0.05, 76)
