@@ -349,10 +349,11 @@ export class AtlasModel {
     this.meta.skeletalAttributes.forEach((a, i) => {
       const entries = start[i + 1] - start[i];
       if ((a.kind === 'scale') !== (entries === 0)) {
+        const what = a.kind === 'scale' ? `a scale with ${entries} length entries` : 'a bone length without entries';
         throw new ModelFormatError(
           'model.safetensors',
           'attributes.lengthStart',
-          `attribute ${i} (${a.name}, a ${a.kind}) has ${entries} length entries`,
+          `attribute ${i} (${a.name}) is ${what}`,
         );
       }
     });

@@ -4,8 +4,13 @@ import { expect } from 'vitest';
 import type { AtlasModel } from '../../src/model/AtlasModel';
 import { loadModel } from '../../src/model/loadModel';
 
-/** `model.json` of the default model. */
-export const MODEL_JSON = new URL('../../public/models/default/model.json', import.meta.url);
+/**
+ * `model.json` of the default model, or of another model folder (a scratch build) named by the
+ * ATLAS_TEST_MODEL_JSON environment variable, for checking by hand.
+ */
+export const MODEL_JSON = process.env.ATLAS_TEST_MODEL_JSON
+  ? new URL(`file://${process.env.ATLAS_TEST_MODEL_JSON}`)
+  : new URL('../../public/models/default/model.json', import.meta.url);
 
 /** Loads the default model through the app's loader, reading files from disk. */
 export function loadDefaultModel(): Promise<AtlasModel> {

@@ -13,7 +13,11 @@ import { CpuEvaluator } from '../../src/model/cpu/CpuEvaluator';
 import { toCpuSource } from '../../src/model/cpu/cpuModelSource';
 import { loadDefaultModel, MODEL_JSON, maxDiff } from './kinematicsModel';
 
-const FIXTURE = new URL('../fixtures/model/forward.json', import.meta.url);
+// ATLAS_TEST_FORWARD_JSON: a forward fixture made from the scratch model ATLAS_TEST_MODEL_JSON names,
+// for checking a build by hand before it is committed.
+const FIXTURE = process.env.ATLAS_TEST_FORWARD_JSON
+  ? new URL(`file://${process.env.ATLAS_TEST_FORWARD_JSON}`)
+  : new URL('../fixtures/model/forward.json', import.meta.url);
 
 type Bounds = Record<'world' | 'skinning' | 'rest' | 'vertices' | 'keypoints', number>;
 /**
