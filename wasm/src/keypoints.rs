@@ -254,10 +254,22 @@ impl KeypointSet {
         let (translation_col, coefficient_col) = (3 * j_count, 3 * j_count + 3);
         let attribute_col = coefficient_col + k_count;
         let rows = &mut self.jacobian[n * 3 * p_count..(n + 1) * 3 * p_count];
-        let mut add = |col: usize, v: DVec3| {
+        let add = |rows: &mut [f32], col: usize, v: DVec3| {
             rows[col] += (v.x * weight) as f32;
             rows[p_count + col] += (v.y * weight) as f32;
             rows[2 * p_count + col] += (v.z * weight) as f32;
+        };
+        // An attribute's column and, through the PCA basis, the coefficients' columns.
+        let add_attribute = |rows: &mut [f32], attr: usize, v: DVec3| {
+            add(rows, attribute_col + attr, v);
+            for (m, &b) in sk.basis_t[attr * k_count..(attr + 1) * k_count]
+                .iter()
+                .enumerate()
+            {
+                if b != 0.0 {
+                    add(rows, coefficient_col + m, v * b);
+                }
+            }
         };
         for c in 0..3 {
             let mut e = DVec3::ZERO;
@@ -266,36 +278,25 @@ impl KeypointSet {
                 1 => e.y = 1.0,
                 _ => e.z = 1.0,
             }
-            add(translation_col + c, e);
+            add(rows, translation_col + c, e);
         }
         let mut a = Some(j);
         while let Some(ai) = a {
             let d = q - rig.world[ai].translation;
             for k in 0..3 {
                 if rig.rotation_active[ai * 3 + k] {
-                    add(ai * 3 + k, self.axes[ai][k].cross(d));
+                    add(rows, ai * 3 + k, self.axes[ai][k].cross(d));
                 }
             }
-            let scales = sk
-                .scales_of(ai)
-                .iter()
-                .map(|&attr| (attr, d * core::f64::consts::LN_2));
-            let lengths = sk
-                .lengths_of(ai)
-                .iter()
-                .map(|&e| (sk.length_entries()[e].attribute, self.entry_world[e]));
-            for (attr, v) in scales.chain(lengths) {
-                if !rig.attribute_active[attr] {
-                    continue;
+            for &attr in sk.scales_of(ai) {
+                if rig.attribute_active[attr] {
+                    add_attribute(rows, attr, d * core::f64::consts::LN_2);
                 }
-                add(attribute_col + attr, v);
-                for (m, &b) in sk.basis_t[attr * k_count..(attr + 1) * k_count]
-                    .iter()
-                    .enumerate()
-                {
-                    if b != 0.0 {
-                        add(coefficient_col + m, v * b);
-                    }
+            }
+            for &e in sk.lengths_of(ai) {
+                let attr = sk.length_entries[e].attribute;
+                if rig.attribute_active[attr] {
+                    add_attribute(rows, attr, self.entry_world[e]);
                 }
             }
             a = sk.parent(ai);
