@@ -1,8 +1,10 @@
 //! A posable skeleton: the inputs a frame changes, forward kinematics exactly as supplement §C writes it,
 //! and the outputs every later stage reads, all in buffers allocated once.
 //!
-//! L_a = [ 2^σ(a) R(θ_a) R(θ̄_a) | t̄_a + Σ t(a)·t_e(a) (+ τ at the root) ],  T_j = Π_{a∈K(j)} L_a,
-//! G_j = T_j(θ̄, t̄, θ, σ, t) · T_j(θ̄, t̄, 0, 0, 0)^-1, with R(θ) = Rx(θx)·Ry(θy)·Rz(θz).
+//! L_a = [ 2^σ(a) R(θ_a) R(θ̄_a) | t̄_a + Σ_e ℓ_{b(e)}·d_e (+ τ at the root) ],  T_j = Π_{a∈K(j)} L_a,
+//! G_j = T_j(θ̄, t̄, θ, σ, ℓ) · T_j(θ̄, t̄, 0, 0, 0)^-1, with R(θ) = Rx(θx)·Ry(θy)·Rz(θz); the sum runs
+//! over the length entries e that name joint a, b(e) the bone length owning e (the paper's t̄ + ℓ·t_e is
+//! the one-entry case).
 //!
 //! Limits: every pose angle and every attribute ℓ_a has a `[min, max]` (±∞ unless set). In
 //! [`LimitMode::Clamp`] (the default) values outside are clamped, counted, and their derivatives are
