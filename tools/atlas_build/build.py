@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import attributes as at
-from . import decouple, landmarks
+from . import decouple, landmarks, ranges
 from . import keypoints as kp
 from . import makehuman as mh
 from . import skeleton as sk
@@ -23,6 +23,7 @@ from .fitting import fit_skeleton, residual_weights
 from .kinematics import rest_world, skinning_transforms, unskin
 from .pca import pca
 from .sources import unpacked_root
+from .writer import attribute_ranges
 from .template import build_template_rig
 
 CHUNK = 200
@@ -122,7 +123,14 @@ def run(config, log=print):
     dense = skinning.rigid_rows(dense, np.arange(eye_start, eye_start + eye_count), index["eye.L"])
     dense = skinning.rigid_rows(dense, np.arange(eye_start + eye_count, eye_start + 2 * eye_count), index["eye.R"])
     joint_mirror = np.array([index[sk.mirror_name(n)] for n in names])
-    skin_idx, skin_w, lost = skinning.mirror_consistent(dense, vertex_mirror, joint_mirror, base.vertices[model_to_full, 0])
+    # Smoothed where a slider range would fold the skin, on MakeHuman's base mesh (the template is
+    # only known after inverse skinning, which needs the weights); the caps below use the template.
+    lo, hi = attribute_ranges(table, rig, train_fit[0])
+    skin_source, rounds = ranges.smooth_where_folding(rig, base.vertices[model_to_full], faces, dense / dense.sum(1, keepdims=True),
+                                                      vertex_mirror, mh.BODY_VERTEX_COUNT, lo, hi)
+    log(f"  skin weights smoothed where a range folds: {int((rounds > 0).sum())} attributes, "
+        f"{int((np.abs(skin_source - dense / dense.sum(1, keepdims=True)).sum(1) > 1e-6).sum())} vertices")
+    skin_idx, skin_w, lost = skinning.mirror_consistent(skin_source, vertex_mirror, joint_mirror, base.vertices[model_to_full, 0])
 
     log("stage 3/5: inverse skinning onto the template skeleton")
     rest_train = unpose(rig, skin_idx, skin_w, train_fit, posed[train])
@@ -148,6 +156,11 @@ def run(config, log=print):
     ell_all = np.concatenate([train_fit[0], train_fit[0][:, attr_mirror]])
     skel_mean, skel_basis, skel_ratio = pca(ell_all, config.skeleton_components)
 
+    wide_lo, wide_hi = lo, hi
+    lo, hi, bound_lo, bound_hi = ranges.fold_free_ranges(rig, template.reshape(-1, 3), faces, skin_idx, skin_w, lo, hi)
+    capped = [table[a][0] for a in np.flatnonzero((lo > wide_lo) | (hi < wide_hi))]
+    log(f"  ranges capped where an attribute alone would fold (base and ultra): {len(capped)} of {len(lo)}")
+
     log("stage 5/5: expressions and keypoints")
     expr_idx, expr_basis = expression_basis(root, model_to_full)
     template = template.reshape(-1, 3)
@@ -165,7 +178,8 @@ def run(config, log=print):
         faces=faces, face_uvs=face_uvs, uvs=base.uvs, eye_count=eye_count,
         template=template, shape_basis=shape_basis.reshape(len(shape_basis), -1, 3), shape_ratio=shape_ratio,
         skel_mean=skel_mean, skel_basis=skel_basis, skel_ratio=skel_ratio,
-        skin_idx=skin_idx, skin_w=skin_w, skin_lost=lost, skin_dense=dense,
+        skin_idx=skin_idx, skin_w=skin_w, skin_lost=lost, skin_dense=skin_source,
+        attribute_ranges=(lo, hi), fold_bounds=(bound_lo, bound_hi),
         expr_idx=expr_idx, expr_basis=expr_basis, keypoints=kp.keypoint_sets(geometry),
         train_fit=train_fit, test_fit=test_fit, posed=posed, heads=heads, phen=phen,
         rest_train=rest_train, rest_test=rest_test, vertex_mirror=vertex_mirror, attr_mirror=attr_mirror,

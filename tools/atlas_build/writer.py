@@ -29,7 +29,13 @@ def attribute_ranges(table, rig, ell):
     bone = np.linalg.norm(rig.t_bar[rig.attr_joint], axis=1)
     floor = np.where(rig.attr_is_scale, SCALE_RANGE_FLOOR, LENGTH_RANGE_FLOOR * bone)
     half = np.maximum(RANGE_STDS * std, floor)
-    return np.round(-half, 4), np.round(half, 4)
+    return rounded_inwards(-half), rounded_inwards(half)
+
+
+def rounded_inwards(values, decimals=4):
+    """``values`` rounded to ``decimals`` towards 0, so that a rounded range never leaves the unrounded one."""
+    scale = 10.0 ** decimals
+    return np.trunc(np.asarray(values) * scale) / scale
 
 
 def float16_errors(b):
@@ -80,7 +86,7 @@ def tensors_of(b):
 
 
 def model_json(b, tensors, files, provenance, lods):
-    lo, hi = attribute_ranges(b["table"], b["rig"], b["train_fit"][0])
+    lo, hi = b["attribute_ranges"]
     joint_index = {n: i for i, n in enumerate(b["names"])}
     return {
         "format": "atlas-web-model",

@@ -18,10 +18,11 @@ def _met(ok):
 
 def _fold_row(level, c):
     ok = c["priorMax"] == c["singleTotal"] == c["allMin"] == c["allMax"] == FOLD_GOAL
-    return (f"| Inverted quads at `{level}`: {c['priorBodies']:,} skeleton-prior bodies (max / mean per body); "
-            f"each attribute alone at min and max (all); all at min; all at max | 0 | "
-            f"{c['priorMax']:,} / {c['priorMean']:.1f}; {c['singleTotal']:,}; {c['allMin']:,}; {c['allMax']:,} | "
-            f"{_met(ok)} |")
+    unclamped = (f" (unclamped: {c['unclampedMax']:,} / {c['unclampedMean']:.1f})" if "unclampedMax" in c else "")
+    return (f"| Inverted quads at `{level}`: {c['priorBodies']:,} skeleton-prior bodies clamped to the ranges as "
+            f"the rig clamps them (max / mean per body); each attribute alone at min and max (all); all at min; "
+            f"all at max | 0 | {c['priorMax']:,} / {c['priorMean']:.1f}{unclamped}; {c['singleTotal']:,}; "
+            f"{c['allMin']:,}; {c['allMax']:,} | {_met(ok)} |")
 
 
 def card_section(figures=FIGURES):

@@ -15,7 +15,9 @@ which it reproduces); a quad can fold along a diagonal while its area normal sti
 corner count is never smaller and is the one the goal of 0 is held to.
 
 Bodies (θ = 0, the mean surface, skin as the reference's LBS): skeleton-prior bodies (β^k uniform in ±2.5
-for every skeleton component, ℓ = Σ β^k K_n, not clamped to the attribute ranges), each attribute alone at
+for every skeleton component, ℓ = Σ β^k K_n clamped to the attribute ranges as the rig clamps it, so the
+bodies the app can show; the same bodies unclamped are counted beside them, ``unclamped*``: the box's
+corners reach past the ranges, e.g. a foot length of ±6.4 cm against a slider of ±3.7), each attribute alone at
 its ``min`` and at its ``max``, all attributes at their ``min``, all at their ``max``. ``ultra`` is two
 Catmull-Clark steps of the rest surface skinned with that level's own weights (docs/model-format.md,
 "Levels of detail"; tools/atlas_ref/subdivision.py).
@@ -78,10 +80,13 @@ def body_sets(model, prior_bodies, seed=0):
     count, k = len(attrs), model.meta["skeletonComponents"]
     lo, hi = np.array([a["min"] for a in attrs]), np.array([a["max"] for a in attrs])
     beta = np.random.default_rng(seed).uniform(-PRIOR_RANGE, PRIOR_RANGE, (prior_bodies, k))
+    clamped = np.clip(beta @ model.t["skeleton.basis"][:k], lo, hi)
     single = np.concatenate([np.diag(lo), np.diag(hi)])
     labels = [f"{a['name']} min" for a in attrs] + [f"{a['name']} max" for a in attrs]
+    names = [f"prior {i}" for i in range(prior_bodies)]
     return {
-        "prior": (beta, np.zeros((prior_bodies, count)), [f"prior {i}" for i in range(prior_bodies)]),
+        "prior": (np.zeros((prior_bodies, k)), clamped, names),
+        "priorUnclamped": (beta, np.zeros((prior_bodies, count)), names),
         "single": (np.zeros((2 * count, k)), single, labels),
         "extremes": (np.zeros((2, k)), np.stack([lo, hi]), ["all min", "all max"]),
     }
@@ -141,6 +146,9 @@ def summarise(counts, sets):
         "priorMean": float(prior.mean()) if len(prior) else 0.0,
         "priorFolded": int((prior > 0).sum()),
         "priorTotal": int(prior.sum()),
+        "unclampedMax": int(counts["priorUnclamped"].max()) if len(prior) else 0,
+        "unclampedMean": float(counts["priorUnclamped"].mean()) if len(prior) else 0.0,
+        "unclampedFolded": int((counts["priorUnclamped"] > 0).sum()),
         "singleTotal": int(counts["single"].sum()),
         "single": {labels[i]: int(c) for i, c in enumerate(counts["single"]) if c > 0},
         "allMin": int(counts["extremes"][0]),

@@ -47,7 +47,9 @@ def fold_lines(folds):
         lines += [
             f"   {level}: {_verdict(ok)}",
             f"     prior ({c['priorBodies']} bodies): max {c['priorMax']} [{a['priorMax']}] per body, mean "
-            f"{c['priorMean']:.1f} [{a['priorMean']:.1f}], {c['priorFolded']} [{a['priorFolded']}] bodies folded",
+            f"{c['priorMean']:.1f} [{a['priorMean']:.1f}], {c['priorFolded']} [{a['priorFolded']}] bodies folded "
+            f"(clamped to the ranges as the rig does; unclamped: max {c['unclampedMax']}, mean {c['unclampedMean']:.1f}, "
+            f"{c['unclampedFolded']} folded)",
             f"     each attribute alone at min/max: {c['singleTotal']} [{a['singleTotal']}] in all; "
             f"all at min: {c['allMin']} [{a['allMin']}]; all at max: {c['allMax']} [{a['allMax']}]",
         ]
