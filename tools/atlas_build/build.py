@@ -179,7 +179,7 @@ def run(config, log=print):
         template=template, shape_basis=shape_basis.reshape(len(shape_basis), -1, 3), shape_ratio=shape_ratio,
         skel_mean=skel_mean, skel_basis=skel_basis, skel_ratio=skel_ratio,
         skin_idx=skin_idx, skin_w=skin_w, skin_lost=lost, skin_dense=skin_source,
-        attribute_ranges=(lo, hi), fold_bounds=(bound_lo, bound_hi),
+        attribute_ranges=(lo, hi), uncapped_ranges=(wide_lo, wide_hi), fold_bounds=(bound_lo, bound_hi),
         expr_idx=expr_idx, expr_basis=expr_basis, keypoints=kp.keypoint_sets(geometry),
         train_fit=train_fit, test_fit=test_fit, posed=posed, heads=heads, phen=phen,
         rest_train=rest_train, rest_test=rest_test, vertex_mirror=vertex_mirror, attr_mirror=attr_mirror,

@@ -38,6 +38,19 @@ def rounded_inwards(values, decimals=4):
     return np.trunc(np.asarray(values) * scale) / scale
 
 
+def fold_free_statistics(b):
+    """Per attribute (by name): the interval in which it alone folds no quad of the mean body at base or
+    ultra ([lowest, highest], null where unbounded; tools/atlas_build/ranges.py) and whether its range was
+    capped to it."""
+    bound_lo, bound_hi = b["fold_bounds"]
+    wide_lo, wide_hi = b["uncapped_ranges"]
+    lo, hi = b["attribute_ranges"]
+    finite = lambda v: float(np.round(v, 5)) if np.isfinite(v) else None
+    return {row[0]: {"interval": [finite(bound_lo[a]), finite(bound_hi[a])],
+                     "capped": bool(lo[a] > wide_lo[a] or hi[a] < wide_hi[a])}
+            for a, row in enumerate(b["table"])}
+
+
 def float16_errors(b):
     """Vertex error (mm) of the float16 bases against their float32 values, on bodies from the prior
     (tools/atlas_check/precision.py): ``{bodies, seed, "shape.basis": {maxMm, meanMm}, ...}``."""
@@ -129,6 +142,7 @@ def model_json(b, tensors, files, provenance, lods):
             "skeletonExplainedVariance": float(b["skel_ratio"][: len(b["skel_basis"])].sum()),
             "skeletonMeanMaxAbs": float(np.abs(b["skel_mean"]).max()),
             "float16": float16_errors(b),
+            "foldFree": fold_free_statistics(b),
         },
         "tensors": {name: {"file": f, "dtype": _CODES[a.dtype], "shape": list(a.shape)} for name, (a, f) in tensors.items()},
         "files": files,

@@ -9,6 +9,7 @@ from tools.atlas_check.report import FOLD_GOAL, LABELS, MEASURE_GOAL_MM, MIDLINE
 
 REPO = Path(__file__).resolve().parent.parent.parent
 FIGURES = REPO / "docs" / "decoupling-check.json"
+MODEL_JSON = REPO / "public" / "models" / "default" / "model.json"
 COMMAND = "tools/.venv/bin/python -m tools.atlas_check --json docs/decoupling-check.json"
 
 
@@ -50,15 +51,39 @@ def card_section(figures=FIGURES):
                     f"the midline (worst: `{midline['worst']}`, {w['verticesOver1mm']} vertices over 1 mm; by group: "
                     f"{shares}) | ≤ {MIDLINE_GOAL_MM:.0f} mm | {w['maxMm']:.1f} mm | "
                     f"{_met(w['maxMm'] <= MIDLINE_GOAL_MM)} |")
+    rows += [_limits_row(chain, c) for chain, c in f.get("limits", {}).items() if isinstance(c, dict)]
     return f"""## Decoupling in substance
 
-Measured by `{COMMAND}` ({f['seconds']['folds'] + f['seconds']['span'] + f['seconds']['measures'] + f['seconds']['midline']:.0f} s),
+Measured by `{COMMAND}` ({sum(f['seconds'].values()):.0f} s),
 which evaluates the model through the reference `tools/atlas_ref` only, independently of the build;
 the definitions are in the docstrings of `tools/atlas_check/`. The joints never move with the surface
 (by construction, above); these figures ask whether the surface basis and the skeleton's edits also
-stay out of each other's way in what they do to the mesh. Today's model does not: the goals are those of
-the model's next version.
+stay out of each other's way in what they do to the mesh, and whether poses inside the joint limits
+keep the limbs out of the torso (the goals of issue 11; the last column says which are met).
 
 | measure | goal | measured | |
 | ------- | ---- | -------- | - |
-""" + "\n".join(rows) + "\n\n"
+""" + "\n".join(rows) + "\n\n" + capped_ranges()
+
+
+def _limits_row(chain, c):
+    return (f"| Poses inside the {chain} chain's limits that put a limb vertex more than 5 mm into the torso "
+            f"(of {c['poses']} sampled; the most vertices in one pose, the deepest, the largest edge stretch) | 0 | "
+            f"{c['posesInside']} ({c['verticesInside']} vertices, {c['depthMm']:.0f} mm, {c['stretch']:.1f}×) | "
+            f"{_met(c['posesInside'] == 0)} |")
+
+
+def capped_ranges(model_json=MODEL_JSON):
+    """The paragraph on the slider ranges the build capped where one attribute alone would fold ('' if none)."""
+    path = Path(model_json)
+    if not path.exists():
+        return ""
+    free = json.loads(path.read_text()).get("statistics", {}).get("foldFree")
+    if not free:
+        return ""
+    attrs = {a["name"]: a for a in json.loads(path.read_text())["skeletalAttributes"]}
+    capped = [name for name, v in free.items() if v["capped"]]
+    shown = ", ".join(f"`{n}` [{attrs[n]['min']:g}, {attrs[n]['max']:g}]" for n in capped)
+    return (f"Slider ranges capped by the build where one attribute alone would fold a quad of the mean body at "
+            f"`base` or `ultra` (to 0.8 of the fold-free interval; `statistics.foldFree` in model.json, "
+            f"`tools/atlas_build/ranges.py`): {len(capped)} of {len(free)}: {shown}.\n\n" if capped else "")

@@ -104,6 +104,19 @@ joint's rows are the left's, mirrored), a midline joint's rows are its mask unit
 |---|---|---|
 {mask_rows}
 
+### Joint limits
+Boxes on the XYZ Euler pose angles, from the retargeted CMU clips (`tools/atlas_learn/limits.py`,
+docs/kinematics.md "Are the limits anatomical?"). The upper arm's forward limit is cut to 120°: about its
+Euler x axis, which points almost straight down in the A-pose, "forward" sweeps the arm across the chest
+(at the earlier 170°, 130 vertices went 71 mm into it). Poses inside the limits still reach into the torso
+(the "Decoupling in substance" table above, `python -m tools.atlas_check` step 5): boxes on Euler angles
+cannot remove that without losing CMU poses, and part of it is the shoulder's and hip's skinning, so it
+waits for swing-twist limits and better shoulder weights.
+
+![shoulder at its limits, before the cap](img/model/limits-shoulder-before.png)
+![shoulder at its limits, after the cap](img/model/limits-shoulder-after.png)
+![hip at its limits](img/model/limits-hip.png)
+
 ### Pose prior and hands
 VAE with a 32-dim latent over the 6D features of {len(figures['priorJoints'])} body joints, trained on
 {figures['priorTrainFrames']:,} retargeted CMU frames (with mirror images; clamped to the joint limits, which
