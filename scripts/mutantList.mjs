@@ -2,19 +2,23 @@
 // `file`) with `replace` and runs `command`, which must then fail. Keep `find` short and specific.
 const vitest = (project, ...files) => ['node_modules/.bin/vitest', 'run', '--project', project, ...files];
 const pytest = (...files) => ['tools/.venv/bin/python', '-m', 'pytest', '-q', ...files];
-/** Rounds a float32 to float16's 11 significant bits (Node 20 has no Math.f16round). */
-const toHalf =
-  '(x) => { const u = new Uint32Array(Float32Array.of(x).buffer); u[0] = (u[0] + 0x1000) & 0xffffe000; ' +
+/**
+ * Rounds a float32 to bfloat16's 8 significant bits. The bases are stored in float16 since format 2, so
+ * rounding them to float16 again changes nothing: the precision bug these mutants stand for is now a
+ * narrower type than the stored one.
+ */
+const toBfloat16 =
+  '(x) => { const u = new Uint32Array(Float32Array.of(x).buffer); u[0] = (u[0] + 0x8000) & 0xffff0000; ' +
   'return new Float32Array(u.buffer)[0]; }';
 
 /** @type {{ name: string, bug: string, file: string, find: string, replace: string, command: string[] }[]} */
 export const MUTANTS = [
   {
-    name: 'blend-basis-f16',
-    bug: 'the blend basis rounded to float16 at upload',
+    name: 'blend-basis-bf16',
+    bug: 'the blend basis rounded to bfloat16 at upload',
     file: 'src/gpu/BlendPass.ts',
     find: 'vertexMajor[i * slots + n] = b.basis[from + i];',
-    replace: 'vertexMajor[i * slots + n] = Math.f16round(b.basis[from + i]);',
+    replace: `vertexMajor[i * slots + n] = (${toBfloat16})(b.basis[from + i]);`,
     command: vitest('browser', 'tests/browser/gpu_vs_cpu.test.ts'),
   },
   {
@@ -58,11 +62,11 @@ export const MUTANTS = [
     command: vitest('browser', 'tests/browser/stage_timer.test.ts'),
   },
   {
-    name: 'cpu-basis-f16',
-    bug: "the CPU evaluator's surface basis rounded to float16",
+    name: 'cpu-basis-bf16',
+    bug: "the CPU evaluator's surface basis rounded to bfloat16",
     file: 'src/model/toGpuSource.ts',
     find: "surface: { basis: model.f32('shape.basis'), rows: all, componentCount: S },",
-    replace: `surface: { basis: model.f32('shape.basis').map(${toHalf}), rows: all, componentCount: S },`,
+    replace: `surface: { basis: model.f32('shape.basis').map(${toBfloat16}), rows: all, componentCount: S },`,
     command: vitest('node', 'tests/node/kinematics_shared_fixtures.test.ts'),
   },
   {
@@ -74,11 +78,13 @@ export const MUTANTS = [
     command: vitest('node', 'tests/node/subdivision_fixture.test.ts'),
   },
   {
-    name: 'gpu-bench-basis-f16',
-    bug: 'tools/gpu_bench uploads the blend basis rounded to float16',
+    name: 'gpu-bench-basis-bf16',
+    bug: 'tools/gpu_bench uploads the blend basis rounded to bfloat16',
     file: 'tools/gpu_bench/pipeline.py',
     find: 'gpu.upload(vertex_major_basis(basis, slots))',
-    replace: 'gpu.upload(vertex_major_basis(basis.astype(np.float16).astype(np.float32), slots))',
+    replace:
+      'gpu.upload(vertex_major_basis(((np.ascontiguousarray(basis, dtype=np.float32).view(np.uint32) + 0x8000) ' +
+      '& 0xFFFF0000).view(np.float32), slots))',
     command: pytest('tools/tests/test_gpu_bench.py'),
   },
   {
