@@ -149,13 +149,6 @@ def skeleton_asymmetry(model):
     return float(np.abs(world[mirror, :3, 3] * [-1, 1, 1] - world[:, :3, 3]).max())
 
 
-def float16_error(model):
-    """What storing shape.basis as float16 would cost: max vertex error at |β| = 3 on all."""
-    s = model.t["shape.basis"]
-    q = s.astype(np.float16).astype(np.float64)
-    return float(np.abs(s - q).max()), float(np.linalg.norm(3.0 * np.abs(s - q).sum(axis=0), axis=1).max())
-
-
 def previous_prior():
     """The prior selection docs/model-figures.json recorded (``--reuse-prior``)."""
     recorded = json.loads(FIGURES.read_text()).get("prior") if FIGURES.exists() else None
@@ -222,7 +215,6 @@ def main():
                      "total": float(samples["skin_lost"].sum())},
         "jointResidual": {k: {"mean": float(samples[f"{k}_residual"][:, fitted].mean() * 1e3),
                               "max": float(samples[f"{k}_residual"][:, fitted].max() * 1e3)} for k in ("train", "test")},
-        "float16": float16_error(model),
         "files": {p.name: p.stat().st_size for p in sorted(MODEL_DIR.iterdir()) if p.is_file()},
         "seconds": round(time.time() - start),
         "buildSeconds": round(float(samples["build_seconds"])),

@@ -138,14 +138,10 @@ rotation without the priors (v2v {st['none']['v2v']:.2f} mm), {st['prior']['surf
 """
 
 
-def storage_text(meta, f):
-    """The card's storage line: the float16 tensors and their measured vertex error (format version 2,
-    recorded in model.json by the build and atlas_learn), or version 1's all-float32 note."""
-    h = meta["statistics"].get("float16")
-    if not h:
-        return (f"Storage: every tensor is float32. Storing `shape.basis` as float16 instead would halve it with a\n"
-                f"  per-entry error up to {f['float16'][0]:.1e} m and a vertex error up to {f['float16'][1] * 1e3:.2f} mm "
-                "with every coefficient at ±3;\n  the float32 files fit the 40 MB budget, so they are kept exact.")
+def storage_text(meta):
+    """The card's storage line: the float16 tensors and their measured vertex error, as the build and
+    atlas_learn recorded them in model.json."""
+    h = meta["statistics"]["float16"]
     pc = (meta["learned"].get("poseCorrectives") or {}).get("float16")
     rows = [f"`shape.basis` {h['shape.basis']['maxMm']:.3f} mm (mean {h['shape.basis']['meanMm']:.4f})",
             f"`expression.basis` {h['expression.basis']['maxMm']:.3f} mm (mean {h['expression.basis']['meanMm']:.4f}; "
@@ -242,7 +238,7 @@ components, scaled to σ like ours, with λ_s).
   cannot follow is left to the surface residual.
 - Explained variance: surface {ev['shapeExplainedVariance'] * 100:.3f} % with {meta['shapeComponents']} components,
   skeleton {ev['skeletonExplainedVariance'] * 100:.3f} % with {meta['skeletonComponents']}.
-- {storage_text(meta, f)}
+- {storage_text(meta)}
 
 ### Files
 | File | Bytes |

@@ -34,19 +34,10 @@ export interface ShownBody {
  */
 function createBody(viewer: Viewer, model: AtlasModel, kinematics: Kinematics, materials: Material[]) {
   const source = toCpuSource(model);
-  if (!viewer.device) {
-    const body = Body.createCpu(model, source, kinematics, materials);
-    let freed = false;
-    return {
-      body,
-      free: () => {
-        if (!freed) body.dispose();
-        freed = true;
-      },
-    };
-  }
-  const gpuModel = new BodyModelGpu(viewer.device, source);
-  const body = Body.createGpu(model, gpuModel, source, viewer.renderer, kinematics, materials);
+  const gpuModel = viewer.device ? new BodyModelGpu(viewer.device, source) : null;
+  const body = gpuModel
+    ? Body.createGpu(model, gpuModel, source, viewer.renderer, kinematics, materials)
+    : Body.createCpu(model, source, kinematics, materials);
   let freed = false;
   return {
     body,
@@ -54,7 +45,7 @@ function createBody(viewer: Viewer, model: AtlasModel, kinematics: Kinematics, m
       if (freed) return;
       freed = true;
       body.dispose();
-      gpuModel.destroy();
+      gpuModel?.destroy();
     },
   };
 }

@@ -1,6 +1,7 @@
 /** Shared helpers of the kinematics and CPU-evaluator tests: the default model from disk, array diffs. */
 import { readFile } from 'node:fs/promises';
 import { expect } from 'vitest';
+import { KinematicsError } from '../../src/kinematics/Kinematics';
 import type { AtlasModel } from '../../src/model/AtlasModel';
 import { loadModel } from '../../src/model/loadModel';
 
@@ -28,4 +29,15 @@ export function maxDiff(a: ArrayLike<number>, b: ArrayLike<number>): number {
   let m = 0;
   for (let i = 0; i < a.length; i++) m = Math.max(m, Math.abs(a[i] - b[i]));
   return m;
+}
+
+/** The KinematicsError code `f` throws, or undefined when it returns (other errors are rethrown). */
+export function codeOf(f: () => unknown): number | undefined {
+  try {
+    f();
+  } catch (e) {
+    if (e instanceof KinematicsError) return e.code;
+    throw e;
+  }
+  return undefined;
 }

@@ -6,18 +6,9 @@
  * 79-joint synthetic skeleton are in `cargo test` (`wasm/src/tests/lengths.rs`).
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { ErrorCode, Kinematics, KinematicsError } from '../../src/kinematics/Kinematics';
+import { ErrorCode, Kinematics } from '../../src/kinematics/Kinematics';
 import type { SkeletonDescription } from '../../src/kinematics/Rig';
-
-function codeOf(f: () => unknown): number | undefined {
-  try {
-    f();
-  } catch (e) {
-    if (e instanceof KinematicsError) return e.code;
-    throw e;
-  }
-  return undefined;
-}
+import { codeOf } from './kinematicsModel';
 
 /**
  * root → start → twist → end, the segment straight along −y of start's (rotated) frame, bones of

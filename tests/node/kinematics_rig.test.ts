@@ -4,22 +4,12 @@
  * f32 interface (the exact checks of every column are in `cargo test`).
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { ErrorCode, Kinematics, KinematicsError } from '../../src/kinematics/Kinematics';
+import { ErrorCode, Kinematics } from '../../src/kinematics/Kinematics';
 import type { Rig, SkeletonDescription } from '../../src/kinematics/Rig';
 import type { AtlasModel } from '../../src/model/AtlasModel';
 import { CpuEvaluator } from '../../src/model/cpu/CpuEvaluator';
 import { toCpuSource } from '../../src/model/cpu/cpuModelSource';
-import { loadDefaultModel } from './kinematicsModel';
-
-function codeOf(f: () => unknown): number | undefined {
-  try {
-    f();
-  } catch (e) {
-    if (e instanceof KinematicsError) return e.code;
-    throw e;
-  }
-  return undefined;
-}
+import { codeOf, loadDefaultModel } from './kinematicsModel';
 
 describe('Rig and KeypointEvaluator wrappers', () => {
   let k: Kinematics;

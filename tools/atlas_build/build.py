@@ -126,10 +126,11 @@ def run(config, log=print):
     # Smoothed where a slider range would fold the skin, on MakeHuman's base mesh (the template is
     # only known after inverse skinning, which needs the weights); the caps below use the template.
     lo, hi = attribute_ranges(table, rig, train_fit[0])
-    skin_source, rounds = ranges.smooth_where_folding(rig, base.vertices[model_to_full], faces, dense / dense.sum(1, keepdims=True),
+    normalised = dense / dense.sum(1, keepdims=True)
+    skin_source, rounds = ranges.smooth_where_folding(rig, base.vertices[model_to_full], faces, normalised,
                                                       vertex_mirror, mh.BODY_VERTEX_COUNT, lo, hi)
     log(f"  skin weights smoothed where a range folds: {int((rounds > 0).sum())} attributes, "
-        f"{int((np.abs(skin_source - dense / dense.sum(1, keepdims=True)).sum(1) > 1e-6).sum())} vertices")
+        f"{int((np.abs(skin_source - normalised).sum(1) > 1e-6).sum())} vertices")
     skin_idx, skin_w, lost = skinning.mirror_consistent(skin_source, vertex_mirror, joint_mirror, base.vertices[model_to_full, 0])
 
     log("stage 3/5: inverse skinning onto the template skeleton")
@@ -170,7 +171,7 @@ def run(config, log=print):
     as_stored = lambda a: np.asarray(a, dtype=np.float32).astype(np.float64)
     geometry = kp.Geometry(as_stored(template), mh.BODY_VERTEX_COUNT,
                            {"L": (eye_start, eye_count), "R": (eye_start + eye_count, eye_count)},
-                           as_stored(dense / dense.sum(1, keepdims=True)), names, parents, as_stored(joints_rest),
+                           as_stored(normalised), names, parents, as_stored(joints_rest),
                            expr_idx, as_stored(expr_basis), EXPRESSION_NAMES)
     log(f"  done in {time.time() - start:.0f} s")
     return dict(

@@ -78,10 +78,11 @@ def capped_ranges(model_json=MODEL_JSON):
     path = Path(model_json)
     if not path.exists():
         return ""
-    free = json.loads(path.read_text()).get("statistics", {}).get("foldFree")
+    meta = json.loads(path.read_text())
+    free = meta.get("statistics", {}).get("foldFree")
     if not free:
         return ""
-    attrs = {a["name"]: a for a in json.loads(path.read_text())["skeletalAttributes"]}
+    attrs = {a["name"]: a for a in meta["skeletalAttributes"]}
     capped = [name for name, v in free.items() if v["capped"]]
     shown = ", ".join(f"`{n}` [{attrs[n]['min']:g}, {attrs[n]['max']:g}]" for n in capped)
     return (f"Slider ranges capped by the build where one attribute alone would fold a quad of the mean body at "
