@@ -3,7 +3,7 @@ PCA bases -> expressions and keypoints. ``run`` returns everything the writer st
 
 ``BuildConfig.surface_off_skeleton`` (on by default since format version 2): before the surface PCA, the
 residuals lose their part in the span of the skeletal attributes' vertex fields and of the stature
-extents (``decouple``), and their crotch and acromion coordinates are held (``landmarks``), so that no
+extents (``decouple``), and their crotch, acromion and fingertip coordinates are held (``landmarks``), so that no
 surface component does what a skeleton edit does. It costs reconstruction: the build logs the held-out
 residuals' error either way."""
 import time
@@ -143,14 +143,18 @@ def run(config, log=print):
     span = None
     if config.surface_off_skeleton:
         mean = surface.mean(0).reshape(-1, 3)
-        span = decouple.skeleton_span(rig, skin_idx, skin_w, mean, mh.BODY_VERTEX_COUNT)
-        shoulders = rest_world(rig)[[index["upperarm01.L"], index["upperarm01.R"]], :3, 3]
-        held = landmarks.landmark_coordinates(mean, vertex_mirror, mh.BODY_VERTEX_COUNT, shoulders)
+        span = decouple.skeleton_span(rig, skin_idx, skin_w, mean, mh.BODY_VERTEX_COUNT, faces)
+        world = rest_world(rig)
+        shoulders = world[[index["upperarm01.L"], index["upperarm01.R"]], :3, 3]
+        dominant = skin_idx[np.arange(len(skin_idx)), np.argmax(skin_w, axis=1)]
+        tips = [landmarks.fingertip_vertex(mean, dominant, index[f"finger3-3.{s}"], world[index[f"wrist.{s}"], :3, 3],
+                                           mh.BODY_VERTEX_COUNT) for s in "LR"]
+        held = landmarks.landmark_coordinates(mean, vertex_mirror, mh.BODY_VERTEX_COUNT, shoulders, tips)
         hold = landmarks.LandmarkHold.of(mean, held, mh.BODY_VERTEX_COUNT, span)
         surface, removed = decouple.soft_tissue_only(surface, span, hold)
         log(f"  surface off the skeleton: {100 * removed:.1f} % of the residuals' variance lay in the span of "
             f"the attribute fields and stature extents (rank {span.rank}) and is removed; {len(held)} landmark "
-            f"coordinates (crotch, acromions) held")
+            f"coordinates (crotch, acromions, fingertips) held")
     template, shape_basis, shape_ratio = pca(surface, config.shape_components)
     log_reconstruction(template.reshape(-1, 3), shape_basis.reshape(len(shape_basis), -1, 3), rest_test, span, log)
     attr_mirror = at.attribute_mirror(table)

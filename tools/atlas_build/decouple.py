@@ -9,8 +9,9 @@ component made of them moves the body as a skeleton edit would.
 
 The skeleton's vertex fields are D_a = ∂x/∂ℓ_a at ℓ = 0, θ = 0, x the template skinned by the build's
 kinematics (``kinematics.skinning_transforms``; central differences of G(ℓ): exact to rounding for
-lengths, which act linearly, O(ε²) for scales, which act through 2^σ). Each residual is replaced by its
-part orthogonal to span{D_a} (``SkeletonSpan.remove``); the template (the mean residual) is kept.
+lengths, which act linearly, O(ε²) for scales, which act through 2^σ). Each residual loses its part in
+span{D_a}, along smooth directions (``SkeletonSpan.remove`` after ``smoothed``, below), so that it ends
+exactly orthogonal to the span; the template (the mean residual) is kept.
 
 Choices, each measured on a 300 + 50 body build (seed 20250613):
 - The fields are the mean body's. The basis is one linear space and can be orthogonal to one subspace:
@@ -36,14 +37,27 @@ Choices, each measured on a 300 + 50 body build (seed 20250613):
   widens the shoulders: 14.1 and 15.6 mm at ±2.5σ after the projection alone, 300 + 50 bodies):
   ``landmarks.LandmarkHold`` holds the crotch and acromion coordinates with smooth bumps orthogonal to
   the span (0.00 mm for both after it, the span's share stays 0).
+- The removal is smooth. The orthogonal projection r − QQᵀr subtracts combinations of the fields
+  themselves, and a length field is a step across its joint's skin-weight blend (the subtree
+  translates, the rest does not); for smooth MakeHuman residuals it put steps at the elbows and knees
+  of the first component at −3σ (the weights smoothed for the span alone, 10 rounds, did not remove
+  them). ``SkeletonSpan.smoothed`` subtracts along A·U instead, A = (I + μL)⁻¹ with L the mesh's edge
+  Laplacian and U = [Q, the fixed unit vectors]: r' = r − AU (UᵀAU)⁻¹ Uᵀ r is still exactly orthogonal
+  to the span (Uᵀr' = 0) and the part removed is the one of least ‖δ‖² + μ Σ_edges |δ_i − δ_j|², so a
+  smooth residual stays smooth. ``SMOOTHING`` μ = 300 (radius ~√μ ≈ 17 edge rings), chosen on the
+  300 + 50 body build by the Dirichlet energy per unit norm of the first 16 components: 0.146
+  (orthogonal), 0.135 (μ = 30), 0.118 (μ = 300), 0.109 (μ = 3000); the steps are gone from μ = 30,
+  a crease under the ribcage of the first component at −3σ stays at every μ.
 - Cost: held-out residuals are reconstructed to 5.15 mm instead of 0.46 mm with the skeleton the joint
   fit gave them (their part outside the span: 0.44 mm). What is lost lies in the skeleton's span, so a
   fit with all 76 attributes free gets it back (0.51 mm, linearised), the 16-component skeleton prior
   of joint-fitted attributes does not (3.18 mm).
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 from .kinematics import skinning_transforms
 
@@ -56,6 +70,8 @@ RANK_TOLERANCE = 1e-9
 # stature change at 10 mm, 2.0 mm at 5 mm).
 EXTENT_BAND = 0.01
 CHUNK = 256
+# μ of the smooth removal (``SkeletonSpan.smoothed``), in edge rings squared.
+SMOOTHING = 300.0
 
 
 def transform_derivatives(rig, step=FIELD_STEP):
@@ -103,18 +119,32 @@ def vertex_areas(faces, vertices):
     return out
 
 
+def edge_laplacian(faces, count):
+    """[V,V] sparse combinatorial Laplacian (degree − adjacency) of the edges of polygons ``faces`` [F,k]."""
+    faces = np.asarray(faces, dtype=np.int64)
+    rows = np.concatenate([faces[:, k] for k in range(faces.shape[1])])
+    cols = np.concatenate([faces[:, (k + 1) % faces.shape[1]] for k in range(faces.shape[1])])
+    adjacency = sp.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(count, count)).tocsr()
+    adjacency = ((adjacency + adjacency.T) > 0).astype(np.float64)
+    return sp.diags(np.asarray(adjacency.sum(axis=1)).ravel()) - adjacency
+
+
 @dataclass(frozen=True)
 class SkeletonSpan:
     """The span of fields D [A, V·3] and of the unit vectors of the coordinates ``fixed`` [V·3] bool, in the
     metric Σ_v m_v |r_v|². Its complement is {r : r_fixed = 0, r ⊥ D'} with D' the fields without the
     fixed coordinates, so ``q`` [V·3, r] are orthonormal columns spanning √m D' (r its numerical rank),
     ``sqrt_m`` [V·3] is √m_v per coordinate, and ``to_coefficients`` [A, r] maps whitened in-span
-    coordinates qᵀ √m r to the minimum-norm least-squares coefficients c (D' c ≈ r off the fixed ones)."""
+    coordinates qᵀ √m r to the minimum-norm least-squares coefficients c (D' c ≈ r off the fixed ones).
+    ``along`` [V·3, r + f] and ``solve`` [r + f, r + f] (f fixed coordinates), set by ``smoothed``, make
+    ``remove`` subtract along smooth directions instead of orthogonally; None: orthogonally."""
 
     q: np.ndarray
     sqrt_m: np.ndarray
     fixed: np.ndarray
     to_coefficients: np.ndarray
+    along: np.ndarray = None
+    solve: np.ndarray = None
 
     @classmethod
     def of(cls, fields, weights=None, fixed=None, tolerance=RANK_TOLERANCE):
@@ -132,6 +162,22 @@ class SkeletonSpan:
     def rank(self):
         return self.q.shape[1] + int(self.fixed.sum())
 
+    def smoothed(self, laplacian, smoothing=SMOOTHING):
+        """This span with a smooth removal: ``remove`` subtracts along A·U, A = (I + μL)⁻¹ for the vertex
+        Laplacian ``laplacian`` [V,V] and μ = ``smoothing``, U [V·3, r + f] = [q, the fixed unit vectors]."""
+        u = self._in_span_basis()
+        count = u.shape[0] // 3
+        factor = spla.splu((sp.identity(count, format="csc") + smoothing * laplacian).tocsc())
+        along = factor.solve(u.reshape(count, -1)).reshape(u.shape)
+        return replace(self, along=along, solve=np.linalg.inv(u.T @ along))
+
+    def _in_span_basis(self):
+        """[V·3, r + f] orthonormal columns: q, then one unit vector per fixed coordinate."""
+        fixed = np.flatnonzero(self.fixed)
+        units = np.zeros((len(self.fixed), len(fixed)))
+        units[fixed, np.arange(len(fixed))] = 1.0
+        return np.concatenate([self.q, units], axis=1)
+
     def _white(self, residuals):
         return np.asarray(residuals, dtype=np.float64).reshape(len(residuals), -1) * self.sqrt_m
 
@@ -140,9 +186,14 @@ class SkeletonSpan:
         return np.where(self.fixed, 0.0, self._white(residuals)) @ self.q @ self.to_coefficients.T
 
     def remove(self, residuals):
-        """[N, V·3] the residuals' part orthogonal (in the metric) to the span."""
-        white = np.where(self.fixed, 0.0, self._white(residuals))
-        return (white - (white @ self.q) @ self.q.T) / self.sqrt_m
+        """[N, V·3] the residuals with their part in the span removed: their part orthogonal (in the metric)
+        to it, or, when ``smoothed``, the residuals less the smoothest field with the same span part."""
+        white = self._white(residuals)
+        if self.along is None:
+            white = np.where(self.fixed, 0.0, white)
+            return (white - (white @ self.q) @ self.q.T) / self.sqrt_m
+        inside = np.concatenate([white @ self.q, white[:, self.fixed]], axis=1)
+        return (white - (inside @ self.solve.T) @ self.along.T) / self.sqrt_m
 
     def energy(self, residuals):
         """(inside, total): the residuals' summed squared (metric) norm in the span, and in all."""
@@ -151,9 +202,11 @@ class SkeletonSpan:
         return float(inside), float((white ** 2).sum())
 
 
-def skeleton_span(rig, skin_idx, skin_w, template, body_vertices):
-    """The span ``soft_tissue_only`` removes: the attribute fields and the stature extents of ``template``."""
-    return SkeletonSpan.of(template_fields(rig, skin_idx, skin_w, template), fixed=extent_mask(template, body_vertices))
+def skeleton_span(rig, skin_idx, skin_w, template, body_vertices, faces):
+    """The span ``soft_tissue_only`` removes: the attribute fields and the stature extents of ``template``,
+    removed smoothly over the mesh ``faces`` [F,4]."""
+    span = SkeletonSpan.of(template_fields(rig, skin_idx, skin_w, template), fixed=extent_mask(template, body_vertices))
+    return span.smoothed(edge_laplacian(faces, len(template)))
 
 
 def soft_tissue_only(rows, span, hold=None):

@@ -1,9 +1,10 @@
-"""Bony landmarks that soft tissue must not move (issue 11): the crotch and the acromions.
+"""Bony landmarks that soft tissue must not move (issue 11): the crotch, the acromions and the fingertips.
 
 Removing the skeleton's span from the residuals (``decouple.SkeletonSpan``) leaves the crotch height and
 the shoulder width free: thicker thighs lower the lowest point between the legs, a larger deltoid
 widens the shoulders. Both are skeletal measures (inseam, biacromial width), so the surface basis must
-keep them. Each landmark coordinate is held by a smooth correction instead of by fixing the coordinate
+keep them. So is the arm span, fingertip to fingertip: the span's smooth removal (``decouple``) leaves
+the fingertips free by up to 3 mm at ±2.5σ (300 + 50 bodies; 0.05 mm with them held). Each landmark coordinate is held by a smooth correction instead of by fixing the coordinate
 (which would leave a step as large as the neighbours' displacement at the patch's edge): a residual r
 becomes r − Σ_i c_i g_i, where g_i is a compactly supported bump (Wendland C², radius ``RADIUS``) along
 the landmark's axis centred on it, taken orthogonal to the span, and c solves "every landmark
@@ -16,7 +17,10 @@ measure the build with the build's own code):
 - crotch: the midline body vertices (their own mirror twin) within ``CROTCH_BAND`` above the lowest one,
   height only (the inseam is the lowest midline vertex's height);
 - acromion: on each side the highest body vertex within ``ACROMION_RADIUS`` (in x and z) of the vertical
-  line through the glenohumeral joint (upperarm01), all three coordinates.
+  line through the glenohumeral joint (upperarm01), all three coordinates;
+- fingertip: on each side the body vertex farthest from the wrist joint among those whose largest skin
+  weight is on the middle finger's last joint (finger3-3), all three coordinates (the check takes the
+  vertex of the middle_finger_tip keypoint instead).
 """
 from dataclasses import dataclass
 
@@ -57,12 +61,22 @@ def acromion_vertex(template, joint, body_vertices, radius=ACROMION_RADIUS):
     return int(near[np.argmax(x[near, 1])])
 
 
-def landmark_coordinates(template, mirror, body_vertices, shoulder_joints):
-    """[(vertex, axis)] the held coordinates: the crotch band's heights and the acromions' x, y, z.
-    ``shoulder_joints``: the rest positions [3] of upperarm01.L and upperarm01.R."""
+def fingertip_vertex(template, dominant, fingertip_joint, wrist, body_vertices):
+    """Index of the body vertex of ``template`` [V,3] farthest from ``wrist`` [3] among those whose
+    ``dominant`` [V] skin joint is ``fingertip_joint``."""
+    near = np.flatnonzero(dominant[:body_vertices] == fingertip_joint)
+    if len(near) == 0:
+        raise ValueError("no body vertex is skinned mostly to the fingertip joint")
+    return int(near[np.argmax(np.linalg.norm(template[near] - wrist, axis=1))])
+
+
+def landmark_coordinates(template, mirror, body_vertices, shoulder_joints, fingertips=()):
+    """[(vertex, axis)] the held coordinates: the crotch band's heights, then x, y, z of the acromions and
+    of the ``fingertips`` (vertex indices). ``shoulder_joints``: the rest positions [3] of upperarm01.L
+    and upperarm01.R."""
     held = [(int(v), 1) for v in crotch_vertices(template, mirror, body_vertices)]
-    for joint in shoulder_joints:
-        v = acromion_vertex(template, joint, body_vertices)
+    points = [acromion_vertex(template, joint, body_vertices) for joint in shoulder_joints] + [int(v) for v in fingertips]
+    for v in points:
         held += [(v, axis) for axis in range(3)]
     return held
 

@@ -93,7 +93,7 @@ def t_pose(model):
     """[J,3] the measuring T-pose of the module docstring (template skeleton)."""
     names = model.joint_names
     rotations = np.zeros((len(names), 3))
-    tip = _fingertips(model)
+    tip = fingertips(model)
     for side, target in ((".L", np.array([1.0, 0, 0])), (".R", np.array([-1.0, 0, 0]))):
         for joint, child in ARM_CHAIN:
             j = names.index(joint + side)
@@ -106,7 +106,7 @@ def t_pose(model):
     return rotations
 
 
-def _fingertips(model):
+def fingertips(model):
     """{".L": vertex, ".R": vertex} of the hands' middle_finger_tip keypoints (vertex-based rows)."""
     joints = len(model.parents)
     out = {}

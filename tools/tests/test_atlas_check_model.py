@@ -84,7 +84,7 @@ def test_the_t_pose_puts_elbows_wrists_and_middle_fingertips_on_the_shoulder_lin
     params["rotations"] = pose
     out = fw.forward(model, params)
     names = model.joint_names
-    tips = measures._fingertips(model)
+    tips = measures.fingertips(model)
     for side, sign in ((".L", 1.0), (".R", -1.0)):
         shoulder = out["world"][names.index("upperarm01" + side)][:3, 3]
         for point in (out["world"][names.index("lowerarm01" + side)][:3, 3],

@@ -122,3 +122,66 @@ def test_reconstruction_error_of_a_known_offset():
     rest[:, 2] += 0.004  # outside the basis: the whole error
     rest[BODY:, 2] += 1.0   # eyes are not counted
     assert dc.reconstruction_error(template, basis, rest[None], BODY) == pytest.approx(0.004, rel=1e-9)
+
+
+def grid_quads(n):
+    """[(n-1)², 4] quads of an n × n vertex grid."""
+    i = np.arange(n - 1)
+    a = (i[:, None] * n + i[None, :]).ravel()
+    return np.stack([a, a + 1, a + n + 1, a + n], axis=1)
+
+
+def test_edge_laplacian_of_a_grid():
+    lap = dc.edge_laplacian(grid_quads(3), 9).toarray()
+    # Centre vertex: 4 edge neighbours (diagonals are not edges); corners: 2.
+    assert lap[4].tolist() == [0, -1, 0, -1, 4, -1, 0, -1, 0]
+    assert lap[0].tolist() == [2, -1, 0, -1, 0, 0, 0, 0, 0]
+    assert np.allclose(lap.sum(1), 0.0)
+
+
+def test_smoothed_removal_is_the_least_rough_correction_off_the_span():
+    # Independent of the implementation: solve min δᵀ(I + μL)δ subject to Uᵀ(r − δ) = 0 by its KKT system.
+    rng = np.random.default_rng(7)
+    n, mu = 8, 5.0
+    count = n * n
+    lap = dc.edge_laplacian(grid_quads(n), count).toarray()
+    fields = rng.normal(size=(3, count * 3))
+    fixed = np.zeros(count * 3, dtype=bool)
+    fixed[[5, 100]] = True
+    span = dc.SkeletonSpan.of(fields, fixed=fixed).smoothed(dc.sp.csr_matrix(lap), mu)
+    r = rng.normal(size=(2, count * 3))
+    kept = span.remove(r)
+    u = np.concatenate([np.where(fixed, 0.0, fields).T, np.eye(count * 3)[:, fixed]], axis=1)
+    metric = np.kron(np.eye(count) + mu * lap, np.eye(3))
+    k = u.shape[1]
+    kkt = np.block([[2 * metric, u], [u.T, np.zeros((k, k))]])
+    for row, out in zip(r, kept):
+        solution = np.linalg.solve(kkt, np.concatenate([np.zeros(count * 3), u.T @ row]))
+        # Measured 4.4e-16 against entries of ~1.
+        assert np.abs(out - (row - solution[: count * 3])).max() < 1e-13
+    assert np.abs(u.T @ kept.T).max() < 1e-12
+    # A projection: what is off the span stays.
+    assert np.abs(span.remove(kept) - kept).max() < 1e-13
+
+
+def test_smoothed_removal_leaves_no_steps_at_the_joints(model, fields):
+    # The bug it fixes: a smooth residual (a low-frequency field over the body) lost its span part
+    # orthogonally, through the length fields' steps at the joints, and came out rough.
+    template = model.t["template.vertices"]
+    fixed = dc.extent_mask(template, BODY)
+    plain = dc.SkeletonSpan.of(fields, fixed=fixed)
+    lap = dc.edge_laplacian(model.t["mesh.faces"], len(template))
+    smooth = plain.smoothed(lap)
+    y = template[:, 1:2]
+    r = (0.01 * np.cos(4.0 * y) * template * [1.0, 0.0, 1.0]).reshape(1, -1)
+
+    def roughness(x):
+        x = x.reshape(-1, 3)[:BODY]
+        return float((x * (lap[:BODY, :BODY] @ x)).sum() / (x * x).sum())
+
+    kept = smooth.remove(r)
+    inside, total = smooth.energy(kept)
+    assert inside < 1e-28 * total
+    # Dirichlet energy per unit norm of the part removed, measured: 0.0054 orthogonally (rougher than the
+    # residual's own 0.0022: the steps), 0.00084 smoothed.
+    assert roughness(r - kept) < 0.5 * roughness(r) < roughness(r - plain.remove(r))

@@ -18,9 +18,14 @@ def setup(model):
     template = t["template.vertices"]
     mirror = t["mesh.mirror"].astype(np.int64)
     names = model.joint_names
-    shoulders = rest_world(rig)[[names.index("upperarm01.L"), names.index("upperarm01.R")], :3, 3]
-    held = lm.landmark_coordinates(template, mirror, BODY, shoulders)
-    span = dc.skeleton_span(rig, t["skin.indices"], t["skin.weights"], template, BODY)
+    world = rest_world(rig)
+    shoulders = world[[names.index("upperarm01.L"), names.index("upperarm01.R")], :3, 3]
+    idx, w = t["skin.indices"].astype(np.int64), t["skin.weights"]
+    dominant = idx[np.arange(len(idx)), np.argmax(w, axis=1)]
+    tips = [lm.fingertip_vertex(template, dominant, names.index(f"finger3-3.{s}"), world[names.index(f"wrist.{s}"), :3, 3], BODY)
+            for s in "LR"]
+    held = lm.landmark_coordinates(template, mirror, BODY, shoulders, tips)
+    span = dc.skeleton_span(rig, t["skin.indices"], t["skin.weights"], template, BODY, t["mesh.faces"])
     return template, held, span, lm.LandmarkHold.of(template, held, BODY, span)
 
 
@@ -28,9 +33,15 @@ def test_landmarks_are_those_the_check_measures(model, setup):
     # Same anatomical definitions, implemented twice (the check must not measure the build with its own code).
     template, held, _, _ = setup
     marks = measures.landmarks(model)
-    acromions = sorted({v for v, axis in held if axis == 0})
+    points = [v for v, axis in held if axis == 0]
+    acromions, tips = sorted(points[:2]), points[2:]
     assert acromions == sorted(marks["acromion"])
-    crotch = {v for v, axis in held if axis == 1 and v not in acromions}
+    # The check's fingertip is the middle_finger_tip keypoint's vertex: the same one, or a neighbour
+    # (measured: the same vertex on each side).
+    check_tips = measures.fingertips(model)
+    for v, side in zip(tips, (".L", ".R")):
+        assert np.linalg.norm(template[v] - template[check_tips[side]]) < 0.005
+    crotch = {v for v, axis in held if axis == 1 and v not in points}
     lowest = marks["midline"][np.argmin(template[marks["midline"], 1])]
     assert lowest in crotch
 
@@ -43,8 +54,9 @@ def test_hold_zeroes_the_landmarks_and_stays_off_the_span(setup):
     # Measured 3.5e-17 m against residual coordinates of ~5 mm: the held coordinates are brought to 0.
     assert np.abs(kept[:, hold.index]).max() < 4e-16
     inside, total = span.energy(kept)
-    # Measured 6.5e-33 of the energy: the bumps were made orthogonal to the span, so the result stays off it.
-    assert inside < 1e-31 * total
+    # Measured 2.0e-29 of the energy (rounding of the smooth removal's (UᵀAU)⁻¹; 6.5e-33 when the removal was
+    # orthogonal): the bumps were made orthogonal to the span, so the result stays off it.
+    assert inside < 2e-28 * total
 
 
 def test_hold_changes_little_far_from_the_landmarks(setup):
