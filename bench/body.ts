@@ -9,9 +9,9 @@ import {
 import { BodyModelGpu } from '../src/gpu/BodyModelGpu';
 import { Kinematics } from '../src/kinematics/Kinematics';
 import type { AtlasModel } from '../src/model/AtlasModel';
-import { toCpuSource } from '../src/model/cpu/cpuModelSource';
 import { loadModel } from '../src/model/loadModel';
 import { LEVEL_NAMES, type LevelName } from '../src/model/lod';
+import { toModelSource } from '../src/model/toModelSource';
 import { Body } from '../src/scene/Body';
 import { compareGpuWithCpu } from '../tests/support/compareGpuCpu';
 import { makeRandom } from '../tests/support/syntheticSkin';
@@ -102,7 +102,7 @@ function randomizeAll(body: Body, rnd: () => number): void {
 export async function benchBody(device: GPUDevice, frames: number): Promise<BenchSuite> {
   const model: AtlasModel = await loadModel(new URL('/models/default/model.json', location.href));
   const kinematics = await Kinematics.load();
-  const source = toCpuSource(model);
+  const source = toModelSource(model);
   let gpuModel: BodyModelGpu | null = null;
   const sharedBytes = await countBufferBytes(device, () => {
     gpuModel = new BodyModelGpu(device, source);

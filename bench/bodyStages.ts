@@ -4,9 +4,9 @@ import { BodyEvaluator } from '../src/gpu/BodyEvaluator';
 import { BodyModelGpu } from '../src/gpu/BodyModelGpu';
 import { StageTimer } from '../src/gpu/StageTimer';
 import { Kinematics } from '../src/kinematics/Kinematics';
-import { toCpuSource } from '../src/model/cpu/cpuModelSource';
 import { loadModel } from '../src/model/loadModel';
 import { LEVEL_NAMES, type LevelName } from '../src/model/lod';
+import { toModelSource } from '../src/model/toModelSource';
 import { Body } from '../src/scene/Body';
 import { makeRandom } from '../tests/support/syntheticSkin';
 import { setupRenderer } from './body';
@@ -124,7 +124,7 @@ async function drawTimes(
 export async function benchBodyStages(device: GPUDevice, frames: number): Promise<BenchSuite> {
   const model = await loadModel(new URL('/models/default/model.json', location.href), { graphs: false });
   const kinematics = await Kinematics.load();
-  const source = toCpuSource(model);
+  const source = toModelSource(model);
   const shared = new BodyModelGpu(device, source);
   const rows: BenchRow[] = [...(await frameFloors(device, frames))];
   const timestamps = device.features.has('timestamp-query');

@@ -1,8 +1,8 @@
 import * as ort from 'onnxruntime-web/webgpu';
 import { BodyRig } from '../src/kinematics/BodyRig';
 import { Kinematics } from '../src/kinematics/Kinematics';
-import { toCpuSource } from '../src/model/cpu/cpuModelSource';
 import { loadModel } from '../src/model/loadModel';
+import { toModelSource } from '../src/model/toModelSource';
 import { makeRandom } from '../tests/support/syntheticSkin';
 import { type BenchFact, type BenchRow, type BenchSuite, median } from './types';
 
@@ -31,7 +31,7 @@ async function timeAsync(runs: number, warm: number, call: () => Promise<void>):
 export async function benchCorrectiveMlp(): Promise<BenchSuite> {
   const model = await loadModel(new URL('/models/default/model.json', location.href));
   const kinematics = await Kinematics.load();
-  const source = toCpuSource(model);
+  const source = toModelSource(model);
   const pc = model.meta.learned.poseCorrectives as { mlp: string } | null;
   if (!pc || !source.correctives) throw new Error('the default model has no pose correctives');
   const body = BodyRig.create(kinematics, source);

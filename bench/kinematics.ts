@@ -1,10 +1,10 @@
+import { CpuEvaluator } from '../src/kinematics/CpuEvaluator';
 import type { CpuMesh } from '../src/kinematics/CpuMesh';
 import { Kinematics } from '../src/kinematics/Kinematics';
 import type { Rig } from '../src/kinematics/Rig';
-import { CpuEvaluator } from '../src/model/cpu/CpuEvaluator';
-import { toCpuSource } from '../src/model/cpu/cpuModelSource';
 import { loadModel } from '../src/model/loadModel';
 import { LEVEL_NAMES } from '../src/model/lod';
+import { toModelSource } from '../src/model/toModelSource';
 import { type BenchRow, type BenchSuite, median } from './types';
 
 /** The module with the synthetic bodies that `wasm/examples/bench_native.rs` also times. */
@@ -84,7 +84,7 @@ export async function benchKinematics(): Promise<BenchSuite> {
   }
   rig.dispose();
 
-  const source = toCpuSource(await loadModel(new URL('/models/default/model.json', window.location.href)));
+  const source = toModelSource(await loadModel(new URL('/models/default/model.json', window.location.href)));
   const app = await Kinematics.load();
   for (const level of LEVEL_NAMES) {
     const e = CpuEvaluator.create(app, source, level);

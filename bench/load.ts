@@ -1,7 +1,7 @@
 import { BodyModelGpu } from '../src/gpu/BodyModelGpu';
 import { Kinematics } from '../src/kinematics/Kinematics';
-import { toCpuSource } from '../src/model/cpu/cpuModelSource';
 import { loadModelProgressive } from '../src/model/loadModel';
+import { toModelSource } from '../src/model/toModelSource';
 import { type BenchRow, type BenchSuite, median } from './types';
 
 /** fetch without the HTTP cache, so that every run downloads the files again from the server. */
@@ -31,7 +31,7 @@ export async function benchLoad(device: GPUDevice): Promise<BenchSuite> {
       Kinematics.load(),
     ]);
     const t1 = performance.now();
-    const gpu = new BodyModelGpu(device, toCpuSource(model));
+    const gpu = new BodyModelGpu(device, toModelSource(model));
     gpu.level('base');
     await device.queue.onSubmittedWorkDone();
     const t2 = performance.now();

@@ -34,6 +34,7 @@ if (!checksOnly && !hasChromium()) {
 
 step('lint and format (biome)', bin('biome'), ['check', '.']);
 step('types (tsc)', bin('tsc'), ['--noEmit']);
+step('layers (one-way imports, no cycle)', 'node', ['scripts/layers.mjs']);
 step('rustfmt', 'cargo', ['fmt', '--manifest-path', 'wasm/Cargo.toml', '--check']);
 step('clippy', 'cargo', ['clippy', '--manifest-path', 'wasm/Cargo.toml', '--all-targets', '--', '-D', 'warnings']);
 if (checksOnly) process.exit(0);

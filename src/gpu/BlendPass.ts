@@ -1,16 +1,7 @@
 import blendShader from '../../shaders/blend_add.wgsl?raw';
+import type { BlendBasis } from '../model/meshData';
 import { ComputeKernel, uploadBuffer } from './ComputeKernel';
 import { packBlendParams } from './layouts';
-
-/** A linear basis over some or all of a mesh's vertices. */
-export interface BlendBasis {
-  /** `[N,K,3]` f32 basis vectors, component-major. */
-  basis: Float32Array;
-  /** `[K]` vertex index of each row, distinct. */
-  rows: Uint32Array;
-  /** Component count N. */
-  componentCount: number;
-}
 
 /** A basis on the GPU. Create with {@link BlendPass.uploadBasis}. */
 export interface GpuBlendBasis {

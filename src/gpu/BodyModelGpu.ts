@@ -1,32 +1,11 @@
-import type { QuadMesh } from '../model/catmullClark';
-import type { CorrectiveSet } from '../model/cpu/CpuEvaluator';
 import { buildDetailLevels, type DetailLevel, LEVEL_NAMES, type LevelName } from '../model/lod';
-import { type BlendBasis, BlendPass, type GpuBlendBasis } from './BlendPass';
+import type { MeshSource } from '../model/ModelSource';
+import { BlendPass, type GpuBlendBasis } from './BlendPass';
 import { uploadBuffer } from './ComputeKernel';
 import { CorrectivePass } from './CorrectivePass';
 import { type GpuQuadTopology, NormalsPass } from './NormalsPass';
-import { type GpuSkinInfluences, type SkinInfluences, SkinningPass } from './SkinningPass';
+import { type GpuSkinInfluences, SkinningPass } from './SkinningPass';
 import { type GpuStencil, SubdivisionPass } from './SubdivisionPass';
-
-/** What the GPU path needs of a body model, at base resolution. */
-export interface GpuModelSource {
-  /** Joint count J. */
-  jointCount: number;
-  /** `[V,3]` template X̄, metres. */
-  template: Float32Array;
-  /** Surface basis S over all V vertices (rows 0..V−1). */
-  surface: BlendBasis;
-  /** Expression basis F over the vertices it moves, or `null` where the model has none. */
-  expressions: BlendBasis | null;
-  /** Base quad mesh with texture coordinates. */
-  baseMesh: QuadMesh;
-  /** Base skin weights. */
-  influences: SkinInfluences;
-  /** Contiguous face ranges at base resolution drawn with their own material (e.g. body, eyes). */
-  parts?: { name: string; faceStart: number; faceCount: number }[];
-  /** Pose correctives added at base resolution before subdivision; none when absent. */
-  correctives?: CorrectiveSet;
-}
 
 /** A level of detail on the GPU. */
 export interface GpuDetailLevel {
@@ -44,11 +23,11 @@ export interface GpuDetailLevel {
  * A body model's data and kernels on one device, shared by every body of that model drawn there:
  * bases, stencils and skin weights are uploaded once, levels of detail on first use.
  */
-export class BodyModelGpu {
+export class BodyModelGpu<S extends MeshSource = MeshSource> {
   /** The device. */
   readonly device: GPUDevice;
-  /** The model data this was built from. */
-  readonly source: GpuModelSource;
+  /** The model data this was built from (a whole `ModelSource` where bodies with a rig are made from it). */
+  readonly source: S;
   /** Blend shapes kernel. */
   readonly blend: BlendPass;
   /** Subdivision kernel. */
@@ -69,7 +48,7 @@ export class BodyModelGpu {
   private cpuLevels: DetailLevel[] = [];
 
   /** Uploads `source` to `device` and builds the kernels. */
-  constructor(device: GPUDevice, source: GpuModelSource) {
+  constructor(device: GPUDevice, source: S) {
     this.device = device;
     this.source = source;
     this.blend = new BlendPass(device);

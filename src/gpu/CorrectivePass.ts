@@ -1,5 +1,5 @@
 import correctiveShader from '../../shaders/corrective_add.wgsl?raw';
-import type { CorrectiveSet } from '../model/cpu/CpuEvaluator';
+import type { CorrectiveSet } from '../model/ModelSource';
 import { ComputeKernel, uploadBuffer } from './ComputeKernel';
 import { packCorrectiveParams } from './layouts';
 

@@ -1,16 +1,7 @@
 import skinShader from '../../shaders/skin_lbs.wgsl?raw';
+import type { SkinInfluences } from '../model/meshData';
 import { ComputeKernel, uploadBuffer } from './ComputeKernel';
 import { packSkinParams } from './layouts';
-
-/** Skin weights of a mesh: 8 influences per vertex. */
-export interface SkinInfluences {
-  /** `[V,8]` joint index per influence, one byte each. */
-  joints: Uint8Array;
-  /** `[V,8]` weight per influence, summing to 1 per vertex. */
-  weights: Float32Array;
-  /** Joint count J. */
-  jointCount: number;
-}
 
 /** Skin weights on the GPU, shared by every body at one level of detail. */
 export interface GpuSkinInfluences {

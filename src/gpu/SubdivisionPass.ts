@@ -1,20 +1,7 @@
 import subdivideShader from '../../shaders/subdivide.wgsl?raw';
+import type { SubdivisionStencil } from '../model/meshData';
 import { ComputeKernel, uploadBuffer } from './ComputeKernel';
 import { packSubdivideParams } from './layouts';
-
-/** A linear subdivision step as a CSR matrix from coarse to fine vertices. */
-export interface SubdivisionStencil {
-  /** Fine vertex count R. */
-  rowCount: number;
-  /** Coarse vertex count C. */
-  colCount: number;
-  /** `[R+1]` row offsets. */
-  rowOffsets: Uint32Array;
-  /** `[nnz]` coarse vertex per entry, each below C. */
-  cols: Uint32Array;
-  /** `[nnz]` weight per entry. */
-  weights: Float32Array;
-}
 
 /** The stencil of one level on the GPU. Create with {@link SubdivisionPass.uploadStencil}. */
 export interface GpuStencil {

@@ -1,12 +1,12 @@
 import type { BodyParameters } from '../model/BodyParameters';
-import type { CpuModelSource } from '../model/cpu/CpuEvaluator';
+import type { ModelSource } from '../model/ModelSource';
 import type { CorrectiveMlp } from './CorrectiveMlp';
 import type { Kinematics } from './Kinematics';
 import type { Rig } from './Rig';
 
 /** What a body's rig is made from: the model's skeleton, its limits and its pose correctives. */
 export type RigSource = Pick<
-  CpuModelSource,
+  ModelSource,
   'skeleton' | 'attributeMin' | 'attributeMax' | 'rotationMin' | 'rotationMax' | 'correctives'
 >;
 

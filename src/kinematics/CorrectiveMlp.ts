@@ -1,4 +1,4 @@
-import { CORRECTIVE_ARRAYS, type CorrectiveSet } from '../model/cpu/CpuEvaluator';
+import { CORRECTIVE_ARRAYS, type CorrectiveSet } from '../model/ModelSource';
 import { check, type KinematicsExports, MeshBufferId } from './exports';
 import type { Rig } from './Rig';
 import { WasmBuffer } from './WasmBuffer';

@@ -1,3 +1,4 @@
+import type { CorrectiveSizes } from '../model/ModelSource';
 import { check, type KinematicsExports, MeshBufferId } from './exports';
 import type { Rig } from './Rig';
 import { WasmBuffer } from './WasmBuffer';
@@ -16,20 +17,6 @@ export interface MeshSizes {
   faceCount: number;
   /** Subdivision stencil entries; 0 for the base level, > 0 for a level made from the one below. */
   stencilEntryCount: number;
-}
-
-/** Sizes of a pose-corrective set (layout in docs/kinematics.md, "Pose correctives"). */
-export interface CorrectiveSizes {
-  /** G groups (one per joint with correctives). */
-  groupCount: number;
-  /** Σ n_g neighbour-joint entries. */
-  neighbourCount: number;
-  /** H hidden units per group. */
-  hiddenWidth: number;
-  /** C outputs per group. */
-  outputWidth: number;
-  /** Σ V_g vertex entries. */
-  vertexEntryCount: number;
 }
 
 /** Which stages follow X̃ in {@link CpuMesh.evaluate}. */

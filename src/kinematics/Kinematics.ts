@@ -1,9 +1,9 @@
-import type { CorrectiveSet } from '../model/cpu/CpuEvaluator';
+import type { CorrectiveSet, SkeletonDescription } from '../model/ModelSource';
 import { CorrectiveMlp } from './CorrectiveMlp';
 import { CpuMesh, type MeshSizes } from './CpuMesh';
 import { ABI_VERSION, check, KinematicsError, type KinematicsExports, MeshBufferId } from './exports';
 import { type KeypointDefinition, KeypointEvaluator } from './KeypointEvaluator';
-import { Rig, type SkeletonDescription } from './Rig';
+import { Rig } from './Rig';
 import { WasmBuffer } from './WasmBuffer';
 
 export { ABI_VERSION, ErrorCode, KinematicsError } from './exports';

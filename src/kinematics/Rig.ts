@@ -5,39 +5,6 @@ import { WasmBuffer } from './WasmBuffer';
 export type LimitMode = 'clamp' | 'error';
 
 /**
- * A skeleton as the model file describes it (supplement §B–C). J joints, A attributes, E length
- * entries, K components.
- */
-export interface SkeletonDescription {
-  /** `[J]` parent of each joint: -1 for joint 0 (the root), else an index below the joint's own. */
-  parents: Int32Array;
-  /** `[J,3]` rest rotations θ̄, XYZ Euler (R = Rx·Ry·Rz), radians. */
-  restRotations: Float32Array;
-  /** `[J,3]` rest offsets t̄ in the parent's frame (the root's in world space), metres. */
-  restOffsets: Float32Array;
-  /** `[A]` attribute kinds: 0 scale (log2), 1 bone length (metres). */
-  attributeKinds: Uint32Array;
-  /** `[A]` joint each attribute names: the joint a scale scales, a length's segment end joint. */
-  attributeJoints: Uint32Array;
-  /**
-   * `[A+1]` CSR starts of the length entries: attribute a owns entries `lengthStart[a]` ..
-   * `lengthStart[a+1]−1`; 0 first, non-decreasing, E last; scales own none, lengths at least one.
-   */
-  lengthStart: Uint32Array;
-  /** `[E]` joint whose rest offset each length entry moves (0 < joint < J). */
-  lengthJoints: Uint32Array;
-  /**
-   * `[E,3]` each entry's displacement per metre of its attribute, in its joint's parent frame:
-   * t̄_j ← t̄_j + Σ_e ℓ_a·d_e (docs/kinematics.md, "Bone lengths over a segment").
-   */
-  lengthDirections: Float32Array;
-  /** `[K,A]` skeleton PCA basis, row n = K_n (K may be 0). */
-  skeletonBasis: Float32Array;
-  /** `[A]` mean attributes; zero when absent. */
-  skeletonMean?: Float32Array;
-}
-
-/**
  * A posable skeleton in wasm memory: write the inputs (typed arrays viewing wasm memory), call
  * {@link Rig.update}, read the outputs. Nothing is allocated per frame. Create with
  * `Kinematics.createRig`; free with {@link Rig.dispose}.

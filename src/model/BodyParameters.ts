@@ -1,5 +1,19 @@
-import type { BodyParams } from './cpu/CpuEvaluator';
 import type { ModelMeta } from './modelMeta';
+
+/**
+ * One body's parameters, grouped as MHR groups them. Arrays may be shorter than the model's sizes
+ * (the rest are zero); omitted groups keep their previous values.
+ */
+export interface BodyParams {
+  /** Surface: `shape` `[≤S]` β^s. */
+  identity?: { shape?: ArrayLike<number> };
+  /** Skeleton: `coefficients` `[≤K]` β^k (PCA), `attributes` `[≤A]` δℓ (direct offsets). */
+  skeleton?: { coefficients?: ArrayLike<number>; attributes?: ArrayLike<number> };
+  /** Pose: `rotations` `[≤J,3]` XYZ Euler radians, `translation` `[3]` metres. */
+  pose?: { rotations?: ArrayLike<number>; translation?: ArrayLike<number> };
+  /** Expression: `[≤E]` β^f. */
+  expression?: ArrayLike<number>;
+}
 
 /** A parameter that was rejected: unknown name, wrong length or not a finite number. */
 export class ParameterError extends Error {

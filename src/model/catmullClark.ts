@@ -1,4 +1,4 @@
-import type { SubdivisionStencil } from '../gpu/SubdivisionPass';
+import type { SubdivisionStencil } from './meshData';
 
 /** A quad mesh with face-varying texture coordinates. */
 export interface QuadMesh {

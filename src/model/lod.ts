@@ -1,6 +1,5 @@
-import type { SkinInfluences } from '../gpu/SkinningPass';
-import type { SubdivisionStencil } from '../gpu/SubdivisionPass';
 import { catmullClarkStep, type QuadMesh } from './catmullClark';
+import type { SkinInfluences, SubdivisionStencil } from './meshData';
 import { buildRenderMesh, type RenderMesh } from './renderMesh';
 
 /** Influences kept per vertex at every level. */

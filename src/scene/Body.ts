@@ -4,8 +4,8 @@ import { BodyRig } from '../kinematics/BodyRig';
 import type { Kinematics } from '../kinematics/Kinematics';
 import type { AtlasModel } from '../model/AtlasModel';
 import { BodyParameters } from '../model/BodyParameters';
-import type { CpuModelSource } from '../model/cpu/CpuEvaluator';
 import type { LevelName } from '../model/lod';
+import type { ModelSource } from '../model/ModelSource';
 import { BodyMesh } from './BodyMesh';
 import { CpuBodyMesh } from './CpuBodyMesh';
 import { SkeletonOverlay } from './SkeletonOverlay';
@@ -76,7 +76,7 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
    * A body evaluated on the GPU.
    * @param model the loaded model
    * @param gpuModel the model's data on the renderer's device (share it between bodies)
-   * @param source the model's CPU-side description (`toCpuSource(model)`), for the rig
+   * @param source the model's CPU-side description (`toModelSource(model)`), for the rig
    * @param renderer the `WebGPURenderer` that draws it (on `gpuModel.device`)
    * @param kinematics the loaded wasm module
    * @param material one material, or one per model part (skin, eyes)
@@ -85,7 +85,7 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
   static createGpu(
     model: AtlasModel,
     gpuModel: BodyModelGpu,
-    source: CpuModelSource,
+    source: ModelSource,
     renderer: WebGPURenderer,
     kinematics: Kinematics,
     material: Material | Material[],
@@ -98,7 +98,7 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
   /** A body evaluated on the CPU, for renderers without WebGPU (same arguments, no GPU model). */
   static createCpu(
     model: AtlasModel,
-    source: CpuModelSource,
+    source: ModelSource,
     kinematics: Kinematics,
     material: Material | Material[],
     level: LevelName = 'base',

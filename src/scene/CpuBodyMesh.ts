@@ -1,8 +1,9 @@
 import { type BufferAttribute, type BufferGeometry, type Material, Mesh } from 'three/webgpu';
+import { CpuEvaluator } from '../kinematics/CpuEvaluator';
 import type { Kinematics } from '../kinematics/Kinematics';
 import type { BodyParameters } from '../model/BodyParameters';
-import { CpuEvaluator, type CpuModelSource } from '../model/cpu/CpuEvaluator';
 import type { LevelName } from '../model/lod';
+import type { ModelSource } from '../model/ModelSource';
 import { createBodyGeometry } from './bodyGeometry';
 
 /**
@@ -14,18 +15,18 @@ export class CpuBodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
   /** Marks this object as a body for code that walks a scene. */
   readonly isBodyMesh = true;
   private readonly kinematics: Kinematics;
-  private readonly source: CpuModelSource;
+  private readonly source: ModelSource;
   private evaluator: CpuEvaluator;
   private levelName: LevelName;
   private revisions = { surface: -1, expression: -1, rig: -1 };
 
   /**
    * @param kinematics the loaded wasm module
-   * @param source the model's data (`toCpuSource`)
+   * @param source the model's data (`toModelSource`)
    * @param material one material, or one per model part in `source.parts` order
    * @param level the level of detail to start at
    */
-  constructor(kinematics: Kinematics, source: CpuModelSource, material: Material | Material[], level: LevelName) {
+  constructor(kinematics: Kinematics, source: ModelSource, material: Material | Material[], level: LevelName) {
     const evaluator = CpuEvaluator.create(kinematics, source, level);
     super(createBodyGeometry(evaluator.levels[evaluator.levels.length - 1], level, source.parts), material);
     this.kinematics = kinematics;

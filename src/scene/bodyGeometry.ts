@@ -1,6 +1,6 @@
 import { BufferAttribute, BufferGeometry } from 'three/webgpu';
-import type { GpuModelSource } from '../gpu/BodyModelGpu';
 import { type DetailLevel, LEVEL_NAMES, type LevelName } from '../model/lod';
+import type { MeshSource } from '../model/ModelSource';
 
 /**
  * The geometry a body draws at one level: `position` and `normal` `[R,3]` per render vertex (filled
@@ -10,7 +10,7 @@ import { type DetailLevel, LEVEL_NAMES, type LevelName } from '../model/lod';
 export function createBodyGeometry(
   level: DetailLevel,
   levelName: LevelName,
-  parts: GpuModelSource['parts'],
+  parts: MeshSource['parts'],
 ): BufferGeometry {
   const render = level.render;
   const R = render.renderVertices.length;

@@ -2,8 +2,8 @@ import type { Material } from 'three/webgpu';
 import { BodyModelGpu } from '../gpu/BodyModelGpu';
 import { Kinematics } from '../kinematics/Kinematics';
 import type { AtlasModel } from '../model/AtlasModel';
-import { toCpuSource } from '../model/cpu/cpuModelSource';
 import { loadModelProgressive } from '../model/loadModel';
+import { toModelSource } from '../model/toModelSource';
 import { Body } from '../scene/Body';
 import { createEyeMaterial } from '../scene/eyeMaterial';
 import { createSkinMaterial, loadSkinMasks } from '../scene/skinMaterial';
@@ -33,7 +33,7 @@ export interface ShownBody {
  * function that frees it with its GPU model (the body is that model's only user; a second call does nothing).
  */
 function createBody(viewer: Viewer, model: AtlasModel, kinematics: Kinematics, materials: Material[]) {
-  const source = toCpuSource(model);
+  const source = toModelSource(model);
   const gpuModel = viewer.device ? new BodyModelGpu(viewer.device, source) : null;
   const body = gpuModel
     ? Body.createGpu(model, gpuModel, source, viewer.renderer, kinematics, materials)

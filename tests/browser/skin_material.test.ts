@@ -28,9 +28,9 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { requestGpuDevice } from '../../src/gpu/requestGpuDevice';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import type { AtlasModel } from '../../src/model/AtlasModel';
-import { toCpuSource } from '../../src/model/cpu/cpuModelSource';
 import { loadModel } from '../../src/model/loadModel';
 import { LEVEL_NAMES, type LevelName } from '../../src/model/lod';
+import { toModelSource } from '../../src/model/toModelSource';
 import { Body } from '../../src/scene/Body';
 import { createEyeMaterial } from '../../src/scene/eyeMaterial';
 import { createSkinMaterial, loadSkinMasks, type SkinMasks } from '../../src/scene/skinMaterial';
@@ -99,7 +99,7 @@ class Stage {
     const isWebGpu = (renderer.backend as { isWebGPUBackend?: boolean }).isWebGPUBackend === true;
     if (isWebGpu !== (backend === 'webgpu')) throw new Error(`asked for ${backend}, got the other backend`);
     const kinematics = await Kinematics.load();
-    const body = Body.createCpu(model, toCpuSource(model), kinematics, createSkinMaterial().material, level);
+    const body = Body.createCpu(model, toModelSource(model), kinematics, createSkinMaterial().material, level);
     return new Stage(renderer, body, device);
   }
 

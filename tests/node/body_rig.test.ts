@@ -6,13 +6,13 @@ import { describe, expect, it } from 'vitest';
 import { BodyRig } from '../../src/kinematics/BodyRig';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import { BodyParameters } from '../../src/model/BodyParameters';
-import { toCpuSource } from '../../src/model/cpu/cpuModelSource';
+import { toModelSource } from '../../src/model/toModelSource';
 import { loadDefaultModel } from './kinematicsModel';
 
 describe('BodyRig', async () => {
   const model = await loadDefaultModel();
   const kinematics = await Kinematics.load();
-  const source = toCpuSource(model);
+  const source = toModelSource(model);
 
   it('reruns FK and the corrective MLP on a pose change, not on a surface or expression change', () => {
     const rig = BodyRig.create(kinematics, source);

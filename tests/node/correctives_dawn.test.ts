@@ -3,7 +3,7 @@ import { create, globals } from 'webgpu';
 import { uploadBuffer } from '../../src/gpu/ComputeKernel';
 import { CorrectivePass } from '../../src/gpu/CorrectivePass';
 import { requestGpuDevice } from '../../src/gpu/requestGpuDevice';
-import type { CorrectiveSet } from '../../src/model/cpu/CpuEvaluator';
+import type { CorrectiveSet } from '../../src/model/ModelSource';
 import { readFloats } from '../support/gpuReadback';
 import { makeRandom } from '../support/syntheticSkin';
 

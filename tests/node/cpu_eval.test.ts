@@ -4,10 +4,11 @@
  * the rig's transforms, and area-weighted quad normals; plus the decoupling of surface and skeleton.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
+import { CpuEvaluator } from '../../src/kinematics/CpuEvaluator';
 import { Kinematics } from '../../src/kinematics/Kinematics';
-import { CpuEvaluator, type CpuModelSource } from '../../src/model/cpu/CpuEvaluator';
-import { toCpuSource } from '../../src/model/cpu/cpuModelSource';
 import { LEVEL_NAMES } from '../../src/model/lod';
+import type { ModelSource } from '../../src/model/ModelSource';
+import { toModelSource } from '../../src/model/toModelSource';
 import { loadDefaultModel, maxDiff } from './kinematicsModel';
 
 function lbs(rest: Float32Array, joints: Uint8Array, weights: Float32Array, g: Float32Array): Float64Array {
@@ -45,11 +46,11 @@ function quadNormals(p: ArrayLike<number>, quads: Uint32Array): Float64Array {
 
 describe('CPU reference evaluator on the default model', () => {
   let k: Kinematics;
-  let source: CpuModelSource;
+  let source: ModelSource;
   beforeAll(async () => {
     k = await Kinematics.load();
     // The stage checks use angles beyond the model's joint limits (tested in learned_correctives.test.ts).
-    source = { ...toCpuSource(await loadDefaultModel()), rotationMin: undefined, rotationMax: undefined };
+    source = { ...toModelSource(await loadDefaultModel()), rotationMin: undefined, rotationMax: undefined };
   });
 
   it('gives the template at zero parameters', () => {

@@ -7,7 +7,7 @@
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { ErrorCode, Kinematics } from '../../src/kinematics/Kinematics';
-import type { SkeletonDescription } from '../../src/kinematics/Rig';
+import type { SkeletonDescription } from '../../src/model/ModelSource';
 import { codeOf } from './kinematicsModel';
 
 /**

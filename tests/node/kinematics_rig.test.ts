@@ -4,11 +4,12 @@
  * f32 interface (the exact checks of every column are in `cargo test`).
  */
 import { beforeAll, describe, expect, it } from 'vitest';
+import { CpuEvaluator } from '../../src/kinematics/CpuEvaluator';
 import { ErrorCode, Kinematics } from '../../src/kinematics/Kinematics';
-import type { Rig, SkeletonDescription } from '../../src/kinematics/Rig';
+import type { Rig } from '../../src/kinematics/Rig';
 import type { AtlasModel } from '../../src/model/AtlasModel';
-import { CpuEvaluator } from '../../src/model/cpu/CpuEvaluator';
-import { toCpuSource } from '../../src/model/cpu/cpuModelSource';
+import type { SkeletonDescription } from '../../src/model/ModelSource';
+import { toModelSource } from '../../src/model/toModelSource';
 import { codeOf, loadDefaultModel } from './kinematicsModel';
 
 describe('Rig and KeypointEvaluator wrappers', () => {
@@ -18,7 +19,7 @@ describe('Rig and KeypointEvaluator wrappers', () => {
   beforeAll(async () => {
     k = await Kinematics.load();
     model = await loadDefaultModel();
-    skeleton = toCpuSource(model).skeleton;
+    skeleton = toModelSource(model).skeleton;
   });
 
   it('sizes the rig from the description and starts at the template', () => {
@@ -110,7 +111,7 @@ describe('Rig and KeypointEvaluator wrappers', () => {
   });
 
   it('differentiates keypoints on joints and skinned vertices within 7e-5 of central differences in f32', () => {
-    const evaluator = CpuEvaluator.create(k, toCpuSource(model), 'base');
+    const evaluator = CpuEvaluator.create(k, toModelSource(model), 'base');
     const rig: Rig = evaluator.rig;
     for (let i = 0; i < rig.rotations.length; i++) rig.rotations[i] = 0.3 * Math.sin(i);
     evaluator.setParams({ identity: { shape: [1, -0.5, 0.3] }, skeleton: { coefficients: [0.5, -0.3] } });

@@ -7,10 +7,10 @@
 import { createHash } from 'node:crypto';
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
+import { CpuEvaluator } from '../../src/kinematics/CpuEvaluator';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import type { AtlasModel } from '../../src/model/AtlasModel';
-import { CpuEvaluator } from '../../src/model/cpu/CpuEvaluator';
-import { toCpuSource } from '../../src/model/cpu/cpuModelSource';
+import { toModelSource } from '../../src/model/toModelSource';
 import { loadDefaultModel, MODEL_JSON, maxDiff } from './kinematicsModel';
 
 // ATLAS_TEST_FORWARD_JSON: a forward fixture made from the scratch model ATLAS_TEST_MODEL_JSON names,
@@ -67,7 +67,7 @@ describe('wasm core vs tests/fixtures/model/forward.json', () => {
     model = await loadDefaultModel();
     kinematics = await Kinematics.load();
     // The reference applies no limits, and the fixture's random attributes may leave the slider ranges.
-    const source = { ...toCpuSource(model), attributeMin: undefined, attributeMax: undefined };
+    const source = { ...toModelSource(model), attributeMin: undefined, attributeMax: undefined };
     evaluator = CpuEvaluator.create(kinematics, source, 'base');
   });
 

@@ -6,11 +6,12 @@
  */
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
+import { CpuEvaluator } from '../../src/kinematics/CpuEvaluator';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import type { AtlasModel } from '../../src/model/AtlasModel';
-import { type CorrectiveSet, CpuEvaluator } from '../../src/model/cpu/CpuEvaluator';
-import { toCpuSource } from '../../src/model/cpu/cpuModelSource';
 import { loadModel } from '../../src/model/loadModel';
+import type { CorrectiveSet } from '../../src/model/ModelSource';
+import { toModelSource } from '../../src/model/toModelSource';
 import { DEFAULT_MODEL_JSON, diskReader, editJson } from '../support/modelFiles';
 import { loadDefaultModel, maxDiff } from './kinematicsModel';
 
@@ -62,7 +63,7 @@ describe('learned parts in the loader and the CPU evaluator', () => {
   });
 
   it('applies the model file correctives like the numpy reference (offsets 8e-7 m, vertices 1.2e-6 m)', () => {
-    const source = toCpuSource(model);
+    const source = toModelSource(model);
     expect(source.correctives?.sizes.groupCount).toBeGreaterThan(0);
     const body = CpuEvaluator.create(kinematics, source, 'base');
     const template = model.template;
@@ -82,14 +83,14 @@ describe('learned parts in the loader and the CPU evaluator', () => {
   });
 
   it('moves exactly the vertices in a joint’s mask and gives every other vertex exactly zero', () => {
-    const all = toCpuSource(model).correctives as CorrectiveSet;
+    const all = toModelSource(model).correctives as CorrectiveSet;
     const names = model.meta.joints.map((j) => j.name);
     const joints = model.meta.learned.poseCorrectives?.joints ?? [];
     for (const name of ['lowerarm01.L', 'lowerleg01.R', 'spine03', 'finger2-2.L']) {
       const g = joints.indexOf(names.indexOf(name));
       expect(g, name).toBeGreaterThanOrEqual(0);
       const single = oneGroup(all, g);
-      const body = CpuEvaluator.create(kinematics, { ...toCpuSource(model), correctives: single }, 'base');
+      const body = CpuEvaluator.create(kinematics, { ...toModelSource(model), correctives: single }, 'base');
       body.setParams({ pose: { rotations: fixture.cases[0].rotations.flat() } });
       body.evaluate();
       const rest = body.meshes[0].restVertices;
@@ -106,7 +107,7 @@ describe('learned parts in the loader and the CPU evaluator', () => {
   });
 
   it('passes the joint limits to the rig, which clamps out-of-range angles', () => {
-    const source = toCpuSource(model);
+    const source = toModelSource(model);
     const body = CpuEvaluator.create(kinematics, source, 'base');
     const elbow = model.meta.joints.findIndex((j) => j.name === 'lowerarm01.L');
     expect(Array.from(body.rig.rotationMax.subarray(elbow * 3, elbow * 3 + 3))).toEqual(

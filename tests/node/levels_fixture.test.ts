@@ -8,9 +8,9 @@ import { createHash } from 'node:crypto';
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { sortInfluences } from '../../src/gpu/SkinningPass';
-import { toCpuSource } from '../../src/model/cpu/cpuModelSource';
 import { loadModel } from '../../src/model/loadModel';
 import { buildDetailLevels } from '../../src/model/lod';
+import { toModelSource } from '../../src/model/toModelSource';
 import { buildVertexFaces } from '../../src/model/topology';
 import { DEFAULT_MODEL_JSON, diskReader } from '../support/modelFiles';
 
@@ -38,7 +38,7 @@ const sha = (a: Uint32Array | Uint8Array) =>
 describe('level data shared with the Python GPU benchmark', () => {
   it('builds the same render vertices, topology and sorted skin weights at base and high', async () => {
     const model = await loadModel(DEFAULT_MODEL_JSON, { read: diskReader(), graphs: false });
-    const source = toCpuSource(model);
+    const source = toModelSource(model);
     const levels = buildDetailLevels(source.baseMesh, source.influences, 'high');
     expect(levels.map((l) => l.name)).toEqual(fixture.levels.map((l) => l.name));
     levels.forEach((level, i) => {

@@ -6,8 +6,8 @@
  */
 import { describe, expect, it } from 'vitest';
 import type { AtlasModel } from '../../src/model/AtlasModel';
-import { toCpuSource } from '../../src/model/cpu/cpuModelSource';
 import { loadModel } from '../../src/model/loadModel';
+import { toModelSource } from '../../src/model/toModelSource';
 import { DEFAULT_MODEL_JSON, diskReader } from '../support/modelFiles';
 
 const MODEL_JSON = process.env.ATLAS_TEST_MODEL_JSON
@@ -56,7 +56,7 @@ describe('bone-length entries in the model file', () => {
     expect(spread.map((n) => n.replace(/\.[LR]$/, '')).sort()).toEqual([...TWISTS, ...TWISTS].sort());
     expect(Le).toBe(60 + 8);
     expect(Math.max(...joints)).toBeLessThan(J);
-    const s = toCpuSource(m).skeleton;
+    const s = toModelSource(m).skeleton;
     expect([s.lengthStart.length, s.lengthJoints.length, s.lengthDirections.length]).toEqual([A + 1, Le, 3 * Le]);
   });
 

@@ -9,11 +9,11 @@
  */
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
-import type { SubdivisionStencil } from '../../src/gpu/SubdivisionPass';
 import { catmullClarkStep } from '../../src/model/catmullClark';
 import { loadModel } from '../../src/model/loadModel';
 import { buildDetailLevels, type DetailLevel } from '../../src/model/lod';
-import { toGpuSource } from '../../src/model/toGpuSource';
+import type { SubdivisionStencil } from '../../src/model/meshData';
+import { toMeshSource } from '../../src/model/toModelSource';
 import { DEFAULT_MODEL_JSON, diskReader } from '../support/modelFiles';
 import { maxDiff } from './kinematicsModel';
 
@@ -113,7 +113,7 @@ describe('the template levels against the Python reference (subdivision.json)', 
   let template: Float32Array;
   beforeAll(async () => {
     const model = await loadModel(DEFAULT_MODEL_JSON, { read: diskReader(), graphs: false });
-    const source = toGpuSource(model);
+    const source = toMeshSource(model);
     template = model.template;
     levels = buildDetailLevels(source.baseMesh, source.influences, 'ultra');
   });

@@ -1,12 +1,12 @@
 import { BodyEvaluator } from '../../src/gpu/BodyEvaluator';
 import { BodyModelGpu } from '../../src/gpu/BodyModelGpu';
 import { BodyRig } from '../../src/kinematics/BodyRig';
+import { CpuEvaluator } from '../../src/kinematics/CpuEvaluator';
 import type { Kinematics } from '../../src/kinematics/Kinematics';
 import type { AtlasModel } from '../../src/model/AtlasModel';
 import { BodyParameters } from '../../src/model/BodyParameters';
-import { CpuEvaluator } from '../../src/model/cpu/CpuEvaluator';
-import { toCpuSource } from '../../src/model/cpu/cpuModelSource';
 import type { LevelName } from '../../src/model/lod';
+import { toModelSource } from '../../src/model/toModelSource';
 import { readFloats } from './gpuReadback';
 import { referenceQuadNormals } from './meshFixtures';
 import { makeRandom } from './syntheticSkin';
@@ -39,7 +39,7 @@ export async function compareGpuWithCpu(
   level: LevelName,
   seed: number,
 ): Promise<GpuCpuDifference> {
-  const source = toCpuSource(model);
+  const source = toModelSource(model);
   const params = new BodyParameters(model.meta);
   const rnd = makeRandom(seed);
   const uniform = (lo: number, hi: number) => lo + (hi - lo) * rnd();

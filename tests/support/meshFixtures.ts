@@ -1,4 +1,4 @@
-import type { SubdivisionStencil } from '../../src/gpu/SubdivisionPass';
+import type { SubdivisionStencil } from '../../src/model/meshData';
 import { makeRandom } from './syntheticSkin';
 
 /** A random sparse stencil of `rows` × `cols` with 1..9 entries per row. */

@@ -1,6 +1,6 @@
 import type { BodyEvaluator } from '../../src/gpu/BodyEvaluator';
-import type { GpuModelSource } from '../../src/gpu/BodyModelGpu';
 import { buildDetailLevels, LEVEL_NAMES, type LevelName } from '../../src/model/lod';
+import type { MeshSource } from '../../src/model/ModelSource';
 import { readFloats } from './gpuReadback';
 import { referenceQuadNormals, referenceSubdivide } from './meshFixtures';
 import { referenceSkin } from './syntheticSkin';
@@ -16,7 +16,7 @@ export interface DrawnBody {
  * shapes, subdivision by each level's stencil, 8-influence LBS, area-weighted quad normals.
  */
 export function referenceBody(
-  source: GpuModelSource,
+  source: MeshSource,
   level: LevelName,
   surface: Float32Array,
   expressions: Float32Array,

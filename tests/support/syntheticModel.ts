@@ -1,5 +1,5 @@
-import type { GpuModelSource } from '../../src/gpu/BodyModelGpu';
 import { catmullClarkStep, type QuadMesh } from '../../src/model/catmullClark';
+import type { MeshSource } from '../../src/model/ModelSource';
 import { makeRandom } from './syntheticSkin';
 
 /** A closed quad mesh: a cube refined `steps` times, with one uv per corner. */
@@ -31,7 +31,7 @@ export function makeClosedMesh(steps: number): { mesh: QuadMesh; positions: Floa
 }
 
 /** A small random model on a closed mesh: 6 surface and 3 expression components, 5 joints. */
-export function makeSyntheticModel(seed: number): GpuModelSource {
+export function makeSyntheticModel(seed: number): MeshSource {
   const rnd = makeRandom(seed);
   const { mesh, positions } = makeClosedMesh(2);
   const V = mesh.vertexCount;

@@ -1,82 +1,10 @@
-import type { GpuModelSource } from '../../gpu/BodyModelGpu';
-import { createLimitedRig } from '../../kinematics/BodyRig';
-import type { CorrectiveSizes, CpuMesh } from '../../kinematics/CpuMesh';
-import type { Kinematics } from '../../kinematics/Kinematics';
-import type { Rig, SkeletonDescription } from '../../kinematics/Rig';
-import { buildDetailLevels, type DetailLevel, type LevelName } from '../lod';
-
-/**
- * Sparse non-linear pose correctives in the crate's layout (docs/kinematics.md, "Pose correctives"):
- * G groups, hidden width H, output width C, Σn_g neighbour and ΣV_g vertex entries.
- */
-export interface CorrectiveSet {
-  /** The five sizes. */
-  sizes: CorrectiveSizes;
-  /** Hidden layer activation. */
-  activation: 'relu' | 'tanh';
-  /** `[G+1]` start of each group's neighbours in `groupJoints`. */
-  groupJointStart: Uint32Array;
-  /** `[Σn_g]` neighbour joints. */
-  groupJoints: Uint32Array;
-  /** `[Σ H·6·n_g]` group g's `[H, 6·n_g]` row-major block at `H·6·groupJointStart[g]`. */
-  w1: Float32Array;
-  /** `[G,H]` */
-  b1: Float32Array;
-  /** `[G,C,H]` */
-  w2: Float32Array;
-  /** `[G,C]` */
-  b2: Float32Array;
-  /** `[G+1]` start of each group's vertices in `groupVertices`. */
-  groupVertexStart: Uint32Array;
-  /** `[ΣV_g]` the vertices each group moves. */
-  groupVertices: Uint32Array;
-  /** `[ΣV_g,3,C]` P_j with the mask φ(A_j) folded in. */
-  p: Float32Array;
-}
-
-/** What the CPU evaluator needs of a model: the GPU path's source plus the skeleton. */
-export interface CpuModelSource extends GpuModelSource {
-  /** Template skeleton, attributes and skeleton PCA. */
-  skeleton: SkeletonDescription;
-  /** `[A]` lower attribute limits (the model's `skeletalAttributes[].min`); unlimited when absent. */
-  attributeMin?: Float32Array;
-  /** `[A]` upper attribute limits. */
-  attributeMax?: Float32Array;
-  /** `[J,3]` lower rotation limits, radians (the model's `learned.jointLimits`); unlimited when absent. */
-  rotationMin?: Float32Array;
-  /** `[J,3]` upper rotation limits. */
-  rotationMax?: Float32Array;
-  /** Pose correctives added to the base level's X̃; none when absent. */
-  correctives?: CorrectiveSet;
-}
-
-/** The arrays of a {@link CorrectiveSet}, in the crate's buffer order. */
-export const CORRECTIVE_ARRAYS = [
-  'groupJointStart',
-  'groupJoints',
-  'w1',
-  'b1',
-  'w2',
-  'b2',
-  'groupVertexStart',
-  'groupVertices',
-  'p',
-] as const;
-
-/**
- * One body's parameters, grouped as MHR groups them. Arrays may be shorter than the model's sizes
- * (the rest are zero); omitted groups keep their previous values.
- */
-export interface BodyParams {
-  /** Surface: `shape` `[≤S]` β^s. */
-  identity?: { shape?: ArrayLike<number> };
-  /** Skeleton: `coefficients` `[≤K]` β^k (PCA), `attributes` `[≤A]` δℓ (direct offsets). */
-  skeleton?: { coefficients?: ArrayLike<number>; attributes?: ArrayLike<number> };
-  /** Pose: `rotations` `[≤J,3]` XYZ Euler radians, `translation` `[3]` metres. */
-  pose?: { rotations?: ArrayLike<number>; translation?: ArrayLike<number> };
-  /** Expression: `[≤E]` β^f. */
-  expression?: ArrayLike<number>;
-}
+import type { BodyParams } from '../model/BodyParameters';
+import { buildDetailLevels, type DetailLevel, type LevelName } from '../model/lod';
+import { CORRECTIVE_ARRAYS, type ModelSource } from '../model/ModelSource';
+import { createLimitedRig } from './BodyRig';
+import type { CpuMesh } from './CpuMesh';
+import type { Kinematics } from './Kinematics';
+import type { Rig } from './Rig';
 
 function assign(target: Float32Array, values: ArrayLike<number> | undefined, what: string): void {
   if (!values) return;
@@ -110,7 +38,7 @@ export class CpuEvaluator {
    * Copies the model into wasm memory for levels base .. `levelName`.
    * @throws KinematicsError or Error for inconsistent model data
    */
-  static create(kinematics: Kinematics, source: CpuModelSource, levelName: LevelName = 'base'): CpuEvaluator {
+  static create(kinematics: Kinematics, source: ModelSource, levelName: LevelName = 'base'): CpuEvaluator {
     const V = source.template.length / 3;
     const rows = source.surface.rows;
     if (rows.length !== V || rows.some((r, i) => r !== i)) {

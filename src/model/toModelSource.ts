@@ -1,8 +1,39 @@
-import type { AtlasModel } from '../AtlasModel';
-import { toGpuSource } from '../toGpuSource';
-import type { CorrectiveSet, CpuModelSource } from './CpuEvaluator';
+import type { AtlasModel } from './AtlasModel';
+import type { CorrectiveSet, MeshSource, ModelSource } from './ModelSource';
 
-/** The model's pose correctives in the evaluator's layout, or undefined when it has none. */
+/** The mesh stages' view of a loaded model (no copies except the 16→8-bit joint indices). */
+export function toMeshSource(model: AtlasModel): MeshSource {
+  const { V, J, S, E, Ve } = model.counts;
+  const skinIndices = model.tensor('skin.indices');
+  // WGSL reads joint indices as bytes; the loader has checked they are below J ≤ 256.
+  const joints = Uint8Array.from(skinIndices);
+  const all = new Uint32Array(V);
+  for (let i = 0; i < V; i++) all[i] = i;
+  return {
+    jointCount: J,
+    template: model.template,
+    surface: { basis: model.f32('shape.basis'), rows: all, componentCount: S },
+    expressions:
+      E > 0 && Ve > 0
+        ? {
+            basis: model.f32('expression.basis'),
+            rows: model.tensor('expression.vertexIndices') as Uint32Array,
+            componentCount: E,
+          }
+        : null,
+    baseMesh: {
+      vertexCount: V,
+      quads: model.faces,
+      uvQuads: model.tensor('mesh.faceUvs') as Uint32Array,
+      uvs: model.f32('mesh.uvs'),
+    },
+    influences: { joints, weights: model.f32('skin.weights'), jointCount: J },
+    parts: model.meta.mesh.parts,
+    correctives: correctivesOf(model),
+  };
+}
+
+/** The model's pose correctives in the evaluators' layout, or undefined when it has none. */
 export function correctivesOf(model: AtlasModel): CorrectiveSet | undefined {
   const pc = model.meta.learned.poseCorrectives;
   if (!pc) return undefined;
@@ -30,16 +61,17 @@ export function correctivesOf(model: AtlasModel): CorrectiveSet | undefined {
 }
 
 /**
- * The CPU evaluator's view of a loaded model: the GPU path's source (same arrays, no copies) plus the
+ * The evaluators' view of a loaded model: the mesh stages' source (same arrays, no copies) plus the
  * skeleton (`skeleton.parents`/`restRotations`/`restOffsets`/`basis`, `attributes.joint`, the length
- * entries `attributes.lengthStart`/`lengthJoints`/`lengthDirections`, kinds from `skeletalAttributes[].kind`), the attributes' slider ranges as their limits, and where the
- * model has them its joint limits (`learned.jointLimits`) and pose correctives (`learned.poseCorrectives`).
+ * entries `attributes.lengthStart`/`lengthJoints`/`lengthDirections`, kinds from
+ * `skeletalAttributes[].kind`), the attributes' slider ranges as their limits, and where the model has
+ * them its joint limits (`learned.jointLimits`) and pose correctives (`learned.poseCorrectives`).
  */
-export function toCpuSource(model: AtlasModel): CpuModelSource {
+export function toModelSource(model: AtlasModel): ModelSource {
   const attrs = model.meta.skeletalAttributes;
   const limits = model.meta.learned.jointLimits;
   return {
-    ...toGpuSource(model),
+    ...toMeshSource(model),
     skeleton: {
       parents: model.tensor('skeleton.parents') as Int32Array,
       restRotations: model.f32('skeleton.restRotations'),
@@ -55,6 +87,5 @@ export function toCpuSource(model: AtlasModel): CpuModelSource {
     attributeMax: Float32Array.from(attrs, (a) => a.max),
     rotationMin: limits ? model.f32(limits.lower) : undefined,
     rotationMax: limits ? model.f32(limits.upper) : undefined,
-    correctives: correctivesOf(model),
   };
 }
