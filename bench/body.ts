@@ -11,6 +11,7 @@ import { Kinematics } from '../src/kinematics/Kinematics';
 import type { AtlasModel } from '../src/model/AtlasModel';
 import { loadModel } from '../src/model/loadModel';
 import { LEVEL_NAMES, type LevelName } from '../src/model/lod';
+import type { ModelSource } from '../src/model/ModelSource';
 import { toModelSource } from '../src/model/toModelSource';
 import { Body } from '../src/scene/Body';
 import { compareGpuWithCpu } from '../tests/support/compareGpuCpu';
@@ -88,7 +89,7 @@ function randomizePose(body: Body, rnd: () => number): void {
 function randomizeAll(body: Body, rnd: () => number): void {
   const p = body.params;
   p.setParams({
-    identity: { shape: Array.from(p.surface, () => rnd() * 2 - 1) },
+    surface: Array.from(p.surface, () => rnd() * 2 - 1),
     expression: Array.from(p.expression, () => rnd()),
   });
   randomizePose(body, rnd);
@@ -103,12 +104,12 @@ export async function benchBody(device: GPUDevice, frames: number): Promise<Benc
   const model: AtlasModel = await loadModel(new URL('/models/default/model.json', location.href));
   const kinematics = await Kinematics.load();
   const source = toModelSource(model);
-  let gpuModel: BodyModelGpu | null = null;
+  let gpuModel: BodyModelGpu<ModelSource> | null = null;
   const sharedBytes = await countBufferBytes(device, () => {
     gpuModel = new BodyModelGpu(device, source);
   });
   if (!gpuModel) throw new Error('no GPU model');
-  const shared: BodyModelGpu = gpuModel;
+  const shared: BodyModelGpu<ModelSource> = gpuModel;
   const rnd = makeRandom(7);
   const rows: BenchRow[] = [];
   const facts: BenchFact[] = [
@@ -123,7 +124,14 @@ export async function benchBody(device: GPUDevice, frames: number): Promise<Benc
     });
     let body: Body | null = null;
     const bodyBytes = await countBufferBytes(device, () => {
-      body = Body.createGpu(model, shared, source, s.renderer, kinematics, material, level as LevelName);
+      body = Body.createGpu({
+        model,
+        gpuModel: shared,
+        renderer: s.renderer,
+        kinematics,
+        material,
+        level: level as LevelName,
+      });
       s.scene.add(body);
       s.pipeline.render(s.scene, s.camera);
     });
@@ -153,7 +161,7 @@ export async function benchBody(device: GPUDevice, frames: number): Promise<Benc
   }
   const many: Body[] = [];
   for (let i = 0; i < 10; i++) {
-    const b = Body.createGpu(model, shared, source, s.renderer, kinematics, material, 'high');
+    const b = Body.createGpu({ model, gpuModel: shared, renderer: s.renderer, kinematics, material, level: 'high' });
     b.position.x = (i - 4.5) * 0.7;
     s.scene.add(b);
     many.push(b);

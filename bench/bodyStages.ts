@@ -192,7 +192,7 @@ export async function benchBodyStages(device: GPUDevice, frames: number): Promis
   const material = new MeshStandardNodeMaterial({ color: 0xd8a48f, roughness: 0.6 });
   rows.push(
     ...(await drawTimes(device, frames, shared, (renderer, level) =>
-      Body.createGpu(model, shared, source, renderer, kinematics, material, level),
+      Body.createGpu({ model, gpuModel: shared, renderer, kinematics, material, level }),
     )),
   );
   shared.destroy();

@@ -90,7 +90,7 @@ export async function benchKinematics(): Promise<BenchSuite> {
     const e = CpuEvaluator.create(app, source, level);
     // Every component non-zero, as in the goal: 64 surface components, all expressions.
     e.setParams({
-      identity: { shape: Float32Array.from({ length: 64 }, (_, i) => Math.sin(i + 1)) },
+      surface: Float32Array.from({ length: 64 }, (_, i) => Math.sin(i + 1)),
       expression: new Float32Array(source.expressions?.componentCount ?? 0).fill(0.3),
       pose: { rotations: Float32Array.from({ length: e.rig.jointCount * 3 }, (_, i) => 0.3 * Math.sin(i)) },
     });

@@ -20,11 +20,22 @@ export function createLimitedRig(kinematics: Kinematics, source: RigSource): Rig
   return rig;
 }
 
+/** What a {@link BodyRig.sync} changed. */
+export interface RigChanges {
+  /** The skinning transforms G (and joints, attributes): after a skeleton, pose or translation edit. */
+  transforms: boolean;
+  /** The correctives' MLP outputs h: after a pose edit, where the model has correctives. */
+  correctives: boolean;
+}
+
+const UNCHANGED: RigChanges = Object.freeze({ transforms: false, correctives: false });
+
 /**
- * A body's wasm rig, kept in step with its {@link BodyParameters}: {@link BodyRig.sync} reruns forward
- * kinematics only when the skeleton or pose changed. Out-of-range values are clamped (the rig's
- * default policy), so the skinning transforms always come from values inside the limits. Where the
- * model has pose correctives, each sync also runs their MLP stage on the new pose features.
+ * A body's wasm rig, kept in step with its {@link BodyParameters}: {@link BodyRig.sync} copies the
+ * groups that changed (skeleton, pose, translation) and reruns forward kinematics; the correctives'
+ * MLP, which reads only the pose features, reruns only after a pose edit. Out-of-range values are
+ * clamped (the rig's default policy), so the skinning transforms always come from values inside the
+ * limits.
  */
 export class BodyRig {
   /** The wasm rig: read `skinningTransforms`, `jointPositions`, `attributes` after a sync. */
@@ -32,7 +43,7 @@ export class BodyRig {
   /** `[J,3]` joint positions of the template skeleton (zero parameters), metres. */
   readonly restJointPositions: Float32Array;
   private readonly mlp: CorrectiveMlp | null;
-  private revision = -1;
+  private readonly seen = { skeleton: -1, pose: -1, translation: -1 };
   private clampedCount = 0;
 
   private constructor(rig: Rig, mlp: CorrectiveMlp | null) {
@@ -55,7 +66,7 @@ export class BodyRig {
     return new BodyRig(rig, mlp);
   }
 
-  /** `[G,C]` the correctives' MLP outputs h at the last sync, or `null` where the model has none. */
+  /** `[G,C]` the correctives' MLP outputs h at the last pose sync, or `null` where the model has none. */
   get correctiveOutputs(): Float32Array | null {
     return this.mlp ? this.mlp.outputs : null;
   }
@@ -66,21 +77,31 @@ export class BodyRig {
   }
 
   /**
-   * Copies skeleton and pose from `params` and updates the rig, when they changed since the last sync.
-   * @returns whether the rig's outputs changed
+   * Copies the skeleton, pose and translation groups that changed since the last sync into the rig and
+   * updates it; runs the correctives' MLP when the pose changed.
+   * @returns what changed
    * @throws KinematicsError where the rig rejects the values; its outputs then keep the last good pose
    */
-  sync(params: BodyParameters): boolean {
-    if (params.revisions.rig === this.revision) return false;
+  sync(params: BodyParameters): RigChanges {
+    const rev = params.revisions;
+    const seen = this.seen;
+    const skeleton = rev.skeleton !== seen.skeleton;
+    const pose = rev.pose !== seen.pose;
+    const translation = rev.translation !== seen.translation;
+    if (!skeleton && !pose && !translation) return UNCHANGED;
     const r = this.rig;
-    r.skeletonCoefficients.set(params.skeleton);
-    r.attributeOffsets.set(params.attributes);
-    r.rotations.set(params.rotations);
-    r.translation.set(params.translation);
+    if (skeleton) {
+      r.skeletonCoefficients.set(params.skeleton);
+      r.attributeOffsets.set(params.attributeOffsets);
+    }
+    if (pose) r.rotations.set(params.rotations);
+    if (translation) r.translation.set(params.translation);
     this.clampedCount = r.update();
-    this.mlp?.evaluate(r);
-    this.revision = params.revisions.rig;
-    return true;
+    if (pose) this.mlp?.evaluate(r);
+    seen.skeleton = rev.skeleton;
+    seen.pose = rev.pose;
+    seen.translation = rev.translation;
+    return { transforms: true, correctives: pose && this.mlp !== null };
   }
 
   /** Frees the wasm rig and corrective MLP. */

@@ -99,23 +99,29 @@ export class CpuEvaluator {
   /** Writes the given parameter groups into the wasm inputs (see {@link BodyParams}). */
   setParams(p: BodyParams): void {
     const base = this.meshes[0];
-    assign(base.shapeCoefficients, p.identity?.shape, 'surface coefficients');
+    assign(base.shapeCoefficients, p.surface, 'surface coefficients');
     assign(base.expressionCoefficients, p.expression, 'expression coefficients');
     assign(this.rig.skeletonCoefficients, p.skeleton?.coefficients, 'skeleton coefficients');
-    assign(this.rig.attributeOffsets, p.skeleton?.attributes, 'attribute offsets');
+    assign(this.rig.attributeOffsets, p.skeleton?.attributeOffsets, 'attribute offsets');
     assign(this.rig.rotations, p.pose?.rotations, 'rotation angles');
     assign(this.rig.translation, p.pose?.translation, 'translation components');
   }
 
   /**
    * FK, then every level in order: the base blends (and only passes X̃ on when finer levels follow),
-   * finer levels subdivide, the top one skins and computes normals.
+   * finer levels subdivide, the top one skins and computes normals. With `rest: false` the levels keep
+   * X̃ as the last evaluation left it and only the top one skins: right after an edit of the skeleton
+   * or the translation alone, which X̃ does not read.
    * @returns values clamped to their limits
    * @throws KinematicsError on NaN/∞ parameters; outputs then keep their previous values
    */
-  evaluate(): number {
+  evaluate(stages: { rest?: boolean } = {}): number {
     const clamped = this.rig.update();
     const top = this.meshes.length - 1;
+    if (stages.rest === false) {
+      this.meshes[top].evaluate(this.rig, { source: top > 0 ? this.meshes[top - 1] : undefined, keepRest: true });
+      return clamped;
+    }
     this.meshes.forEach((mesh, l) => {
       mesh.evaluate(this.rig, { source: l > 0 ? this.meshes[l - 1] : undefined, skin: l === top });
     });

@@ -27,6 +27,11 @@ export interface EvaluateOptions {
   skin?: boolean;
   /** Compute normals of the posed mesh (default true; needs `skin`). */
   normals?: boolean;
+  /**
+   * Keep X̃ as the last evaluation left it (default false): after an edit of the skeleton or the
+   * translation only, which X̃ does not read, skinning and normals are all that need to rerun.
+   */
+  keepRest?: boolean;
 }
 
 type View = Float32Array | Uint32Array | Uint8Array;
@@ -169,7 +174,7 @@ export class CpuMesh {
    */
   evaluate(rig: Rig, options: EvaluateOptions = {}): void {
     const skin = options.skin ?? true;
-    const flags = (skin ? 1 : 0) | (skin && (options.normals ?? true) ? 2 : 0);
+    const flags = (skin ? 1 : 0) | (skin && (options.normals ?? true) ? 2 : 0) | (options.keepRest ? 4 : 0);
     const source = options.source ? options.source.live() : 0;
     check('CpuMesh.evaluate', this.exports.atlas_mesh_evaluate(this.live(), rig.live(), source, flags));
   }

@@ -5,10 +5,10 @@ import type { ModelMeta } from './modelMeta';
  * (the rest are zero); omitted groups keep their previous values.
  */
 export interface BodyParams {
-  /** Surface: `shape` `[≤S]` β^s. */
-  identity?: { shape?: ArrayLike<number> };
-  /** Skeleton: `coefficients` `[≤K]` β^k (PCA), `attributes` `[≤A]` δℓ (direct offsets). */
-  skeleton?: { coefficients?: ArrayLike<number>; attributes?: ArrayLike<number> };
+  /** Surface: `[≤S]` β^s. */
+  surface?: ArrayLike<number>;
+  /** Skeleton: `coefficients` `[≤K]` β^k (PCA), `attributeOffsets` `[≤A]` δℓ (direct offsets). */
+  skeleton?: { coefficients?: ArrayLike<number>; attributeOffsets?: ArrayLike<number> };
   /** Pose: `rotations` `[≤J,3]` XYZ Euler radians, `translation` `[3]` metres. */
   pose?: { rotations?: ArrayLike<number>; translation?: ArrayLike<number> };
   /** Expression: `[≤E]` β^f. */
@@ -27,14 +27,23 @@ export class ParameterError extends Error {
   }
 }
 
-/** Which evaluation stages a change invalidates. */
+/**
+ * A counter per parameter group, bumped by every change to it, so that an evaluator reruns only the
+ * stages that read the group (ARCHITECTURE.md, "The path of an edit"): surface and expression the
+ * blend shapes and everything after them; skeleton and translation the rig and skinning; pose the rig,
+ * the correctives' MLP and everything after the blend shapes.
+ */
 export interface ParameterRevisions {
   /** Surface coefficients β^s. */
   surface: number;
   /** Expression coefficients β^f. */
   expression: number;
-  /** Skeleton (β^k, δℓ) and pose (θ, τ): everything the rig computes. */
-  rig: number;
+  /** Skeleton: PCA coefficients β^k and attribute offsets δℓ. */
+  skeleton: number;
+  /** Pose: joint rotations θ. */
+  pose: number;
+  /** Root translation τ. */
+  translation: number;
 }
 
 /** Per-group names, in the model's order. */
@@ -70,7 +79,7 @@ function finite(what: string, value: number): number {
 }
 
 /**
- * One body's parameters by name, grouped the MHR way (identity, skeleton, pose, expression), with
+ * One body's parameters by name, grouped the MHR way (surface, skeleton, pose, expression), with
  * revision counters so that evaluators redo only the stages a change reaches. Every setter checks its
  * input and throws {@link ParameterError} before changing anything: a NaN slider never reaches the
  * body. Skeletal attributes outside their `[min, max]` are clamped by the rig (docs/kinematics.md).
@@ -82,8 +91,8 @@ export class BodyParameters {
   readonly surface: Float32Array;
   /** `[K]` skeleton PCA coefficients β^k. */
   readonly skeleton: Float32Array;
-  /** `[A]` direct attribute offsets δℓ. */
-  readonly attributes: Float32Array;
+  /** `[A]` attribute offsets δℓ (ℓ = μ + Kβ^k + δℓ, clamped; the rig's `attributes`). */
+  readonly attributeOffsets: Float32Array;
   /** `[E]` expression coefficients β^f. */
   readonly expression: Float32Array;
   /** `[J,3]` XYZ Euler angles θ per joint, radians. */
@@ -91,7 +100,7 @@ export class BodyParameters {
   /** `[3]` root translation τ, metres. */
   readonly translation = new Float32Array(3);
   /** Bumped by every change, per stage. */
-  readonly revisions: ParameterRevisions = { surface: 0, expression: 0, rig: 0 };
+  readonly revisions: ParameterRevisions = { surface: 0, expression: 0, skeleton: 0, pose: 0, translation: 0 };
   private readonly index: Record<keyof ParameterNames, (key: string | number) => number>;
 
   /** Zero parameters (the template) for the model that `meta` describes. */
@@ -106,7 +115,7 @@ export class BodyParameters {
     };
     this.surface = new Float32Array(meta.shapeComponents);
     this.skeleton = new Float32Array(meta.skeletonComponents);
-    this.attributes = new Float32Array(meta.skeletalAttributes.length);
+    this.attributeOffsets = new Float32Array(meta.skeletalAttributes.length);
     this.expression = new Float32Array(meta.expressions.length);
     this.rotations = new Float32Array(meta.joints.length * 3);
     this.index = {
@@ -129,14 +138,14 @@ export class BodyParameters {
   setSkeleton(key: string | number, value: number): void {
     const i = this.index.skeleton(key);
     this.skeleton[i] = finite(`skeleton component ${this.names.skeleton[i]}`, value);
-    this.revisions.rig++;
+    this.revisions.skeleton++;
   }
 
-  /** Sets the direct offset δℓ of the skeletal attribute `key` (name or index): log2 scale or metres. */
-  setAttribute(key: string | number, value: number): void {
+  /** Sets the offset δℓ of the skeletal attribute `key` (name or index): log2 scale or metres. */
+  setAttributeOffset(key: string | number, value: number): void {
     const i = this.index.attribute(key);
-    this.attributes[i] = finite(`attribute ${this.names.attribute[i]}`, value);
-    this.revisions.rig++;
+    this.attributeOffsets[i] = finite(`attribute ${this.names.attribute[i]}`, value);
+    this.revisions.skeleton++;
   }
 
   /** Sets expression `key` (ARKit name or index) of β^f. */
@@ -153,14 +162,14 @@ export class BodyParameters {
     if (euler.length !== 3) throw new ParameterError(what, `needs 3 angles, got ${euler.length}`);
     const v = [finite(what, euler[0]), finite(what, euler[1]), finite(what, euler[2])];
     this.rotations.set(v, j * 3);
-    this.revisions.rig++;
+    this.revisions.pose++;
   }
 
   /** Sets the root translation τ `[3]`, metres. */
   setTranslation(t: ArrayLike<number>): void {
     if (t.length !== 3) throw new ParameterError('translation', `needs 3 components, got ${t.length}`);
     this.translation.set([finite('translation', t[0]), finite('translation', t[1]), finite('translation', t[2])]);
-    this.revisions.rig++;
+    this.revisions.translation++;
   }
 
   /**
@@ -182,11 +191,11 @@ export class BodyParameters {
       for (let i = 0; i < values.length; i++) finite(`${what}[${i}]`, values[i]);
       checked.push([target, values, what, rev]);
     };
-    take(this.surface, p.identity?.shape, 'surface coefficients', 'surface');
-    take(this.skeleton, p.skeleton?.coefficients, 'skeleton coefficients', 'rig');
-    take(this.attributes, p.skeleton?.attributes, 'attribute offsets', 'rig');
-    take(this.rotations, p.pose?.rotations, 'rotations', 'rig');
-    take(this.translation, p.pose?.translation, 'translation', 'rig');
+    take(this.surface, p.surface, 'surface coefficients', 'surface');
+    take(this.skeleton, p.skeleton?.coefficients, 'skeleton coefficients', 'skeleton');
+    take(this.attributeOffsets, p.skeleton?.attributeOffsets, 'attribute offsets', 'skeleton');
+    take(this.rotations, p.pose?.rotations, 'rotations', 'pose');
+    take(this.translation, p.pose?.translation, 'translation', 'translation');
     take(this.expression, p.expression, 'expression coefficients', 'expression');
     for (const [target, values, , rev] of checked) {
       target.fill(0);
@@ -198,8 +207,8 @@ export class BodyParameters {
   /** A copy of every group, as {@link BodyParameters.setParams} takes it. */
   getParams(): Required<{ [K in keyof BodyParams]-?: NonNullable<BodyParams[K]> }> {
     return {
-      identity: { shape: Array.from(this.surface) },
-      skeleton: { coefficients: Array.from(this.skeleton), attributes: Array.from(this.attributes) },
+      surface: Array.from(this.surface),
+      skeleton: { coefficients: Array.from(this.skeleton), attributeOffsets: Array.from(this.attributeOffsets) },
       pose: { rotations: Array.from(this.rotations), translation: Array.from(this.translation) },
       expression: Array.from(this.expression),
     };
@@ -207,11 +216,15 @@ export class BodyParameters {
 
   /** Back to zero parameters: the template in its rest pose. */
   reset(): void {
-    for (const a of [this.surface, this.skeleton, this.attributes, this.expression, this.rotations, this.translation]) {
-      a.fill(0);
-    }
-    this.revisions.surface++;
-    this.revisions.expression++;
-    this.revisions.rig++;
+    const groups = [
+      this.surface,
+      this.skeleton,
+      this.attributeOffsets,
+      this.expression,
+      this.rotations,
+      this.translation,
+    ];
+    for (const a of groups) a.fill(0);
+    for (const group of Object.keys(this.revisions) as (keyof ParameterRevisions)[]) this.revisions[group]++;
   }
 }

@@ -24,10 +24,6 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
   private readonly model: BodyModelGpu;
   private readonly renderer: WebGPURenderer;
   private evaluator: BodyEvaluator;
-  private surface = new Float32Array(0);
-  private expressions = new Float32Array(0);
-  private transforms: Float32Array | null = null;
-  private correctiveOutputs: Float32Array | null = null;
   private readonly restBounds: Box3;
 
   /**
@@ -62,7 +58,10 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
     return this.model.level(this.level).level.mesh.vertexCount;
   }
 
-  /** Switches the level of detail; the shape, expression and pose carry over. */
+  /**
+   * Switches the level of detail. The new level starts from zero inputs (the template, identity
+   * transforms): set them again, as `GpuBodyBackend.setLevel` does from the body's parameters.
+   */
   setLevel(level: LevelName): void {
     if (level === this.level) return;
     const old = this.geometry;
@@ -75,25 +74,21 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
   /** Sets surface coefficients β^s `[N_s]`. */
   setSurface(coefficients: Float32Array): void {
     this.evaluator.setSurface(coefficients);
-    this.surface = coefficients.slice();
   }
 
   /** Sets expression coefficients β^f `[N_f]`. */
   setExpressions(coefficients: Float32Array): void {
     this.evaluator.setExpressions(coefficients);
-    this.expressions = coefficients.slice();
   }
 
   /** Sets skinning transforms G `[J,4,4]` column-major. */
   setSkinTransforms(transforms: Float32Array): void {
     this.evaluator.setSkinTransforms(transforms);
-    this.transforms = transforms.slice();
   }
 
   /** Sets the pose correctives' MLP outputs h `[G,C]` (ignored where the model has none). */
   setCorrectiveOutputs(h: Float32Array): void {
     this.evaluator.setCorrectiveOutputs(h);
-    this.correctiveOutputs = h.slice();
   }
 
   /**
@@ -105,20 +100,19 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
     this.geometry.boundingSphere = box.getBoundingSphere(new Sphere());
   }
 
-  /** Called at the start of every {@link BodyMesh.update}, to push pending parameter changes. */
-  beforeUpdate: (() => void) | null = null;
-
-  /** Records and submits this body's pending GPU work now (three.js calls it before drawing). */
-  update(): void {
-    this.beforeUpdate?.();
+  /** Records and submits the stages downstream of what was set since the last submit, if any. */
+  submit(): void {
     const device = this.model.device;
     const encoder = device.createCommandEncoder({ label: 'body' });
     if (this.evaluator.encode(encoder)) device.queue.submit([encoder.finish()]);
   }
 
-  /** three.js hook: the evaluation is submitted before the draw that reads it. */
+  /**
+   * three.js hook: the evaluation is submitted before the draw that reads it. A {@link Body} replaces
+   * it with its own update, which pushes parameter changes first.
+   */
   override onBeforeRender(): void {
-    this.update();
+    this.submit();
   }
 
   /** Frees this body's GPU buffers and geometry. */
@@ -130,10 +124,6 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
 
   private createEvaluator(level: LevelName): BodyEvaluator {
     const evaluator = new BodyEvaluator(this.model, level);
-    if (this.surface.length) evaluator.setSurface(this.surface);
-    if (this.expressions.length) evaluator.setExpressions(this.expressions);
-    if (this.transforms) evaluator.setSkinTransforms(this.transforms);
-    if (this.correctiveOutputs) evaluator.setCorrectiveOutputs(this.correctiveOutputs);
     const geometry = createBodyGeometry(this.model.level(level).level, level, this.model.source.parts);
     // The CPU arrays only size the attributes; their contents are never uploaded.
     const position = geometry.getAttribute('position') as BufferAttribute;

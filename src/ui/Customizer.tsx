@@ -101,8 +101,8 @@ export function Customizer({ body, attributes, onLevelChange }: CustomizerProps)
             min={a.min}
             max={a.max}
             units={a.kind === 'scale' ? 'log2' : 'm'}
-            initial={p.attributes[i]}
-            onChange={(v) => p.setAttribute(i, v)}
+            initial={p.attributeOffsets[i]}
+            onChange={(v) => p.setAttributeOffset(i, v)}
           />
         ))}
       </details>

@@ -36,8 +36,8 @@ function createBody(viewer: Viewer, model: AtlasModel, kinematics: Kinematics, m
   const source = toModelSource(model);
   const gpuModel = viewer.device ? new BodyModelGpu(viewer.device, source) : null;
   const body = gpuModel
-    ? Body.createGpu(model, gpuModel, source, viewer.renderer, kinematics, materials)
-    : Body.createCpu(model, source, kinematics, materials);
+    ? Body.createGpu({ model, gpuModel, renderer: viewer.renderer, kinematics, material: materials })
+    : Body.createCpu({ model, source, kinematics, material: materials });
   let freed = false;
   return {
     body,

@@ -21,7 +21,6 @@ describe('BodyMesh in a three.js scene', () => {
     const J = 5;
     const g = new Float32Array(J * 16);
     for (let j = 0; j < J; j++) g.set([0.5, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0.5, 0, 0.5, 0, 0, 1], j * 16);
-    body.setSkinTransforms(g);
     const scene = new Scene();
     scene.background = new Color(0x000000);
     scene.add(body);
@@ -34,7 +33,9 @@ describe('BodyMesh in a three.js scene', () => {
     renderer.setRenderTarget(target);
 
     for (const level of ['base', 'high'] as const) {
+      // A level starts from zero inputs (the body's backend pushes its parameters again).
       body.setLevel(level);
+      body.setSkinTransforms(g);
       renderer.render(scene, camera);
       const px = (await renderer.readRenderTargetPixelsAsync(target, 0, 0, SIZE, SIZE)) as Uint8Array;
       const lit = (x: number, y: number) => px[(y * SIZE + x) * 4] > 40;

@@ -99,7 +99,13 @@ class Stage {
     const isWebGpu = (renderer.backend as { isWebGPUBackend?: boolean }).isWebGPUBackend === true;
     if (isWebGpu !== (backend === 'webgpu')) throw new Error(`asked for ${backend}, got the other backend`);
     const kinematics = await Kinematics.load();
-    const body = Body.createCpu(model, toModelSource(model), kinematics, createSkinMaterial().material, level);
+    const body = Body.createCpu({
+      model,
+      source: toModelSource(model),
+      kinematics,
+      material: createSkinMaterial().material,
+      level,
+    });
     return new Stage(renderer, body, device);
   }
 

@@ -20,9 +20,9 @@ describe('BodyParameters', async () => {
   it('sets by name or index and bumps only the stage the change reaches', () => {
     const p = new BodyParameters(meta);
     const a = meta.skeletalAttributes[20];
-    p.setAttribute(a.name, 0.01);
-    expect(p.attributes[20]).toBe(Math.fround(0.01));
-    expect(p.revisions).toEqual({ surface: 0, expression: 0, rig: 1 });
+    p.setAttributeOffset(a.name, 0.01);
+    expect(p.attributeOffsets[20]).toBe(Math.fround(0.01));
+    expect(p.revisions).toEqual({ surface: 0, expression: 0, skeleton: 1, pose: 0, translation: 0 });
     p.setExpression('jawOpen', 0.5);
     expect(p.expression[meta.expressions.indexOf('jawOpen')]).toBe(0.5);
     p.setSurface(3, -1);
@@ -31,7 +31,8 @@ describe('BodyParameters', async () => {
     p.setJointRotation('lowerarm01.L', [0, 0, 1]);
     const j = meta.joints.findIndex((x) => x.name === 'lowerarm01.L');
     expect(Array.from(p.rotations.subarray(j * 3, j * 3 + 3))).toEqual([0, 0, 1]);
-    expect(p.revisions).toEqual({ surface: 2, expression: 1, rig: 2 });
+    p.setTranslation([0, 0.1, 0]);
+    expect(p.revisions).toEqual({ surface: 2, expression: 1, skeleton: 1, pose: 1, translation: 1 });
   });
 
   it('rejects NaN, infinities, unknown names and wrong lengths, and changes nothing', () => {
@@ -40,14 +41,12 @@ describe('BodyParameters', async () => {
     const before = JSON.stringify(p.getParams());
     const revisions = { ...p.revisions };
     expect(() => p.setSkeleton(0, Number.NaN)).toThrow(ParameterError);
-    expect(() => p.setAttribute('no.such.attribute', 0)).toThrow(/no such attribute/);
+    expect(() => p.setAttributeOffset('no.such.attribute', 0)).toThrow(/no such attribute/);
     expect(() => p.setExpression(52, 0)).toThrow(/no such expression/);
     expect(() => p.setJointRotation('head', [0, 1])).toThrow(/needs 3 angles/);
     expect(() => p.setTranslation([0, Number.POSITIVE_INFINITY, 0])).toThrow(/not a finite number/);
     // A bad value in the last group given must not let the earlier groups through.
-    expect(() => p.setParams({ identity: { shape: [1, 2] }, expression: [0, Number.NaN] })).toThrow(
-      /expression coefficients\[1\]/,
-    );
+    expect(() => p.setParams({ surface: [1, 2], expression: [0, Number.NaN] })).toThrow(/expression coefficients\[1\]/);
     expect(() => p.setParams({ skeleton: { coefficients: new Array(17).fill(0) } })).toThrow(/17 values/);
     expect(JSON.stringify(p.getParams())).toBe(before);
     expect(p.revisions).toEqual(revisions);
@@ -56,7 +55,7 @@ describe('BodyParameters', async () => {
   it('takes whole groups (shorter arrays zero the rest) and gives them back; reset returns to the template', () => {
     const p = new BodyParameters(meta);
     p.setSurface(10, 3);
-    p.setParams({ identity: { shape: [0.5, -0.5] }, pose: { translation: [0, 0.1, 0] } });
+    p.setParams({ surface: [0.5, -0.5], pose: { translation: [0, 0.1, 0] } });
     expect(p.surface[0]).toBe(0.5);
     expect(p.surface[10]).toBe(0);
     const copy = new BodyParameters(meta);

@@ -1,6 +1,7 @@
 /**
- * A body's rig follows its parameters: forward kinematics and the correctives' MLP stage rerun on a
- * skeleton or pose change only, never on a surface or expression change.
+ * A body's rig follows its parameters group by group: forward kinematics reruns on a skeleton, pose or
+ * translation edit, the correctives' MLP stage (which reads only the pose features) on a pose edit only;
+ * a surface or expression edit reruns neither.
  */
 import { describe, expect, it } from 'vitest';
 import { BodyRig } from '../../src/kinematics/BodyRig';
@@ -14,22 +15,30 @@ describe('BodyRig', async () => {
   const kinematics = await Kinematics.load();
   const source = toModelSource(model);
 
-  it('reruns FK and the corrective MLP on a pose change, not on a surface or expression change', () => {
+  it('reruns FK on skeleton, pose and translation edits and the corrective MLP on pose edits only', () => {
     const rig = BodyRig.create(kinematics, source);
     const params = new BodyParameters(model.meta);
-    expect(rig.sync(params)).toBe(true);
+    expect(rig.sync(params)).toEqual({ transforms: true, correctives: true });
     const h = rig.correctiveOutputs;
     expect(h).not.toBeNull();
     const atRest = Float32Array.from(h ?? []);
-    // At the zero pose every feature is zero; bending the elbow changes the outputs.
     params.setSurface(0, 2);
     params.setExpression('jawOpen', 1);
-    expect(rig.sync(params)).toBe(false);
+    expect(rig.sync(params)).toEqual({ transforms: false, correctives: false });
+    // A bone-length edit moves joints but leaves the pose features, and so the MLP's outputs, alone.
+    const joints = Float32Array.from(rig.rig.jointPositions);
+    params.setAttributeOffset('length.lowerarm.L', 0.02);
+    expect(rig.sync(params)).toEqual({ transforms: true, correctives: false });
+    expect(rig.rig.jointPositions.some((v, i) => v !== joints[i])).toBe(true);
+    params.setTranslation([0, 0.1, 0]);
+    expect(rig.sync(params)).toEqual({ transforms: true, correctives: false });
+    expect(Array.from(rig.correctiveOutputs ?? [])).toEqual(Array.from(atRest));
+    // At the zero pose every feature is zero; bending the elbow changes the outputs.
     params.setJointRotation('lowerarm01.L', [0, 0, 1.2]);
-    expect(rig.sync(params)).toBe(true);
+    expect(rig.sync(params)).toEqual({ transforms: true, correctives: true });
     const bent = Float32Array.from(rig.correctiveOutputs ?? []);
     expect(bent.some((v, i) => v !== atRest[i])).toBe(true);
-    expect(rig.sync(params)).toBe(false);
+    expect(rig.sync(params)).toEqual({ transforms: false, correctives: false });
     rig.dispose();
   });
 
@@ -46,8 +55,8 @@ describe('BodyRig', async () => {
     const [x, z] = [elbow * 3, elbow * 3 + 2];
     const [a0, a1] = [model.meta.skeletalAttributes[0], model.meta.skeletalAttributes[1]];
     params.setJointRotation(elbow, [upper[x] + 0.5, 0, lower[z] - 0.5]);
-    params.setAttribute(a0.name, a0.max + 1);
-    params.setAttribute(a1.name, a1.min - 1);
+    params.setAttributeOffset(a0.name, a0.max + 1);
+    params.setAttributeOffset(a1.name, a1.min - 1);
     rig.sync(params);
     expect(rig.clamped).toBe(4);
     // Clamped to the limits as stored (f32), exactly.

@@ -65,8 +65,8 @@ describe('CPU reference evaluator on the default model', () => {
       const e = CpuEvaluator.create(k, source, level);
       const rotations = Float32Array.from({ length: 79 * 3 }, (_, i) => 0.4 * Math.sin(i * 1.7));
       e.setParams({
-        identity: { shape: [2, -1, 0.5, 0.25] },
-        skeleton: { coefficients: [1, -0.5], attributes: [0.1] },
+        surface: [2, -1, 0.5, 0.25],
+        skeleton: { coefficients: [1, -0.5], attributeOffsets: [0.1] },
         pose: { rotations, translation: [0.1, 0.2, -0.1] },
         expression: Float32Array.from({ length: 52 }, (_, i) => (i % 3) * 0.3),
       });
@@ -110,7 +110,7 @@ describe('CPU reference evaluator on the default model', () => {
       if (!moves.has(v) && d > 0) movedOutside++;
     }
     expect(movedOutside).toBe(0);
-    e.setParams({ identity: { shape: [3, 3, -3] } });
+    e.setParams({ surface: [3, 3, -3] });
     e.evaluate();
     expect(e.rig.jointPositions).toEqual(joints);
     // Measured 0.14 m.
@@ -118,13 +118,38 @@ describe('CPU reference evaluator on the default model', () => {
     e.dispose();
   });
 
+  it('after a skeleton or translation edit alone, keeping X̃ gives what a full evaluation gives', () => {
+    const e = CpuEvaluator.create(k, source, 'high');
+    e.setParams({
+      surface: [1.5, -1, 0.5],
+      pose: { rotations: Float32Array.from({ length: 237 }, (_, i) => 0.2 * Math.sin(i)) },
+    });
+    e.evaluate();
+    e.setParams({
+      skeleton: { coefficients: [0.8, -0.6], attributeOffsets: [0.1] },
+      pose: { translation: [0, 0.2, 0] },
+    });
+    e.evaluate({ rest: false });
+    const kept = [e.positions.slice(), e.normals.slice()];
+    e.evaluate();
+    expect(kept[0]).toEqual(e.positions);
+    expect(kept[1]).toEqual(e.normals);
+    // And it does keep X̃: a surface edit is not seen until X̃ is recomputed.
+    e.setParams({ surface: [-1.5] });
+    e.evaluate({ rest: false });
+    expect(e.positions).toEqual(kept[0]);
+    e.evaluate();
+    expect(maxDiff(e.positions, kept[0])).toBeGreaterThan(1e-3);
+    e.dispose();
+  });
+
   it('rejects NaN parameters and keeps the last mesh', () => {
     const e = CpuEvaluator.create(k, source, 'base');
     const before = e.positions.slice();
-    e.setParams({ identity: { shape: [Number.NaN] } });
+    e.setParams({ surface: [Number.NaN] });
     expect(() => e.evaluate()).toThrow(/NaN or infinity/);
     expect(e.positions).toEqual(before);
-    expect(() => e.setParams({ identity: { shape: new Float32Array(129) } })).toThrow(/the model has 128/);
+    expect(() => e.setParams({ surface: new Float32Array(129) })).toThrow(/the model has 128/);
     e.dispose();
   });
 });

@@ -114,7 +114,7 @@ describe('Rig and KeypointEvaluator wrappers', () => {
     const evaluator = CpuEvaluator.create(k, toModelSource(model), 'base');
     const rig: Rig = evaluator.rig;
     for (let i = 0; i < rig.rotations.length; i++) rig.rotations[i] = 0.3 * Math.sin(i);
-    evaluator.setParams({ identity: { shape: [1, -0.5, 0.3] }, skeleton: { coefficients: [0.5, -0.3] } });
+    evaluator.setParams({ surface: [1, -0.5, 0.3], skeleton: { coefficients: [0.5, -0.3] } });
     evaluator.evaluate();
     const set = 'body';
     const kp = k.createKeypoints(rig, model.keypointSet(set), evaluator.top);

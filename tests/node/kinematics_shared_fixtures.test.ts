@@ -92,8 +92,8 @@ describe('wasm core vs tests/fixtures/model/forward.json', () => {
       const p = c.params;
       const flat = (a: number[] | number[][]) => a.flat();
       evaluator.setParams({
-        identity: { shape: flat(p.shape) },
-        skeleton: { coefficients: flat(p.skeleton), attributes: flat(p.attributes) },
+        surface: flat(p.shape),
+        skeleton: { coefficients: flat(p.skeleton), attributeOffsets: flat(p.attributes) },
         pose: { rotations: flat(p.rotations), translation: flat(p.translation) },
         expression: flat(p.expression),
       });

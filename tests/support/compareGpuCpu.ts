@@ -48,10 +48,10 @@ export async function compareGpuWithCpu(
     translation: [uniform(-0.2, 0.2), 0, uniform(-0.2, 0.2)],
   });
   params.setParams({
-    identity: { shape: Array.from({ length: Math.min(64, params.surface.length) }, () => uniform(-2, 2)) },
+    surface: Array.from({ length: Math.min(64, params.surface.length) }, () => uniform(-2, 2)),
     skeleton: {
       coefficients: Array.from({ length: params.skeleton.length }, () => uniform(-1.5, 1.5)),
-      attributes: model.meta.skeletalAttributes.map((a) => uniform(a.min, a.max) * 0.5),
+      attributeOffsets: model.meta.skeletalAttributes.map((a) => uniform(a.min, a.max) * 0.5),
     },
     pose: pose(),
     expression: Array.from({ length: params.expression.length }, () => uniform(0, 1)),

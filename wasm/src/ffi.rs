@@ -459,7 +459,7 @@ pub unsafe extern "C" fn atlas_mesh_validate(mesh: *mut Mesh) -> i32 {
 }
 
 /// Evaluates the mesh at the rig's last update (`Mesh::evaluate`). `source` is the level below for a
-/// finer level, else null; `flags` bit 0: skin, bit 1: normals too.
+/// finer level, else null; `flags` bit 0: skin, bit 1: normals too, bit 2: keep X̃ (`Stages::keep_rest`).
 ///
 /// # Safety
 /// See the module docs; `source` must not be `mesh`.
@@ -473,6 +473,7 @@ pub unsafe extern "C" fn atlas_mesh_evaluate(
     let stages = Stages {
         skin: flags & 1 != 0,
         normals: flags & 3 == 3,
+        keep_rest: flags & 4 != 0,
     };
     status((|| {
         if core::ptr::eq(mesh, source) {

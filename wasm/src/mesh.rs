@@ -105,13 +105,16 @@ pub enum BufferMut<'a> {
     U8(&'a mut [u8]),
 }
 
-/// Which stages after X̃ an evaluation runs.
+/// Which stages an evaluation runs: X̃ unless kept, then as asked skinning and normals.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Stages {
     /// Skin X̃ into X (off for a level only used as the source of a finer one).
     pub skin: bool,
     /// Compute X's normals (needs `skin`).
     pub normals: bool,
+    /// Keep X̃ as the last evaluation left it: after an edit of the skeleton or the translation only,
+    /// which X̃ does not read (blend shapes, correctives and subdivision are skipped).
+    pub keep_rest: bool,
 }
 
 impl Stages {
@@ -119,16 +122,19 @@ impl Stages {
     pub const ALL: Stages = Stages {
         skin: true,
         normals: true,
+        keep_rest: false,
     };
     /// Skinning only.
     pub const SKIN: Stages = Stages {
         skin: true,
         normals: false,
+        keep_rest: false,
     };
     /// X̃ only.
     pub const REST: Stages = Stages {
         skin: false,
         normals: false,
+        keep_rest: false,
     };
 }
 
@@ -284,7 +290,7 @@ impl Mesh {
         Ok(())
     }
 
-    /// Evaluates X̃ and, as `stages` asks, X and its normals, at the rig's last update. A finer level
+    /// Evaluates X̃ (unless `stages` keeps it) and, as `stages` asks, X and its normals, at the rig's last update. A finer level
     /// reads X̃ of `source`, the level below it, as that level's last evaluation left it.
     ///
     /// # Errors
@@ -325,6 +331,7 @@ impl Mesh {
             c.check(rig, self.sizes.vertex_count)?;
         }
         match source {
+            _ if stages.keep_rest => {}
             Some(src) => apply_stencil(
                 &self.stencil_row_offsets,
                 &self.stencil_cols,

@@ -263,3 +263,32 @@ fn finer_levels_subdivide_the_blended_base_then_skin() {
         "the stencil names vertices the source lacks"
     );
 }
+
+#[test]
+fn keeping_the_rest_shape_after_a_skeleton_edit_skins_what_a_full_evaluation_does() {
+    let (s, mut rig) = synthetic_rig(41);
+    let m = synthetic::mesh(rig.buffer(RigBuffer::JointPositions), &s.parents, 800, 6, 3, 42);
+    let mut mesh = m.to_mesh();
+    let mut rng = Lcg(43);
+    let shape: Vec<f32> = (0..6).map(|_| rng.symmetric(2.0)).collect();
+    mesh.shape_mut().copy_from_slice(&shape);
+    mesh.evaluate(&rig, None, Stages::ALL).unwrap();
+    randomize(&mut rig, RigBuffer::AttributeOffsets, 0.2, &mut rng);
+    rig.update().unwrap();
+    let keep = Stages {
+        keep_rest: true,
+        ..Stages::ALL
+    };
+    mesh.evaluate(&rig, None, keep).unwrap();
+    let kept = (mesh.positions().to_vec(), mesh.normals().to_vec());
+    mesh.evaluate(&rig, None, Stages::ALL).unwrap();
+    assert_eq!(kept.0, mesh.positions());
+    assert_eq!(kept.1, mesh.normals());
+    // The blend shapes are skipped: a surface change is not seen until X̃ is recomputed.
+    let rest = mesh.rest_vertices().to_vec();
+    mesh.shape_mut()[0] += 1.0;
+    mesh.evaluate(&rig, None, keep).unwrap();
+    assert_eq!(rest, mesh.rest_vertices());
+    mesh.evaluate(&rig, None, Stages::ALL).unwrap();
+    assert_ne!(rest, mesh.rest_vertices());
+}

@@ -1,0 +1,116 @@
+import type { Box3, Material, WebGPURenderer } from 'three/webgpu';
+import type { BodyModelGpu } from '../gpu/BodyModelGpu';
+import { BodyRig } from '../kinematics/BodyRig';
+import type { Kinematics } from '../kinematics/Kinematics';
+import type { BodyParameters } from '../model/BodyParameters';
+import type { LevelName } from '../model/lod';
+import type { ModelSource } from '../model/ModelSource';
+import type { BodyBackend } from './BodyBackend';
+import { BodyMesh } from './BodyMesh';
+
+/**
+ * The GPU path of a body: its wasm {@link BodyRig} (skeleton, pose, the correctives' MLP) feeding a
+ * {@link BodyMesh} whose WGSL passes evaluate and draw it. Per group: a surface or expression edit
+ * reruns the blend shapes and what follows them; a skeleton or translation edit forward kinematics,
+ * skinning and normals; a pose edit also the MLP, the correctives and subdivision.
+ */
+export class GpuBodyBackend implements BodyBackend {
+  /** This is the GPU path. */
+  readonly kind = 'webgpu';
+  /** The mesh that evaluates and draws the body. */
+  readonly mesh: BodyMesh;
+  private readonly rig: BodyRig;
+  private readonly seen = { surface: -1, expression: -1 };
+
+  /**
+   * @param gpuModel the model on the renderer's device (share it between bodies)
+   * @param renderer the `WebGPURenderer` that draws the body, on `gpuModel.device`
+   * @param kinematics the loaded wasm module
+   * @param material one material, or one per model part (skin, eyes)
+   * @param level the level of detail to start at
+   */
+  constructor(
+    gpuModel: BodyModelGpu<ModelSource>,
+    renderer: WebGPURenderer,
+    kinematics: Kinematics,
+    material: Material | Material[],
+    level: LevelName,
+  ) {
+    this.rig = BodyRig.create(kinematics, gpuModel.source);
+    try {
+      this.mesh = new BodyMesh(gpuModel, renderer, material, level);
+    } catch (error) {
+      this.rig.dispose();
+      throw error;
+    }
+  }
+
+  /** The level of detail drawn. */
+  get level(): LevelName {
+    return this.mesh.level;
+  }
+
+  /** Vertex count of the level drawn. */
+  get vertexCount(): number {
+    return this.mesh.vertexCount;
+  }
+
+  /** `[J,3]` joint positions at zero parameters. */
+  get restJointPositions(): Float32Array {
+    return this.rig.restJointPositions;
+  }
+
+  /** `[J,3]` joint positions after the last update (a view into wasm memory). */
+  get jointPositions(): Float32Array {
+    return this.rig.rig.jointPositions;
+  }
+
+  /** `[A]` ℓ after the last update (a view into wasm memory). */
+  get attributes(): Float32Array {
+    return this.rig.rig.attributes;
+  }
+
+  /** Pushes the groups that changed into the GPU inputs and submits the stages they reach. */
+  update(params: BodyParameters): boolean {
+    const rev = params.revisions;
+    let changed = false;
+    if (rev.surface !== this.seen.surface) {
+      this.mesh.setSurface(params.surface);
+      this.seen.surface = rev.surface;
+      changed = true;
+    }
+    if (rev.expression !== this.seen.expression) {
+      this.mesh.setExpressions(params.expression);
+      this.seen.expression = rev.expression;
+      changed = true;
+    }
+    const rig = this.rig.sync(params);
+    if (rig.transforms) this.mesh.setSkinTransforms(this.rig.rig.skinningTransforms);
+    const h = this.rig.correctiveOutputs;
+    if (rig.correctives && h) this.mesh.setCorrectiveOutputs(h);
+    this.mesh.submit();
+    return changed || rig.transforms;
+  }
+
+  /** Rebuilds the mesh at `level`; the rig's outputs go in now, the parameters at the next update. */
+  setLevel(level: LevelName): void {
+    if (level === this.mesh.level) return;
+    this.mesh.setLevel(level);
+    this.seen.surface = -1;
+    this.seen.expression = -1;
+    this.mesh.setSkinTransforms(this.rig.rig.skinningTransforms);
+    const h = this.rig.correctiveOutputs;
+    if (h) this.mesh.setCorrectiveOutputs(h);
+  }
+
+  /** Sets the bounds three.js frames the body by. */
+  setBounds(box: Box3): void {
+    this.mesh.setBounds(box);
+  }
+
+  /** Frees the mesh's GPU buffers and the wasm rig. */
+  dispose(): void {
+    this.mesh.dispose();
+    this.rig.dispose();
+  }
+}
