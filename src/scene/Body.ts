@@ -129,6 +129,14 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
     return this.evaluator.attributes;
   }
 
+  /**
+   * The stages the last evaluation that changed something ran, in order, by their labels (see
+   * `BodyBackend.lastStages`): e.g. `['skin', 'normals']` after a bone-length edit.
+   */
+  get lastStages(): readonly string[] {
+    return this.evaluator.lastStages;
+  }
+
   /** Bounds of the posed body (body-local), from its joints and the skin's reach at rest. */
   get boundingBox(): Box3 {
     return this.bounds;

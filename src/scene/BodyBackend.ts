@@ -27,6 +27,11 @@ export interface BodyBackend {
   /** `[A]` the skeletal attributes ℓ used at the last update, after the PCA and clamping. */
   readonly attributes: Float32Array;
   /**
+   * The stages the last update that changed something ran, in order (GPU: `BodyEvaluator.lastStages`'
+   * labels; CPU: `rest` for X̃ at the base, `subdivide-<level>`, `skin`, `normals`).
+   */
+  readonly lastStages: readonly string[];
+  /**
    * Evaluates the groups of `params` that changed since the last call (and submits the GPU work).
    * @returns whether the body changed
    * @throws KinematicsError or Error where a value is rejected; the body keeps its last good shape

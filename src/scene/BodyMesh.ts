@@ -100,6 +100,11 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
     this.geometry.boundingSphere = box.getBoundingSphere(new Sphere());
   }
 
+  /** The stages the last {@link BodyMesh.submit} recorded (`BodyEvaluator.lastStages`). */
+  get lastStages(): readonly string[] {
+    return this.evaluator.lastStages;
+  }
+
   /** Records and submits the stages downstream of what was set since the last submit, if any. */
   submit(): void {
     const device = this.model.device;

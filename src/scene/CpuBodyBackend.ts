@@ -34,6 +34,7 @@ export class CpuBodyBackend implements BodyBackend {
   private evaluator: CpuEvaluator;
   private levelName: LevelName;
   private seen: ParameterRevisions = { ...NEVER };
+  private stages: readonly string[] = [];
 
   /**
    * @param kinematics the loaded wasm module
@@ -78,6 +79,11 @@ export class CpuBodyBackend implements BodyBackend {
     return this.evaluator.rig.attributes;
   }
 
+  /** The stages the last update that changed something ran. */
+  get lastStages(): readonly string[] {
+    return this.stages;
+  }
+
   /** Rebuilds the evaluator at `level`; the next {@link CpuBodyBackend.update} evaluates every group. */
   setLevel(level: LevelName): void {
     if (level === this.levelName) return;
@@ -110,8 +116,11 @@ export class CpuBodyBackend implements BodyBackend {
         translation: translation ? params.translation : undefined,
       },
     });
-    this.evaluator.evaluate({ rest: surface || expression || pose });
+    const rest = surface || expression || pose;
+    this.evaluator.evaluate({ rest });
     this.seen = { ...rev };
+    const finer = this.evaluator.levels.slice(1).map((l) => `subdivide-${l.name}`);
+    this.stages = rest ? ['rest', ...finer, 'skin', 'normals'] : ['skin', 'normals'];
     const map = this.evaluator.levels[this.evaluator.levels.length - 1].render.renderVertices;
     const expand = (name: 'position' | 'normal', from: Float32Array) => {
       const attribute = this.mesh.geometry.getAttribute(name) as BufferAttribute;

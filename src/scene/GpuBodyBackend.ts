@@ -21,6 +21,7 @@ export class GpuBodyBackend implements BodyBackend {
   readonly mesh: BodyMesh;
   private readonly rig: BodyRig;
   private readonly seen = { surface: -1, expression: -1 };
+  private stages: readonly string[] = [];
 
   /**
    * @param gpuModel the model on the renderer's device (share it between bodies)
@@ -70,6 +71,11 @@ export class GpuBodyBackend implements BodyBackend {
     return this.rig.rig.attributes;
   }
 
+  /** The stages the last update that changed something recorded. */
+  get lastStages(): readonly string[] {
+    return this.stages;
+  }
+
   /** Pushes the groups that changed into the GPU inputs and submits the stages they reach. */
   update(params: BodyParameters): boolean {
     const rev = params.revisions;
@@ -89,6 +95,7 @@ export class GpuBodyBackend implements BodyBackend {
     const h = this.rig.correctiveOutputs;
     if (rig.correctives && h) this.mesh.setCorrectiveOutputs(h);
     this.mesh.submit();
+    if (this.mesh.lastStages.length) this.stages = [...this.mesh.lastStages];
     return changed || rig.transforms;
   }
 
