@@ -1,5 +1,6 @@
 import { requestGpuDevice } from '../src/gpu/requestGpuDevice';
 import { benchBody } from './body';
+import { benchBodyEdits } from './bodyEdits';
 import { benchBodyStages } from './bodyStages';
 import { benchCorrectiveMlp } from './correctiveMlp';
 import { benchKinematics } from './kinematics';
@@ -32,6 +33,7 @@ async function run(): Promise<BenchPageResult> {
     kinematics: () => benchKinematics(),
     body: () => benchBody(got.device, frames),
     'body-stages': () => benchBodyStages(got.device, frames),
+    'body-edits': () => benchBodyEdits(got.device, frames),
     'correctives-mlp': () => benchCorrectiveMlp(),
     load: () => benchLoad(got.device),
   };
