@@ -1,10 +1,12 @@
 // First step of `npm start`, `npm test` and `npm run bench`: installs the npm packages from the
-// lockfile when they are missing or stale, then builds the wasm module. Uses only Node built-ins,
+// lockfile when they are missing or stale, installs the Rust toolchain and wasm target that
+// wasm/rust-toolchain.toml pins when they are missing, then builds the wasm module. Uses only Node built-ins,
 // so it runs on a fresh clone.
 import { spawnSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { ensureRustToolchain } from './rustToolchain.mjs';
 
 const root = new URL('..', import.meta.url).pathname;
 const lock = join(root, 'package-lock.json');
@@ -24,5 +26,10 @@ if (!existsSync(stamp) || readFileSync(stamp, 'utf8') !== want) {
   console.log('Installing npm packages from package-lock.json (npm ci)…');
   run('npm', ['ci', '--no-audit', '--no-fund']);
   writeFileSync(stamp, want);
+}
+const rust = ensureRustToolchain({ wasmDir: join(root, 'wasm') });
+if (!rust.ok) {
+  console.error(rust.message);
+  process.exit(1);
 }
 run('node', [join(root, 'wasm', 'build.mjs')]);
