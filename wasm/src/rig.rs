@@ -227,14 +227,28 @@ impl Rig {
         }
     }
 
-    /// Validates the inputs, applies the limits and runs forward kinematics. Returns how many values
-    /// were clamped. Allocates nothing.
+    /// Validates the inputs, computes ℓ, applies the limits, runs forward kinematics and writes the
+    /// skinning transforms and pose features. Returns how many values were clamped. Allocates nothing.
     ///
     /// # Errors
     /// `NonFinite` for NaN or ±∞ in an input (or NaN in a limit), or inputs so large the transforms
     /// overflow; `InvalidLimits` when a minimum exceeds its maximum; `OutOfRange` in
     /// [`LimitMode::Error`]. On error no output and no Jacobian state changes.
     pub fn update(&mut self) -> Result<usize, KinematicsError> {
+        self.check_inputs()?;
+        self.skeletal_attributes();
+        let clamped = self.clamp_inputs()?;
+        if !self.forward_kinematics() {
+            return Err(KinematicsError::NonFinite);
+        }
+        self.commit(clamped);
+        self.skinning_transforms();
+        self.pose_features();
+        Ok(clamped)
+    }
+
+    /// Finite inputs, limits without NaN and each minimum at most its maximum.
+    fn check_inputs(&self) -> Result<(), KinematicsError> {
         let inputs = [
             &self.rotations,
             &self.translation,
@@ -249,11 +263,15 @@ impl Rig {
             return Err(KinematicsError::NonFinite);
         }
         check_limits(&self.rotation_min, &self.rotation_max)?;
-        check_limits(&self.attribute_min, &self.attribute_max)?;
+        check_limits(&self.attribute_min, &self.attribute_max)
+    }
+
+    /// ℓ = mean + basis·β^k + δℓ into the scratch attributes, before the limits.
+    fn skeletal_attributes(&mut self) {
         let sk = &self.skeleton;
         let a_count = sk.attribute_count();
-        // ℓ = mean + δℓ + Σ_n β_n K_n, one component at a time: the A sums are independent, where a dot
-        // product per attribute would be a chain of dependent additions.
+        // One component at a time: the A sums are independent, where a dot product per attribute
+        // would be a chain of dependent additions.
         for (a, out) in self.scratch_attributes.iter_mut().enumerate() {
             *out = sk.mean[a] + f64::from(self.attribute_offsets[a]);
         }
@@ -265,6 +283,11 @@ impl Rig {
                 }
             }
         }
+    }
+
+    /// Applies the limits to ℓ and θ (θ into `next`), recording which values stay active; returns how
+    /// many were clamped. In [`LimitMode::Error`] any value outside fails before anything is clamped.
+    fn clamp_inputs(&mut self) -> Result<usize, KinematicsError> {
         if self.limit_mode == LimitMode::Error {
             let attrs_ok = self.scratch_attributes.iter().enumerate().all(|(a, &l)| {
                 l >= f64::from(self.attribute_min[a]) && l <= f64::from(self.attribute_max[a])
@@ -292,19 +315,6 @@ impl Rig {
             self.next.rotation_active[i] = inside;
             clamped += usize::from(!inside);
         }
-        if !self.forward_kinematics() {
-            return Err(KinematicsError::NonFinite);
-        }
-        // Valid: commit the new state (internal buffers swap) and write the outputs.
-        core::mem::swap(&mut self.world, &mut self.next.world);
-        core::mem::swap(&mut self.sin_cos, &mut self.next.sin_cos);
-        core::mem::swap(&mut self.rotation, &mut self.next.rotation);
-        core::mem::swap(&mut self.rotation_active, &mut self.next.rotation_active);
-        core::mem::swap(&mut self.attribute_active, &mut self.next.attribute_active);
-        // Copied, not swapped: JavaScript holds a view on this output's address.
-        self.effective_rotations.copy_from_slice(&self.next.rotations);
-        self.clamped = clamped;
-        self.write_outputs();
         Ok(clamped)
     }
 
@@ -363,24 +373,44 @@ impl Rig {
         bounded
     }
 
-    fn write_outputs(&mut self) {
-        let sk = &self.skeleton;
+    /// The update is valid: swaps the pending state in (the Jacobians read it) and writes ℓ, T_j and
+    /// the joint positions.
+    fn commit(&mut self, clamped: usize) {
+        core::mem::swap(&mut self.world, &mut self.next.world);
+        core::mem::swap(&mut self.sin_cos, &mut self.next.sin_cos);
+        core::mem::swap(&mut self.rotation, &mut self.next.rotation);
+        core::mem::swap(&mut self.rotation_active, &mut self.next.rotation_active);
+        core::mem::swap(&mut self.attribute_active, &mut self.next.attribute_active);
+        // Copied, not swapped: JavaScript holds a view on this output's address.
+        self.effective_rotations.copy_from_slice(&self.next.rotations);
+        self.clamped = clamped;
         for (out, &l) in self.attributes.iter_mut().zip(&self.scratch_attributes) {
             *out = l as f32;
         }
-        for j in 0..sk.joint_count() {
-            let world = &self.world[j];
+        for (j, world) in self.world.iter().enumerate() {
             world.write_cols_mat4(&mut self.world_transforms[j * 16..j * 16 + 16]);
-            world
-                .mul_affine(&sk.rest_world_inverse[j])
-                .write_cols_mat4(&mut self.skinning_transforms[j * 16..j * 16 + 16]);
             world
                 .translation
                 .write_to_slice(&mut self.joint_positions[j * 3..j * 3 + 3]);
-            let [x_axis, y_axis] = self.rotation[j];
+        }
+    }
+
+    /// G_j = T_j · T_j(θ̄, t̄, 0, 0, 0)^-1, what LBS applies to the rest vertices.
+    fn skinning_transforms(&mut self) {
+        let rest_inverse = &self.skeleton.rest_world_inverse;
+        for (j, world) in self.world.iter().enumerate() {
+            world
+                .mul_affine(&rest_inverse[j])
+                .write_cols_mat4(&mut self.skinning_transforms[j * 16..j * 16 + 16]);
+        }
+    }
+
+    /// R_6d(θ_j) − R_6d(0), the correctives' input: R(θ_j)'s first two columns minus the identity's.
+    fn pose_features(&mut self) {
+        for (j, [x_axis, y_axis]) in self.rotation.iter().enumerate() {
             let f = &mut self.pose_features[j * 6..j * 6 + 6];
-            (x_axis - DVec3::X).write_to_slice(&mut f[0..3]);
-            (y_axis - DVec3::new(0.0, 1.0, 0.0)).write_to_slice(&mut f[3..6]);
+            (*x_axis - DVec3::X).write_to_slice(&mut f[0..3]);
+            (*y_axis - DVec3::new(0.0, 1.0, 0.0)).write_to_slice(&mut f[3..6]);
         }
     }
 }
