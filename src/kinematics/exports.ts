@@ -1,6 +1,6 @@
 /**
- * The raw `extern "C"` exports of the kinematics module (`wasm/src/ffi.rs`) and its error codes.
- * Pointers and sizes are plain numbers (byte offsets and element counts in wasm32 memory).
+ * The raw `extern "C"` exports of the kinematics module (`wasm/src/ffi/`, one file per handle) and its
+ * error codes. Pointers and sizes are plain numbers (byte offsets and element counts in wasm32 memory).
  */
 
 /** Version of the ABI this wrapper speaks; must equal the crate's `ffi::ABI_VERSION`. */

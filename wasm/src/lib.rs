@@ -1,11 +1,11 @@
 //! ATLAS Web kinematics core.
 //!
-//! A safe, slice-based core with a thin `extern "C"` shim (`ffi`) that the TypeScript wrapper in
-//! `src/kinematics/` calls through `WebAssembly.instantiate`. Stages, one module each, map onto the
-//! paper: `skeleton` (template skeleton and attributes), `rig` (ℓ, limits, FK of supplement §C, pose
-//! features), `keypoints` (keypoints and analytic Jacobians), `mesh` (eq. 1–2: blend shapes,
-//! `correctives`, `skin`ning with 8 influences, `normals`). Handles own every buffer, so JavaScript
-//! fills and reads `Float32Array` views into wasm memory and no call allocates.
+//! A safe, slice-based core with a thin `extern "C"` shim (`ffi`, one module per handle) that the
+//! TypeScript wrapper in `src/kinematics/` calls through `WebAssembly.instantiate`. Stages, one module
+//! each, map onto the paper: `skeleton` (template skeleton and attributes), `rig` (ℓ, limits, FK of
+//! supplement §C, pose features), `keypoints` (keypoints and analytic Jacobians), `mesh` (eq. 1–2:
+//! blend shapes, `correctives`, `skin`ning with 8 influences, `normals`). Handles own every buffer, so
+//! JavaScript fills and reads `Float32Array` views into wasm memory and no call allocates.
 
 pub mod affine;
 #[cfg(feature = "synthetic")]
@@ -14,7 +14,6 @@ pub mod blend;
 pub mod correctives;
 pub mod error;
 pub mod ffi;
-mod ffi_support;
 pub mod keypoints;
 pub mod mat4;
 pub mod mesh;

@@ -1,0 +1,139 @@
+//! The mesh handle: one level of detail of the CPU evaluator, with its pose correctives when it has
+//! them.
+
+use super::correctives::{buffer_parts, zeroed};
+use super::{free_handle, handle, into_handle, status};
+use crate::error::KinematicsError;
+use crate::mesh::{BufferMut, Mesh, MeshBuffer, MeshSizes, Stages};
+use crate::rig::Rig;
+
+/// Creates a zero-filled mesh (one level of detail); fill its buffers, then `atlas_mesh_validate`.
+/// `stencil_entry_count` > 0 makes a finer level whose X̃ is its stencil times the level below's.
+///
+/// # Safety
+/// `status` may be null.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_mesh_new(
+    vertex_count: usize,
+    shape_count: usize,
+    expression_count: usize,
+    expression_vertex_count: usize,
+    face_count: usize,
+    stencil_entry_count: usize,
+    status: *mut i32,
+) -> *mut Mesh {
+    let sizes = MeshSizes {
+        vertex_count,
+        shape_count,
+        expression_count,
+        expression_vertex_count,
+        face_count,
+        stencil_entry_count,
+    };
+    into_handle(Ok(Mesh::new(sizes)), status)
+}
+
+/// Frees a mesh.
+///
+/// # Safety
+/// See the module docs; null is ignored.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_mesh_free(mesh: *mut Mesh) {
+    free_handle(mesh);
+}
+
+/// Address of mesh buffer `id` (element type per id in `mesh::MeshBuffer`), or null.
+///
+/// # Safety
+/// See the module docs.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_mesh_buffer(mesh: *mut Mesh, id: u32) -> *mut u8 {
+    mesh_buffer_parts(mesh, id).0
+}
+
+/// Element count of mesh buffer `id`, or 0.
+///
+/// # Safety
+/// See the module docs.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_mesh_buffer_len(mesh: *mut Mesh, id: u32) -> usize {
+    mesh_buffer_parts(mesh, id).1
+}
+
+/// `(address, element count)` of mesh buffer `id` (`mesh::MeshBuffer` codes 0–11 and 21–23,
+/// corrective codes 12–21); null and 0 for an unknown id.
+unsafe fn mesh_buffer_parts(mesh: *mut Mesh, id: u32) -> (*mut u8, usize) {
+    let Some(m) = mesh.as_mut() else {
+        return (core::ptr::null_mut(), 0);
+    };
+    match MeshBuffer::from_code(id) {
+        Some(b) => match m.buffer_mut(b) {
+            BufferMut::F32(s) => (s.as_mut_ptr().cast(), s.len()),
+            BufferMut::U32(s) => (s.as_mut_ptr().cast(), s.len()),
+            BufferMut::U8(s) => (s.as_mut_ptr(), s.len()),
+        },
+        None => buffer_parts(m.correctives.as_mut(), id),
+    }
+}
+
+/// Gives the mesh pose correctives of the given sizes (zero-filled; `correctives` module for the
+/// layout); `activation` 0 ReLU, 1 tanh. Their buffers take ids 12–20.
+///
+/// # Safety
+/// See the module docs.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_mesh_add_correctives(
+    mesh: *mut Mesh,
+    group_count: usize,
+    neighbour_count: usize,
+    hidden_width: usize,
+    output_width: usize,
+    vertex_entry_count: usize,
+    activation: u32,
+) -> i32 {
+    status((|| {
+        let set = zeroed(
+            group_count,
+            neighbour_count,
+            hidden_width,
+            output_width,
+            vertex_entry_count,
+            activation,
+        )?;
+        handle(mesh)?.correctives = Some(set);
+        Ok(())
+    })())
+}
+
+/// Checks a filled mesh (finite data, indices in range).
+///
+/// # Safety
+/// See the module docs.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_mesh_validate(mesh: *mut Mesh) -> i32 {
+    status((|| handle(mesh)?.validate())())
+}
+
+/// Evaluates the mesh at the rig's last update (`Mesh::evaluate`). `source` is the level below for a
+/// finer level, else null; `flags` bit 0: skin, bit 1: normals too.
+///
+/// # Safety
+/// See the module docs; `source` must not be `mesh`.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_mesh_evaluate(
+    mesh: *mut Mesh,
+    rig: *mut Rig,
+    source: *mut Mesh,
+    flags: u32,
+) -> i32 {
+    let stages = Stages {
+        skin: flags & 1 != 0,
+        normals: flags & 3 == 3,
+    };
+    status((|| {
+        if core::ptr::eq(mesh, source) {
+            return Err(KinematicsError::InvalidArgument);
+        }
+        handle(mesh)?.evaluate(handle(rig)?, source.as_ref(), stages)
+    })())
+}
