@@ -1,7 +1,8 @@
 import { CORRECTIVE_ARRAYS, type CorrectiveSet } from '../model/cpu/CpuEvaluator';
-import { check, type KinematicsExports, MeshBufferId } from './exports';
+import { CORRECTIVE_BUFFERS, CorrectiveBufferId } from './bufferIds';
+import { check, type KinematicsExports } from './exports';
 import type { Rig } from './Rig';
-import { WasmBuffer } from './WasmBuffer';
+import { ARRAY_TYPE, WasmBuffer } from './WasmBuffer';
 
 /**
  * The MLP stage of the sparse non-linear pose correctives (paper §3.3) in wasm: h_g for every group
@@ -25,14 +26,14 @@ export class CorrectiveMlp {
     this.groupCount = set.sizes.groupCount;
     this.outputWidth = set.sizes.outputWidth;
     for (const name of CORRECTIVE_ARRAYS) {
-      const id = MeshBufferId[name];
-      const Type = set[name] instanceof Uint32Array ? Uint32Array : Float32Array;
+      const id = CorrectiveBufferId[name];
+      const { element, shape } = CORRECTIVE_BUFFERS[id];
       const len = exports.atlas_correctives_buffer_len(handle, id);
       if (len !== set[name].length)
-        throw new Error(`CorrectiveMlp: ${name} has ${set[name].length} values, expected ${len}`);
-      new Type(exports.memory.buffer, exports.atlas_correctives_buffer(handle, id), len).set(set[name]);
+        throw new Error(`CorrectiveMlp: ${name} ${shape} has ${set[name].length} values, expected ${len}`);
+      new ARRAY_TYPE[element](exports.memory.buffer, exports.atlas_correctives_buffer(handle, id), len).set(set[name]);
     }
-    const id = MeshBufferId.correctiveOutputs;
+    const id = CorrectiveBufferId.outputs;
     this.out = new WasmBuffer(
       exports.memory,
       Float32Array,

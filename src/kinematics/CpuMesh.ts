@@ -1,6 +1,7 @@
-import { check, type KinematicsExports, MeshBufferId } from './exports';
+import { CORRECTIVE_BUFFERS, CorrectiveBufferId, MESH_BUFFERS, MeshBufferId } from './bufferIds';
+import { check, type KinematicsExports } from './exports';
 import type { Rig } from './Rig';
-import { WasmBuffer } from './WasmBuffer';
+import { ARRAY_TYPE, WasmBuffer } from './WasmBuffer';
 
 /** Sizes of one level of detail. */
 export interface MeshSizes {
@@ -43,22 +44,9 @@ export interface EvaluateOptions {
 }
 
 type View = Float32Array | Uint32Array | Uint8Array;
-type Ctor = Float32ArrayConstructor | Uint32ArrayConstructor | Uint8ArrayConstructor;
-const U32_IDS = new Set<number>([
-  MeshBufferId.expressionIndices,
-  MeshBufferId.faces,
-  MeshBufferId.groupJointStart,
-  MeshBufferId.groupJoints,
-  MeshBufferId.groupVertexStart,
-  MeshBufferId.groupVertices,
-  MeshBufferId.stencilRowOffsets,
-  MeshBufferId.stencilCols,
-]);
 
-function typeOf(id: number): Ctor {
-  if (id === MeshBufferId.skinJoints) return Uint8Array;
-  return U32_IDS.has(id) ? Uint32Array : Float32Array;
-}
+/** The arrays of a mesh's pose correctives (docs/kinematics.md, "Pose correctives"). */
+export type CorrectiveArrayName = Exclude<keyof typeof CorrectiveBufferId, 'outputs'>;
 
 /**
  * One level of detail of the CPU reference evaluator (paper eq. 1–2): the base level blends
@@ -73,7 +61,8 @@ export class CpuMesh {
   /** @internal the `*mut Mesh` handle */
   readonly handle: number;
   private readonly exports: KinematicsExports;
-  private readonly views = new Map<number, WasmBuffer<View>>();
+  private readonly views = new Map<MeshBufferId, WasmBuffer<View>>();
+  private readonly correctiveViews = new Map<CorrectiveBufferId, WasmBuffer<Float32Array | Uint32Array>>();
   private freed = false;
 
   /** @internal use `Kinematics.createMesh` */
@@ -160,14 +149,24 @@ export class CpuMesh {
       activation === 'relu' ? 0 : 1,
     );
     check('CpuMesh.addCorrectives', code);
-    for (const id of this.views.keys()) if (id >= MeshBufferId.groupJointStart) this.views.delete(id);
+    this.correctiveViews.clear();
   }
 
   /** A corrective array by name (`groupJoints`, `w1`, … as in docs/kinematics.md). */
-  correctiveBuffer(
-    name: 'groupJointStart' | 'groupJoints' | 'w1' | 'b1' | 'w2' | 'b2' | 'groupVertexStart' | 'groupVertices' | 'p',
-  ): Float32Array | Uint32Array {
-    return this.view(MeshBufferId[name]) as Float32Array | Uint32Array;
+  correctiveBuffer(name: CorrectiveArrayName): Float32Array | Uint32Array {
+    const id = CorrectiveBufferId[name];
+    let b = this.correctiveViews.get(id);
+    if (!b) {
+      const h = this.live();
+      b = new WasmBuffer<Float32Array | Uint32Array>(
+        this.exports.memory,
+        ARRAY_TYPE[CORRECTIVE_BUFFERS[id].element],
+        this.exports.atlas_mesh_correctives_buffer(h, id),
+        this.exports.atlas_mesh_correctives_buffer_len(h, id),
+      );
+      this.correctiveViews.set(id, b);
+    }
+    return b.view;
   }
 
   /** Checks the filled data: every float finite, every index in range. @throws KinematicsError */
@@ -193,6 +192,7 @@ export class CpuMesh {
     this.freed = true;
     this.exports.atlas_mesh_free(this.handle);
     this.views.clear();
+    this.correctiveViews.clear();
   }
 
   /** @internal the handle, after checking the mesh is alive */
@@ -202,21 +202,21 @@ export class CpuMesh {
   }
 
   /** @internal byte address of buffer `id` */
-  address(id: number): number {
+  address(id: MeshBufferId): number {
     return this.exports.atlas_mesh_buffer(this.live(), id);
   }
 
-  private f32(id: number): Float32Array {
+  private f32(id: MeshBufferId): Float32Array {
     return this.view(id) as Float32Array;
   }
 
-  private view(id: number): View {
+  private view(id: MeshBufferId): View {
     let b = this.views.get(id);
     if (!b) {
       const h = this.live();
       b = new WasmBuffer<View>(
         this.exports.memory,
-        typeOf(id),
+        ARRAY_TYPE[MESH_BUFFERS[id].element],
         this.exports.atlas_mesh_buffer(h, id),
         this.exports.atlas_mesh_buffer_len(h, id),
       );

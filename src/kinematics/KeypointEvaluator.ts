@@ -1,5 +1,6 @@
+import { KeypointBufferId, MeshBufferId } from './bufferIds';
 import type { CpuMesh } from './CpuMesh';
-import { check, type KinematicsExports, MeshBufferId } from './exports';
+import { check, type KinematicsExports } from './exports';
 import type { Rig } from './Rig';
 import { WasmBuffer } from './WasmBuffer';
 
@@ -39,10 +40,15 @@ export class KeypointEvaluator {
     this.handle = handle;
     this.count = exports.atlas_keypoints_size(handle, 0);
     this.parameterCount = exports.atlas_keypoints_size(handle, 1);
-    const out = (which: number, length: number) =>
-      new WasmBuffer<Float32Array>(exports.memory, Float32Array, exports.atlas_keypoints_output(handle, which), length);
-    this.positionBuffer = out(0, this.count * 3);
-    this.jacobianBuffer = out(1, this.count * 3 * this.parameterCount);
+    const out = (id: KeypointBufferId) =>
+      new WasmBuffer<Float32Array>(
+        exports.memory,
+        Float32Array,
+        exports.atlas_keypoints_output(handle, id),
+        exports.atlas_keypoints_output_len(handle, id),
+      );
+    this.positionBuffer = out(KeypointBufferId.positions);
+    this.jacobianBuffer = out(KeypointBufferId.jacobian);
   }
 
   /** Output `[N,3]` world positions, metres. */

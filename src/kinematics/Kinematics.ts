@@ -1,7 +1,8 @@
 import type { CorrectiveSet } from '../model/cpu/CpuEvaluator';
+import { MeshBufferId } from './bufferIds';
 import { CorrectiveMlp } from './CorrectiveMlp';
 import { CpuMesh, type MeshSizes } from './CpuMesh';
-import { ABI_VERSION, check, KinematicsError, type KinematicsExports, MeshBufferId } from './exports';
+import { ABI_VERSION, check, KinematicsError, type KinematicsExports } from './exports';
 import { type KeypointDefinition, KeypointEvaluator } from './KeypointEvaluator';
 import { Rig, type SkeletonDescription } from './Rig';
 import { WasmBuffer } from './WasmBuffer';
@@ -227,7 +228,7 @@ export class Kinematics {
       const n = make(rig.live(), level, seed, out.ptr);
       const handles = Array.from(new Uint32Array(this.exports.memory.buffer, out.ptr, n));
       return handles.map((h) => {
-        const len = (id: number) => this.exports.atlas_mesh_buffer_len(h, id);
+        const len = (id: MeshBufferId) => this.exports.atlas_mesh_buffer_len(h, id);
         const sizes = {
           vertexCount: len(MeshBufferId.positions) / 3,
           shapeCount: len(MeshBufferId.shapeCoefficients),

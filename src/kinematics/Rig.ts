@@ -1,4 +1,5 @@
-import { check, type KinematicsExports, RigBufferId } from './exports';
+import { RigBufferId } from './bufferIds';
+import { check, type KinematicsExports } from './exports';
 import { WasmBuffer } from './WasmBuffer';
 
 /** What to do with pose angles and attributes outside their limits (docs/kinematics.md, "Limits"). */
@@ -55,7 +56,7 @@ export class Rig {
   /** @internal the `*mut Rig` handle */
   readonly handle: number;
   private readonly exports: KinematicsExports;
-  private readonly views = new Map<number, WasmBuffer<Float32Array>>();
+  private readonly views = new Map<RigBufferId, WasmBuffer<Float32Array>>();
   private freed = false;
 
   /** @internal use `Kinematics.createRig` */
@@ -162,7 +163,7 @@ export class Rig {
     return this.handle;
   }
 
-  private view(id: number): Float32Array {
+  private view(id: RigBufferId): Float32Array {
     let b = this.views.get(id);
     if (!b) {
       const h = this.live();

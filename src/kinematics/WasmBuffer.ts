@@ -1,5 +1,14 @@
+import type { BufferElement } from './bufferIds';
+
 /** Typed-array constructors a {@link WasmBuffer} can view wasm memory as. */
 export type WasmArrayType = Float32ArrayConstructor | Uint8ArrayConstructor | Uint32ArrayConstructor;
+
+/** The typed array that views each element type of the buffer tables. */
+export const ARRAY_TYPE: Readonly<Record<BufferElement, WasmArrayType>> = {
+  f32: Float32Array,
+  u32: Uint32Array,
+  u8: Uint8Array,
+};
 
 /**
  * One long-lived allocation inside the kinematics module's linear memory, seen as a typed array.

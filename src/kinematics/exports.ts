@@ -1,10 +1,13 @@
+import type { CorrectiveBufferId, KeypointBufferId, MeshBufferId, RigBufferId } from './bufferIds';
+
 /**
  * The raw `extern "C"` exports of the kinematics module (`wasm/src/ffi/`, one file per handle) and its
- * error codes. Pointers and sizes are plain numbers (byte offsets and element counts in wasm32 memory).
+ * error codes. Pointers and sizes are plain numbers (byte offsets and element counts in wasm32 memory);
+ * buffer ids are each handle's own type from the generated `bufferIds.ts`.
  */
 
 /** Version of the ABI this wrapper speaks; must equal the crate's `ffi::ABI_VERSION`. */
-export const ABI_VERSION = 3;
+export const ABI_VERSION = 4;
 
 /** Messages of the crate's `KinematicsError::code()` values. */
 export const ERROR_TEXT: Readonly<Record<number, string>> = {
@@ -56,54 +59,6 @@ export function check(call: string, code: number): void {
   if (code !== 0) throw new KinematicsError(call, code);
 }
 
-/** Rig buffer ids (`rig::RigBuffer`). */
-export const RigBufferId = {
-  rotations: 0,
-  translation: 1,
-  skeletonCoefficients: 2,
-  attributeOffsets: 3,
-  rotationMin: 4,
-  rotationMax: 5,
-  attributeMin: 6,
-  attributeMax: 7,
-  effectiveRotations: 8,
-  attributes: 9,
-  worldTransforms: 10,
-  skinningTransforms: 11,
-  jointPositions: 12,
-  poseFeatures: 13,
-} as const;
-
-/** Mesh buffer ids (`mesh::MeshBuffer`, `correctives::CorrectiveBuffer`). */
-export const MeshBufferId = {
-  template: 0,
-  shapeBasis: 1,
-  expressionBasis: 2,
-  expressionIndices: 3,
-  skinJoints: 4,
-  skinWeights: 5,
-  faces: 6,
-  shapeCoefficients: 7,
-  expressionCoefficients: 8,
-  restVertices: 9,
-  positions: 10,
-  normals: 11,
-  groupJointStart: 12,
-  groupJoints: 13,
-  w1: 14,
-  b1: 15,
-  w2: 16,
-  b2: 17,
-  groupVertexStart: 18,
-  groupVertices: 19,
-  p: 20,
-  /** In a standalone corrective set only (`atlas_correctives_*`): the `[G,C]` MLP outputs. */
-  correctiveOutputs: 21,
-  stencilRowOffsets: 21,
-  stencilCols: 22,
-  stencilWeights: 23,
-} as const;
-
 /** The module's exports. */
 export interface KinematicsExports {
   memory: WebAssembly.Memory;
@@ -137,8 +92,8 @@ export interface KinematicsExports {
     status: number,
   ): number;
   atlas_rig_free(rig: number): void;
-  atlas_rig_buffer(rig: number, id: number): number;
-  atlas_rig_buffer_len(rig: number, id: number): number;
+  atlas_rig_buffer(rig: number, id: RigBufferId): number;
+  atlas_rig_buffer_len(rig: number, id: RigBufferId): number;
   atlas_rig_set_limit_mode(rig: number, mode: number): number;
   atlas_rig_update(rig: number): number;
   atlas_rig_clamped_count(rig: number): number;
@@ -157,7 +112,8 @@ export interface KinematicsExports {
   atlas_keypoints_free(set: number): void;
   atlas_keypoints_set_rest_vertices(set: number, rig: number, rest: number, vertexCount: number): number;
   atlas_keypoints_evaluate(set: number, rig: number, withJacobian: number): number;
-  atlas_keypoints_output(set: number, which: number): number;
+  atlas_keypoints_output(set: number, which: KeypointBufferId): number;
+  atlas_keypoints_output_len(set: number, which: KeypointBufferId): number;
   atlas_keypoints_size(set: number, which: number): number;
   atlas_mesh_new(
     vertexCount: number,
@@ -188,11 +144,13 @@ export interface KinematicsExports {
     status: number,
   ): number;
   atlas_correctives_free(set: number): void;
-  atlas_correctives_buffer(set: number, id: number): number;
-  atlas_correctives_buffer_len(set: number, id: number): number;
+  atlas_correctives_buffer(set: number, id: CorrectiveBufferId): number;
+  atlas_correctives_buffer_len(set: number, id: CorrectiveBufferId): number;
   atlas_correctives_evaluate_mlp(set: number, rig: number): number;
-  atlas_mesh_buffer(mesh: number, id: number): number;
-  atlas_mesh_buffer_len(mesh: number, id: number): number;
+  atlas_mesh_buffer(mesh: number, id: MeshBufferId): number;
+  atlas_mesh_buffer_len(mesh: number, id: MeshBufferId): number;
+  atlas_mesh_correctives_buffer(mesh: number, id: CorrectiveBufferId): number;
+  atlas_mesh_correctives_buffer_len(mesh: number, id: CorrectiveBufferId): number;
   atlas_mesh_validate(mesh: number): number;
   atlas_mesh_evaluate(mesh: number, rig: number, source: number, flags: number): number;
   /** Only in the benchmark build (`--features synthetic`). */

@@ -11,6 +11,8 @@
 //! * `group_vertex_start` `[G+1]` u32 and `group_vertices` `[Σ V_g]` u32: the vertices each group moves;
 //! * `p` `[Σ V_g, 3, C]` f32: row (v, axis) of P_j, mask applied.
 
+use crate::buffers::BufferMut;
+pub use crate::buffers::CorrectiveBuffer;
 use crate::error::KinematicsError;
 use crate::rig::{Rig, RigBuffer};
 
@@ -47,54 +49,6 @@ pub struct CorrectiveSizes {
     pub output_width: usize,
     /// Σ V_g, vertex entries over all groups.
     pub vertex_entry_count: usize,
-}
-
-/// The correctives' buffers by boundary id (they follow the mesh's ids).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CorrectiveBuffer {
-    /// `[G+1]` u32 (12).
-    GroupJointStart,
-    /// `[Σ n_g]` u32 (13).
-    GroupJoints,
-    /// `[Σ H·6·n_g]` f32 (14).
-    W1,
-    /// `[G,H]` f32 (15).
-    B1,
-    /// `[G,C,H]` f32 (16).
-    W2,
-    /// `[G,C]` f32 (17).
-    B2,
-    /// `[G+1]` u32 (18).
-    GroupVertexStart,
-    /// `[Σ V_g]` u32 (19).
-    GroupVertices,
-    /// `[Σ V_g,3,C]` f32 (20).
-    P,
-    /// `[G,C]` f32 (21), output: each group's MLP output h_g after [`Correctives::evaluate_mlp`].
-    Outputs,
-}
-
-impl CorrectiveBuffer {
-    /// First boundary id.
-    pub const FIRST_CODE: u32 = 12;
-
-    /// Decodes a boundary id.
-    pub fn from_code(code: u32) -> Option<CorrectiveBuffer> {
-        use CorrectiveBuffer::*;
-        const ALL: [CorrectiveBuffer; 10] = [
-            GroupJointStart,
-            GroupJoints,
-            W1,
-            B1,
-            W2,
-            B2,
-            GroupVertexStart,
-            GroupVertices,
-            P,
-            Outputs,
-        ];
-        ALL.get(code.checked_sub(Self::FIRST_CODE)? as usize).copied()
-    }
 }
 
 /// Corrective weights plus scratch for one evaluation.
@@ -153,20 +107,20 @@ impl Correctives {
         self.sizes
     }
 
-    /// A buffer: `Ok(f32 slice)` or `Err(u32 slice)`.
-    pub fn buffer_mut(&mut self, id: CorrectiveBuffer) -> Result<&mut [f32], &mut [u32]> {
+    /// A buffer, to fill (data) or read (outputs).
+    pub fn buffer_mut(&mut self, id: CorrectiveBuffer) -> BufferMut<'_> {
         use CorrectiveBuffer::*;
         match id {
-            GroupJointStart => Err(&mut self.group_joint_start),
-            GroupJoints => Err(&mut self.group_joints),
-            W1 => Ok(&mut self.w1),
-            B1 => Ok(&mut self.b1),
-            W2 => Ok(&mut self.w2),
-            B2 => Ok(&mut self.b2),
-            GroupVertexStart => Err(&mut self.group_vertex_start),
-            GroupVertices => Err(&mut self.group_vertices),
-            P => Ok(&mut self.p),
-            Outputs => Ok(&mut self.outputs),
+            GroupJointStart => BufferMut::U32(&mut self.group_joint_start),
+            GroupJoints => BufferMut::U32(&mut self.group_joints),
+            W1 => BufferMut::F32(&mut self.w1),
+            B1 => BufferMut::F32(&mut self.b1),
+            W2 => BufferMut::F32(&mut self.w2),
+            B2 => BufferMut::F32(&mut self.b2),
+            GroupVertexStart => BufferMut::U32(&mut self.group_vertex_start),
+            GroupVertices => BufferMut::U32(&mut self.group_vertices),
+            P => BufferMut::F32(&mut self.p),
+            Outputs => BufferMut::F32(&mut self.outputs),
         }
     }
 

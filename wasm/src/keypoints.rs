@@ -17,6 +17,7 @@
 //! (the vertex's x̃ is whatever [`KeypointSet::set_rest_vertices`] last received).
 
 use crate::affine::{DMat3, DVec3};
+pub use crate::buffers::KeypointBuffer;
 use crate::error::KinematicsError;
 use crate::rig::Rig;
 use crate::skin::MAX_INFLUENCES;
@@ -168,6 +169,13 @@ impl KeypointSet {
     /// `[N,3,P]` Jacobian from the last evaluation with `with_jacobian`.
     pub fn jacobian(&self) -> &[f32] {
         &self.jacobian
+    }
+    /// An output by its boundary id.
+    pub fn buffer(&self, id: KeypointBuffer) -> &[f32] {
+        match id {
+            KeypointBuffer::Positions => &self.positions,
+            KeypointBuffer::Jacobian => &self.jacobian,
+        }
     }
 
     /// Re-attaches vertex anchors after the surface changed; `rest` is `[V,3]` with the V given at

@@ -10,10 +10,11 @@
 //! nothing.
 
 use crate::blend::{add_sparse_blend, apply_stencil, blend_surface};
+pub use crate::buffers::{BufferMut, MeshBuffer};
 use crate::correctives::Correctives;
 use crate::error::KinematicsError;
 use crate::normals::vertex_normals;
-use crate::rig::Rig;
+use crate::rig::{Rig, RigBuffer};
 use crate::skin::{skin_padded, PaddedTransforms, MAX_INFLUENCES, MAX_JOINTS};
 
 /// Sizes of one level of detail.
@@ -31,78 +32,6 @@ pub struct MeshSizes {
     pub face_count: usize,
     /// Entries of the subdivision stencil; 0 for the base level, which blends instead.
     pub stencil_entry_count: usize,
-}
-
-/// The mesh's buffers by boundary id; the element type is in brackets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MeshBuffer {
-    /// `[V,3]` f32 template X̄ (0).
-    Template,
-    /// `[S,V,3]` f32 surface basis, component-major (1).
-    ShapeBasis,
-    /// `[E,Ve,3]` f32 expression basis over the expression vertices (2).
-    ExpressionBasis,
-    /// `[Ve]` u32 vertex index of each expression vertex (3).
-    ExpressionIndices,
-    /// `[V,8]` u8 joint per influence (4).
-    SkinJoints,
-    /// `[V,8]` f32 weight per influence (5).
-    SkinWeights,
-    /// `[F,4]` u32 quad corners, counter-clockwise seen from outside (6).
-    Faces,
-    /// Input `[S]` f32 surface coefficients β^s (7).
-    ShapeCoefficients,
-    /// Input `[E]` f32 expression coefficients β^f (8).
-    ExpressionCoefficients,
-    /// Output `[V,3]` f32 X̃, before skinning (9).
-    RestVertices,
-    /// Output `[V,3]` f32 posed vertices X (10).
-    Positions,
-    /// Output `[V,3]` f32 unit normals of X (11).
-    Normals,
-    /// `[V+1]` u32 stencil row offsets of a finer level (21).
-    StencilRowOffsets,
-    /// `[nnz]` u32 coarse vertex of each stencil entry (22).
-    StencilCols,
-    /// `[nnz]` f32 weight of each stencil entry (23).
-    StencilWeights,
-}
-
-impl MeshBuffer {
-    /// Decodes a boundary id.
-    pub fn from_code(code: u32) -> Option<MeshBuffer> {
-        use MeshBuffer::*;
-        const ALL: [MeshBuffer; 12] = [
-            Template,
-            ShapeBasis,
-            ExpressionBasis,
-            ExpressionIndices,
-            SkinJoints,
-            SkinWeights,
-            Faces,
-            ShapeCoefficients,
-            ExpressionCoefficients,
-            RestVertices,
-            Positions,
-            Normals,
-        ];
-        match code {
-            21 => Some(StencilRowOffsets),
-            22 => Some(StencilCols),
-            23 => Some(StencilWeights),
-            _ => ALL.get(code as usize).copied(),
-        }
-    }
-}
-
-/// A buffer of any element type, for the boundary.
-pub enum BufferMut<'a> {
-    /// `f32` elements.
-    F32(&'a mut [f32]),
-    /// `u32` elements.
-    U32(&'a mut [u32]),
-    /// `u8` elements.
-    U8(&'a mut [u8]),
 }
 
 /// Which stages after X̃ an evaluation runs.
@@ -348,7 +277,7 @@ impl Mesh {
         }
         if stages.skin {
             self.transforms
-                .copy_from(rig.buffer(crate::rig::RigBuffer::SkinningTransforms));
+                .copy_from(rig.buffer(RigBuffer::SkinningTransforms));
             skin_padded(
                 &self.rest,
                 &self.skin_joints,

@@ -11,6 +11,7 @@
 //! zero; in [`LimitMode::Error`] the update fails with `OutOfRange` and changes nothing.
 
 use crate::affine::{DAffine3, DMat3, DVec3};
+pub use crate::buffers::RigBuffer;
 use crate::error::KinematicsError;
 use crate::skeleton::Skeleton;
 use crate::trig::sin_cos;
@@ -25,63 +26,6 @@ pub enum LimitMode {
     Clamp,
     /// Reject the whole update with `OutOfRange` (code 1).
     Error,
-}
-
-/// The rig's `f32` buffers, by the ids the wasm boundary uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RigBuffer {
-    /// Input `[J,3]` Euler angles θ per joint, radians (0).
-    Rotations,
-    /// Input `[3]` root translation τ, metres (1).
-    Translation,
-    /// Input `[K]` skeleton PCA coefficients β^k (2).
-    SkeletonCoefficients,
-    /// Input `[A]` direct attribute offsets δℓ (3).
-    AttributeOffsets,
-    /// Input `[J,3]` lower pose limits (4).
-    RotationMin,
-    /// Input `[J,3]` upper pose limits (5).
-    RotationMax,
-    /// Input `[A]` lower attribute limits (6).
-    AttributeMin,
-    /// Input `[A]` upper attribute limits (7).
-    AttributeMax,
-    /// Output `[J,3]` the angles used, after clamping (8).
-    EffectiveRotations,
-    /// Output `[A]` ℓ = mean + Kᵀβ + δℓ, after clamping (9).
-    Attributes,
-    /// Output `[J,4,4]` T_j, column-major (10).
-    WorldTransforms,
-    /// Output `[J,4,4]` G_j, column-major (11).
-    SkinningTransforms,
-    /// Output `[J,3]` joint world positions (12).
-    JointPositions,
-    /// Output `[J,6]` R_6d(θ_j) − R_6d(0): first two columns of R(θ_j), minus those of I (13).
-    PoseFeatures,
-}
-
-impl RigBuffer {
-    /// Decodes a boundary id.
-    pub fn from_code(code: u32) -> Option<RigBuffer> {
-        use RigBuffer::*;
-        const ALL: [RigBuffer; 14] = [
-            Rotations,
-            Translation,
-            SkeletonCoefficients,
-            AttributeOffsets,
-            RotationMin,
-            RotationMax,
-            AttributeMin,
-            AttributeMax,
-            EffectiveRotations,
-            Attributes,
-            WorldTransforms,
-            SkinningTransforms,
-            JointPositions,
-            PoseFeatures,
-        ];
-        ALL.get(code as usize).copied()
-    }
 }
 
 /// A skeleton with its per-frame inputs, outputs and the state the Jacobians read.

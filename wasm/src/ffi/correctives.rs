@@ -2,7 +2,8 @@
 //! which applies the sparse P_j in WGSL.
 
 use super::{free_handle, handle, into_handle, status};
-use crate::correctives::{Activation, CorrectiveBuffer, CorrectiveSizes, Correctives};
+use crate::buffers::CorrectiveBuffer;
+use crate::correctives::{Activation, CorrectiveSizes, Correctives};
 use crate::error::KinematicsError;
 use crate::rig::Rig;
 
@@ -26,20 +27,17 @@ pub(super) fn zeroed(
     Ok(Correctives::new(sizes, activation))
 }
 
-/// `(address, element count)` of corrective buffer `id` (codes 12–21); null and 0 for an unknown id
-/// or no set.
+/// `(address, element count)` of corrective buffer `id`; null and 0 for an unknown id or no set.
 pub(super) fn buffer_parts(set: Option<&mut Correctives>, id: u32) -> (*mut u8, usize) {
     match (set, CorrectiveBuffer::from_code(id)) {
-        (Some(c), Some(b)) => match c.buffer_mut(b) {
-            Ok(f) => (f.as_mut_ptr().cast(), f.len()),
-            Err(u) => (u.as_mut_ptr().cast(), u.len()),
-        },
+        (Some(c), Some(b)) => c.buffer_mut(b).raw_parts(),
         _ => (core::ptr::null_mut(), 0),
     }
 }
 
 /// A standalone corrective set (`correctives` module for the layout; `activation` 0 ReLU, 1 tanh)
-/// whose MLP stage the GPU path runs here and whose sparse stage it runs in WGSL; buffers ids 12–21.
+/// whose MLP stage the GPU path runs here and whose sparse stage it runs in WGSL; its buffers are
+/// `buffers::CorrectiveBuffer` ids 0–9.
 ///
 /// # Safety
 /// See the module docs.
@@ -73,7 +71,8 @@ pub unsafe extern "C" fn atlas_correctives_free(set: *mut Correctives) {
     free_handle(set);
 }
 
-/// Address of corrective buffer `id` (12–21, `correctives::CorrectiveBuffer`), or null.
+/// Address of corrective buffer `id` (`buffers::CorrectiveBuffer`, 0–9; element type per id), or
+/// null.
 ///
 /// # Safety
 /// See the module docs.
@@ -91,7 +90,8 @@ pub unsafe extern "C" fn atlas_correctives_buffer_len(set: *mut Correctives, id:
     buffer_parts(set.as_mut(), id).1
 }
 
-/// Every group's MLP output h_g at the rig's last update into buffer 21 (`Correctives::evaluate_mlp`).
+/// Every group's MLP output h_g at the rig's last update into buffer `Outputs` (id 9,
+/// `Correctives::evaluate_mlp`).
 ///
 /// # Safety
 /// See the module docs.

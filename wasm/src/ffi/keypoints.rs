@@ -1,6 +1,7 @@
 //! The keypoint-set handle: keypoints on a rig and their analytic Jacobian.
 
 use super::{elements, free_handle, handle, into_handle, offsets, slice, status};
+use crate::buffers::KeypointBuffer;
 use crate::keypoints::{KeypointSet, VertexSkin};
 use crate::rig::Rig;
 use crate::skin::MAX_INFLUENCES;
@@ -80,16 +81,28 @@ pub unsafe extern "C" fn atlas_keypoints_evaluate(
     status((|| handle(set)?.evaluate(handle(rig)?, with_jacobian != 0))())
 }
 
-/// `[N,3]` positions, `[N,3,P]` Jacobian (`which` 0 or 1), or null.
+/// Address of keypoint output `which` (`buffers::KeypointBuffer`: 0 `[N,3]` positions, 1 `[N,3,P]`
+/// Jacobian, f32), or null.
 ///
 /// # Safety
 /// See the module docs.
 #[no_mangle]
 pub unsafe extern "C" fn atlas_keypoints_output(set: *mut KeypointSet, which: u32) -> *const f32 {
-    match (set.as_ref(), which) {
-        (Some(s), 0) => s.positions().as_ptr(),
-        (Some(s), 1) => s.jacobian().as_ptr(),
+    match (set.as_ref(), KeypointBuffer::from_code(which)) {
+        (Some(s), Some(b)) => s.buffer(b).as_ptr(),
         _ => core::ptr::null(),
+    }
+}
+
+/// Element count of keypoint output `which`, or 0.
+///
+/// # Safety
+/// See the module docs.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_keypoints_output_len(set: *mut KeypointSet, which: u32) -> usize {
+    match (set.as_ref(), KeypointBuffer::from_code(which)) {
+        (Some(s), Some(b)) => s.buffer(b).len(),
+        _ => 0,
     }
 }
 

@@ -3,8 +3,9 @@
 
 use super::correctives::{buffer_parts, zeroed};
 use super::{free_handle, handle, into_handle, status};
+use crate::buffers::MeshBuffer;
 use crate::error::KinematicsError;
-use crate::mesh::{BufferMut, Mesh, MeshBuffer, MeshSizes, Stages};
+use crate::mesh::{Mesh, MeshSizes, Stages};
 use crate::rig::Rig;
 
 /// Creates a zero-filled mesh (one level of detail); fill its buffers, then `atlas_mesh_validate`.
@@ -42,7 +43,7 @@ pub unsafe extern "C" fn atlas_mesh_free(mesh: *mut Mesh) {
     free_handle(mesh);
 }
 
-/// Address of mesh buffer `id` (element type per id in `mesh::MeshBuffer`), or null.
+/// Address of mesh buffer `id` (`buffers::MeshBuffer`, 0–14; element type per id), or null.
 ///
 /// # Safety
 /// See the module docs.
@@ -60,24 +61,16 @@ pub unsafe extern "C" fn atlas_mesh_buffer_len(mesh: *mut Mesh, id: u32) -> usiz
     mesh_buffer_parts(mesh, id).1
 }
 
-/// `(address, element count)` of mesh buffer `id` (`mesh::MeshBuffer` codes 0–11 and 21–23,
-/// corrective codes 12–21); null and 0 for an unknown id.
 unsafe fn mesh_buffer_parts(mesh: *mut Mesh, id: u32) -> (*mut u8, usize) {
-    let Some(m) = mesh.as_mut() else {
-        return (core::ptr::null_mut(), 0);
-    };
-    match MeshBuffer::from_code(id) {
-        Some(b) => match m.buffer_mut(b) {
-            BufferMut::F32(s) => (s.as_mut_ptr().cast(), s.len()),
-            BufferMut::U32(s) => (s.as_mut_ptr().cast(), s.len()),
-            BufferMut::U8(s) => (s.as_mut_ptr(), s.len()),
-        },
-        None => buffer_parts(m.correctives.as_mut(), id),
+    match (mesh.as_mut(), MeshBuffer::from_code(id)) {
+        (Some(m), Some(b)) => m.buffer_mut(b).raw_parts(),
+        _ => (core::ptr::null_mut(), 0),
     }
 }
 
 /// Gives the mesh pose correctives of the given sizes (zero-filled; `correctives` module for the
-/// layout); `activation` 0 ReLU, 1 tanh. Their buffers take ids 12–20.
+/// layout); `activation` 0 ReLU, 1 tanh. Fill them through `atlas_mesh_correctives_buffer`; they
+/// replace any the mesh had, so views on the old ones are stale.
 ///
 /// # Safety
 /// See the module docs.
@@ -103,6 +96,25 @@ pub unsafe extern "C" fn atlas_mesh_add_correctives(
         handle(mesh)?.correctives = Some(set);
         Ok(())
     })())
+}
+
+/// Address of buffer `id` of the mesh's correctives (`buffers::CorrectiveBuffer`, 0–9, as for a
+/// standalone set), or null when the id is unknown or the mesh has none.
+///
+/// # Safety
+/// See the module docs.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_mesh_correctives_buffer(mesh: *mut Mesh, id: u32) -> *mut u8 {
+    buffer_parts(mesh.as_mut().and_then(|m| m.correctives.as_mut()), id).0
+}
+
+/// Element count of buffer `id` of the mesh's correctives, or 0.
+///
+/// # Safety
+/// See the module docs.
+#[no_mangle]
+pub unsafe extern "C" fn atlas_mesh_correctives_buffer_len(mesh: *mut Mesh, id: u32) -> usize {
+    buffer_parts(mesh.as_mut().and_then(|m| m.correctives.as_mut()), id).1
 }
 
 /// Checks a filled mesh (finite data, indices in range).

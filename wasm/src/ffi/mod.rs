@@ -3,7 +3,8 @@
 //! and calls the safe core; every function returns 0 on success or a `KinematicsError::code()`, and
 //! constructors write that status through their last argument. Handles (`*mut Rig`, `*mut Mesh`,
 //! `*mut Correctives`, `*mut KeypointSet`) own their buffers: JavaScript asks for a buffer's address
-//! once, keeps a typed-array view on it, and every per-frame call allocates nothing.
+//! once, by the handle's own id table (`buffers`), keeps a typed-array view on it, and every per-frame
+//! call allocates nothing.
 //!
 //! # Safety
 //! Every handle must come from its `*_new` and not have been freed; every pointer must address at least
@@ -24,7 +25,7 @@ use std::alloc::{alloc_zeroed, dealloc, Layout};
 const ALIGN: usize = 16;
 
 /// Bumped whenever an export's signature or meaning changes; the TS wrapper checks it.
-pub const ABI_VERSION: u32 = 3;
+pub const ABI_VERSION: u32 = 4;
 
 /// The ABI version this module implements.
 #[no_mangle]

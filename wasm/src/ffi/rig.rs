@@ -1,8 +1,9 @@
 //! The rig handle: a skeleton with its inputs and the outputs of forward kinematics.
 
 use super::{elements, free_handle, handle, into_handle, offsets, slice, status};
+use crate::buffers::RigBuffer;
 use crate::error::KinematicsError;
-use crate::rig::{LimitMode, Rig, RigBuffer};
+use crate::rig::{LimitMode, Rig};
 use crate::skeleton::{Skeleton, SkeletonDesc};
 
 /// Creates a rig from a skeleton description (layouts in `skeleton::SkeletonDesc`): `parents` `[J]`
@@ -60,7 +61,7 @@ pub unsafe extern "C" fn atlas_rig_free(rig: *mut Rig) {
     free_handle(rig);
 }
 
-/// Address of rig buffer `id` (`rig::RigBuffer` codes: inputs 0–7, outputs 8–13), or null for
+/// Address of rig buffer `id` (`buffers::RigBuffer`: inputs 0–7, outputs 8–13, all f32), or null for
 /// an unknown id. Valid until the rig is freed.
 ///
 /// # Safety

@@ -112,11 +112,17 @@ fn a_scale_scales_the_skin_of_its_subtree() {
 }
 
 fn fill_f32(c: &mut Correctives, id: CorrectiveBuffer, v: &[f32]) {
-    c.buffer_mut(id).ok().unwrap().copy_from_slice(v);
+    let BufferMut::F32(b) = c.buffer_mut(id) else {
+        panic!("{id:?} is not f32")
+    };
+    b.copy_from_slice(v);
 }
 
 fn fill_u32(c: &mut Correctives, id: CorrectiveBuffer, v: &[u32]) {
-    c.buffer_mut(id).err().unwrap().copy_from_slice(v);
+    let BufferMut::U32(b) = c.buffer_mut(id) else {
+        panic!("{id:?} is not u32")
+    };
+    b.copy_from_slice(v);
 }
 
 #[test]
