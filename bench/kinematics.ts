@@ -74,7 +74,7 @@ export async function benchKinematics(): Promise<BenchSuite> {
       level === 2 ? 15 : 30,
       (i) => {
         pose(i);
-        levels[0].shapeCoefficients[0] = i * 1e-3;
+        levels[0].surfaceCoefficients[0] = i * 1e-3;
         evaluateLevels(rig, levels);
       },
       v,

@@ -15,8 +15,8 @@ struct SkinParams {
 @group(0) @binding(1) var<storage, read> influenceWeights: array<vec4<f32>>;
 @group(0) @binding(2) var<uniform> params: SkinParams;
 
-// Group 1: one body. [V,3] rest positions x̃ (tightly packed, no vec3 padding), changed by shape,
-// expression and correctives; [J] skinning transforms G_j, column-major, changed by pose.
+// Group 1: one body. [V,3] rest positions x̃ (tightly packed, no vec3 padding), changed by a surface,
+// expression and correctives; [J] skinning transforms G_j, column-major, changed by skeleton, pose and translation.
 @group(1) @binding(0) var<storage, read> restPositions: array<f32>;
 @group(1) @binding(1) var<storage, read> skinTransforms: array<mat4x4<f32>>;
 

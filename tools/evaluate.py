@@ -202,7 +202,7 @@ def main():
     keypoint_picture(model, IMG_DIR / "keypoints.png")
     for c in range(4):
         component_picture(model, "skeleton", c, IMG_DIR / f"skeleton-{c + 1}.png")
-        component_picture(model, "shape", c, IMG_DIR / f"surface-{c + 1}.png")
+        component_picture(model, "surface", c, IMG_DIR / f"surface-{c + 1}.png")
     fitted = residual_weights(model.joint_names) > 0
     figures = {
         "evalBodies": len(targets), "fitStride": FIT_STRIDE, "prior": selection,

@@ -53,9 +53,9 @@ def cases(model, rng):
         p.update(kw)
         return p
 
-    shape = rng.normal(size=meta["shapeComponents"])
+    surface = rng.normal(size=meta["shapeComponents"])
     skeleton = rng.normal(size=meta["skeletonComponents"])
-    attributes = rng.normal(0, 0.1, 76) * np.array([0.3 if a["kind"] == "scale" else 0.1 for a in meta["skeletalAttributes"]])
+    attribute_offsets = rng.normal(0, 0.1, 76) * np.array([0.3 if a["kind"] == "scale" else 0.1 for a in meta["skeletalAttributes"]])
     rotations = rng.normal(0, 0.3, (joints, 3))
     if "jointLimits.lower" in model.t:  # the CPU evaluator clamps to the limits, the reference does not
         rotations = np.clip(rotations, model.t["jointLimits.lower"], model.t["jointLimits.upper"])
@@ -63,11 +63,11 @@ def cases(model, rng):
     expression = rng.uniform(0, 1, len(meta["expressions"]))
     return {
         "zero": params(),
-        "shape": params(shape=shape),
-        "skeleton": params(skeleton=skeleton, attributes=attributes),
+        "surface": params(surface=surface),
+        "skeleton": params(skeleton=skeleton, attribute_offsets=attribute_offsets),
         "pose": params(rotations=rotations, translation=translation),
         "expression": params(expression=expression),
-        "all": params(shape=shape, skeleton=skeleton, attributes=attributes, rotations=rotations,
+        "all": params(surface=surface, skeleton=skeleton, attribute_offsets=attribute_offsets, rotations=rotations,
                       translation=translation, expression=expression),
     }
 

@@ -6,8 +6,8 @@ import type { StageTimer } from './StageTimer';
 /**
  * One body's evaluation on the GPU at one level of detail, as chained stages (paper eq. 1–2):
  *
- *   identity  = X̄ + Σ β^s_n S_n             (surface; on shape change)
- *   expressed = identity + Σ β^f_n F_n        (expressions; on expression change)
+ *   surfaced  = X̄ + Σ β^s_n S_n             (surface; on a surface change)
+ *   expressed = surfaced + Σ β^f_n F_n        (expressions; on an expression change)
  *   corrected = expressed + Σ_j P_j h_j(θ)    (pose correctives, where the model has them; h from
  *                                              the wasm MLP stage; after either or a pose change)
  *   rest_l    = stencil_l × rest_{l−1}        (subdivision to the level; after any of these)
@@ -30,7 +30,7 @@ export class BodyEvaluator {
   private readonly surfaceCoefficients: GPUBuffer;
   private readonly expressionCoefficients: GPUBuffer | null;
   private readonly transforms: GPUBuffer;
-  private readonly identity: GPUBuffer;
+  private readonly surfaced: GPUBuffer;
   private readonly expressed: GPUBuffer;
   /** `[V,3]` X̃ with correctives; the same buffer as `expressed` where the model has none. */
   private readonly corrected: GPUBuffer;
@@ -47,13 +47,13 @@ export class BodyEvaluator {
     normals: NormalsBindings;
   };
   private recorded: string[] = [];
-  private shapeDirty = true;
+  private surfaceDirty = true;
   private expressionDirty = true;
   private poseDirty = true;
   private correctiveDirty = true;
 
   /**
-   * Allocates a body's buffers. Its shape, expression and pose start at zero/identity until set.
+   * Allocates a body's buffers. Its surface, expression and pose start at zero/identity until set.
    * @param model the model on this device
    * @param levelName the level of detail to evaluate and draw
    * @param vertexUsage usages added to the drawn buffers (e.g. `COPY_SRC` for tests)
@@ -83,7 +83,7 @@ export class BodyEvaluator {
     for (let j = 0; j < J; j++) identityTransforms.set([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], j * 16);
     d.queue.writeBuffer(this.transforms, 0, identityTransforms);
     const copy = GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST;
-    this.identity = buffer('identity', V * 3, storage | copy);
+    this.surfaced = buffer('surfaced', V * 3, storage | copy);
     this.expressed = buffer('expressed', V * 3, storage | copy);
     const corr = model.correctives;
     this.corrected = corr ? buffer('corrected', V * 3, storage | copy) : this.expressed;
@@ -102,7 +102,7 @@ export class BodyEvaluator {
       this.surfaceCoefficients,
       ...(this.expressionCoefficients ? [this.expressionCoefficients] : []),
       this.transforms,
-      this.identity,
+      this.surfaced,
       this.expressed,
       ...(corr && this.correctiveOutputs ? [this.corrected, this.correctiveOutputs] : []),
       ...this.levelRest,
@@ -110,7 +110,7 @@ export class BodyEvaluator {
     ];
     const chain = [this.corrected, ...this.levelRest];
     this.bindings = {
-      surface: model.blend.bindBuffers(this.surfaceCoefficients, this.identity),
+      surface: model.blend.bindBuffers(this.surfaceCoefficients, this.surfaced),
       expressions: this.expressionCoefficients
         ? model.blend.bindBuffers(this.expressionCoefficients, this.expressed)
         : null,
@@ -141,7 +141,7 @@ export class BodyEvaluator {
 
   /** Whether {@link BodyEvaluator.encode} has work to record. */
   get dirty(): boolean {
-    return this.shapeDirty || this.expressionDirty || this.poseDirty || this.correctiveDirty;
+    return this.surfaceDirty || this.expressionDirty || this.poseDirty || this.correctiveDirty;
   }
 
   /**
@@ -158,7 +158,7 @@ export class BodyEvaluator {
   /** Sets surface coefficients β^s `[N_s]` (shorter arrays leave the rest at zero). */
   setSurface(coefficients: Float32Array): void {
     this.write(this.surfaceCoefficients, coefficients, this.model.surface.componentCount, 'surface');
-    this.shapeDirty = true;
+    this.surfaceDirty = true;
   }
 
   /** Sets expression coefficients β^f `[N_f]`. */
@@ -196,13 +196,13 @@ export class BodyEvaluator {
       record(pass);
       pass.end();
     };
-    if (this.shapeDirty) {
-      encoder.copyBufferToBuffer(m.template, 0, this.identity, 0, bytes);
+    if (this.surfaceDirty) {
+      encoder.copyBufferToBuffer(m.template, 0, this.surfaced, 0, bytes);
       stage('surface', (pass) => m.blend.encode(pass, m.surface, this.bindings.surface));
       this.expressionDirty = true;
     }
     if (this.expressionDirty) {
-      encoder.copyBufferToBuffer(this.identity, 0, this.expressed, 0, bytes);
+      encoder.copyBufferToBuffer(this.surfaced, 0, this.expressed, 0, bytes);
       const expressions = m.expressions;
       const io = this.bindings.expressions;
       if (expressions && io) stage('expressions', (pass) => m.blend.encode(pass, expressions, io));
@@ -224,7 +224,7 @@ export class BodyEvaluator {
     const top = this.levels[this.levels.length - 1];
     stage('skin', (pass) => m.skin.encode(pass, top.influences, this.bindings.skin));
     stage('normals', (pass) => m.normals.encode(pass, top.topology, this.bindings.normals));
-    this.shapeDirty = false;
+    this.surfaceDirty = false;
     this.expressionDirty = false;
     this.poseDirty = false;
     this.correctiveDirty = false;

@@ -36,7 +36,7 @@ export class BodyModelGpu<S extends MeshSource = MeshSource> {
   readonly skin: SkinningPass;
   /** Normals kernel. */
   readonly normals: NormalsPass;
-  /** `[V,3]` template, copied into each body's identity buffer. */
+  /** `[V,3]` template, copied into each body's `surfaced` buffer. */
   readonly template: GPUBuffer;
   /** The surface basis. */
   readonly surface: GpuBlendBasis;

@@ -52,7 +52,7 @@ export class CpuEvaluator {
         const expressions = l === 0 ? source.expressions : null;
         const mesh = kinematics.createMesh({
           vertexCount: level.mesh.vertexCount,
-          shapeCount: l === 0 ? source.surface.componentCount : 0,
+          surfaceCount: l === 0 ? source.surface.componentCount : 0,
           expressionCount: expressions?.componentCount ?? 0,
           expressionVertexCount: expressions?.rows.length ?? 0,
           faceCount: level.mesh.quads.length / 4,
@@ -66,7 +66,7 @@ export class CpuEvaluator {
         }
         if (l === 0) {
           mesh.template.set(source.template);
-          mesh.shapeBasis.set(source.surface.basis);
+          mesh.surfaceBasis.set(source.surface.basis);
           if (expressions) {
             mesh.expressionBasis.set(expressions.basis);
             mesh.expressionIndices.set(expressions.rows);
@@ -99,7 +99,7 @@ export class CpuEvaluator {
   /** Writes the given parameter groups into the wasm inputs (see {@link BodyParams}). */
   setParams(p: BodyParams): void {
     const base = this.meshes[0];
-    assign(base.shapeCoefficients, p.surface, 'surface coefficients');
+    assign(base.surfaceCoefficients, p.surface, 'surface coefficients');
     assign(base.expressionCoefficients, p.expression, 'expression coefficients');
     assign(this.rig.skeletonCoefficients, p.skeleton?.coefficients, 'skeleton coefficients');
     assign(this.rig.attributeOffsets, p.skeleton?.attributeOffsets, 'attribute offsets');

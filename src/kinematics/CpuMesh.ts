@@ -9,7 +9,7 @@ export interface MeshSizes {
   /** V */
   vertexCount: number;
   /** S, surface components (0 on a finer level). */
-  shapeCount: number;
+  surfaceCount: number;
   /** E, expression components (0 on a finer level). */
   expressionCount: number;
   /** Ve, vertices the expression basis covers. */
@@ -69,8 +69,8 @@ export class CpuMesh {
     return this.f32(MeshBufferId.template);
   }
   /** `[S,V,3]` surface basis, component-major. */
-  get shapeBasis(): Float32Array {
-    return this.f32(MeshBufferId.shapeBasis);
+  get surfaceBasis(): Float32Array {
+    return this.f32(MeshBufferId.surfaceBasis);
   }
   /** `[E,Ve,3]` expression basis over {@link CpuMesh.expressionIndices}. */
   get expressionBasis(): Float32Array {
@@ -105,8 +105,8 @@ export class CpuMesh {
     return this.f32(MeshBufferId.stencilWeights);
   }
   /** Input `[S]` surface coefficients β^s. */
-  get shapeCoefficients(): Float32Array {
-    return this.f32(MeshBufferId.shapeCoefficients);
+  get surfaceCoefficients(): Float32Array {
+    return this.f32(MeshBufferId.surfaceCoefficients);
   }
   /** Input `[E]` expression coefficients β^f. */
   get expressionCoefficients(): Float32Array {

@@ -75,7 +75,7 @@ export class KeypointEvaluator {
 
   /**
    * Re-attaches vertex keypoints to a new surface: `mesh`'s last X̃ (its `restVertices`), e.g. after
-   * the shape coefficients changed. @throws KinematicsError when the vertex count differs
+   * the surface coefficients changed. @throws KinematicsError when the vertex count differs
    */
   setRestVertices(rig: Rig, mesh: CpuMesh): void {
     const code = this.exports.atlas_keypoints_set_rest_vertices(

@@ -174,7 +174,7 @@ export class Kinematics {
     const handle = this.withCopies('createMesh', [], [], (_, status) =>
       this.exports.atlas_mesh_new(
         s.vertexCount,
-        s.shapeCount,
+        s.surfaceCount,
         s.expressionCount,
         s.expressionVertexCount,
         s.faceCount,
@@ -231,7 +231,7 @@ export class Kinematics {
         const len = (id: MeshBufferId) => this.exports.atlas_mesh_buffer_len(h, id);
         const sizes = {
           vertexCount: len(MeshBufferId.positions) / 3,
-          shapeCount: len(MeshBufferId.shapeCoefficients),
+          surfaceCount: len(MeshBufferId.surfaceCoefficients),
           expressionCount: len(MeshBufferId.expressionCoefficients),
           expressionVertexCount: len(MeshBufferId.expressionIndices),
           faceCount: len(MeshBufferId.faces) / 4,

@@ -80,7 +80,7 @@ export const MeshBufferId = {
   /** Data `[V,3]` f32: template X̄ (base level; empty on a finer one). */
   template: 0 as MeshBufferId,
   /** Data `[S,V,3]` f32 component-major: surface basis. */
-  shapeBasis: 1 as MeshBufferId,
+  surfaceBasis: 1 as MeshBufferId,
   /** Data `[E,Ve,3]` f32: expression basis over the expression vertices. */
   expressionBasis: 2 as MeshBufferId,
   /** Data `[Ve]` u32: vertex index of each expression vertex. */
@@ -98,7 +98,7 @@ export const MeshBufferId = {
   /** Data `[nnz]` f32: weight of each stencil entry. */
   stencilWeights: 9 as MeshBufferId,
   /** Input `[S]` f32: surface coefficients β^s. */
-  shapeCoefficients: 10 as MeshBufferId,
+  surfaceCoefficients: 10 as MeshBufferId,
   /** Input `[E]` f32: expression coefficients β^f. */
   expressionCoefficients: 11 as MeshBufferId,
   /** Output `[V,3]` f32: X̃, before skinning. */
@@ -112,7 +112,7 @@ export const MeshBufferId = {
 /** `MeshBufferId`'s entries in id order: element type and shape of each. */
 export const MESH_BUFFERS: readonly BufferSpec<keyof typeof MeshBufferId>[] = [
   { name: 'template', element: 'f32', shape: '[V,3]' },
-  { name: 'shapeBasis', element: 'f32', shape: '[S,V,3]' },
+  { name: 'surfaceBasis', element: 'f32', shape: '[S,V,3]' },
   { name: 'expressionBasis', element: 'f32', shape: '[E,Ve,3]' },
   { name: 'expressionIndices', element: 'u32', shape: '[Ve]' },
   { name: 'skinJoints', element: 'u8', shape: '[V,8]' },
@@ -121,7 +121,7 @@ export const MESH_BUFFERS: readonly BufferSpec<keyof typeof MeshBufferId>[] = [
   { name: 'stencilRowOffsets', element: 'u32', shape: '[V+1]' },
   { name: 'stencilCols', element: 'u32', shape: '[nnz]' },
   { name: 'stencilWeights', element: 'f32', shape: '[nnz]' },
-  { name: 'shapeCoefficients', element: 'f32', shape: '[S]' },
+  { name: 'surfaceCoefficients', element: 'f32', shape: '[S]' },
   { name: 'expressionCoefficients', element: 'f32', shape: '[E]' },
   { name: 'restVertices', element: 'f32', shape: '[V,3]' },
   { name: 'positions', element: 'f32', shape: '[V,3]' },

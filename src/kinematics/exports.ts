@@ -117,7 +117,7 @@ export interface KinematicsExports {
   atlas_keypoints_size(set: number, which: number): number;
   atlas_mesh_new(
     vertexCount: number,
-    shapeCount: number,
+    surfaceCount: number,
     expressionCount: number,
     expressionVertexCount: number,
     faceCount: number,

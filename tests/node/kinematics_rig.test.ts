@@ -98,7 +98,7 @@ describe('Rig and KeypointEvaluator wrappers', () => {
     rig.rotations[0] = 0.25;
     const mesh = k.createMesh({
       vertexCount: 1 << 20,
-      shapeCount: 4,
+      surfaceCount: 4,
       expressionCount: 0,
       expressionVertexCount: 0,
       faceCount: 0,

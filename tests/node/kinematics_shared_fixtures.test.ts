@@ -24,7 +24,7 @@ type Bounds = Record<'world' | 'skinning' | 'rest' | 'vertices' | 'keypoints', n
  * Per case, ~10x the largest difference measured (f32 outputs against float64; metres but for the
  * unitless rotation part of the transforms). Measured, in the order of the fields:
  *   zero        3.0e-8  3.3e-16  1.1e-10  7.6e-8  2.7e-8
- *   shape       3.0e-8  3.3e-16  5.7e-7   5.7e-7  4.1e-7
+ *   surface     3.0e-8  3.3e-16  5.7e-7   5.7e-7  4.1e-7
  *   skeleton    6.0e-8  5.7e-8   1.1e-10  1.6e-7  2.9e-8
  *   pose        5.9e-8  5.5e-8   6.6e-8   1.6e-7  3.7e-8
  *   expression  3.0e-8  3.3e-16  3.0e-8   7.6e-8  3.2e-8
@@ -34,7 +34,7 @@ type Bounds = Record<'world' | 'skinning' | 'rest' | 'vertices' | 'keypoints', n
  */
 const BOUNDS: Record<string, Bounds> = {
   zero: { world: 3e-7, skinning: 3e-15, rest: 1e-9, vertices: 8e-7, keypoints: 3e-7 },
-  shape: { world: 3e-7, skinning: 3e-15, rest: 6e-6, vertices: 6e-6, keypoints: 4e-6 },
+  surface: { world: 3e-7, skinning: 3e-15, rest: 6e-6, vertices: 6e-6, keypoints: 4e-6 },
   skeleton: { world: 6e-7, skinning: 6e-7, rest: 1e-9, vertices: 1.6e-6, keypoints: 3e-7 },
   pose: { world: 6e-7, skinning: 6e-7, rest: 7e-7, vertices: 1.6e-6, keypoints: 4e-7 },
   expression: { world: 3e-7, skinning: 3e-15, rest: 3e-7, vertices: 8e-7, keypoints: 3e-7 },
@@ -44,7 +44,7 @@ const BOUNDS: Record<string, Bounds> = {
 interface ForwardCase {
   name: string;
   params: Record<
-    'shape' | 'skeleton' | 'attributes' | 'expression' | 'rotations' | 'translation',
+    'surface' | 'skeleton' | 'attribute_offsets' | 'expression' | 'rotations' | 'translation',
     number[] | number[][]
   >;
   world: number[][];
@@ -92,8 +92,8 @@ describe('wasm core vs tests/fixtures/model/forward.json', () => {
       const p = c.params;
       const flat = (a: number[] | number[][]) => a.flat();
       evaluator.setParams({
-        surface: flat(p.shape),
-        skeleton: { coefficients: flat(p.skeleton), attributeOffsets: flat(p.attributes) },
+        surface: flat(p.surface),
+        skeleton: { coefficients: flat(p.skeleton), attributeOffsets: flat(p.attribute_offsets) },
         pose: { rotations: flat(p.rotations), translation: flat(p.translation) },
         expression: flat(p.expression),
       });

@@ -34,7 +34,7 @@ class BuildConfig:
     bodies: int = 2000
     test_bodies: int = 200
     seed: int = 20250613
-    shape_components: int = 128
+    surface_components: int = 128
     skeleton_components: int = 16
     surface_off_skeleton: bool = True
 
@@ -155,8 +155,8 @@ def run(config, log=print):
         log(f"  surface off the skeleton: {100 * removed:.1f} % of the residuals' variance lay in the span of "
             f"the attribute fields and stature extents (rank {span.rank}) and is removed; {len(held)} landmark "
             f"coordinates (crotch, acromions, fingertips) held")
-    template, shape_basis, shape_ratio = pca(surface, config.shape_components)
-    log_reconstruction(template.reshape(-1, 3), shape_basis.reshape(len(shape_basis), -1, 3), rest_test, span, log)
+    template, surface_basis, surface_ratio = pca(surface, config.surface_components)
+    log_reconstruction(template.reshape(-1, 3), surface_basis.reshape(len(surface_basis), -1, 3), rest_test, span, log)
     attr_mirror = at.attribute_mirror(table)
     ell_all = np.concatenate([train_fit[0], train_fit[0][:, attr_mirror]])
     skel_mean, skel_basis, skel_ratio = pca(ell_all, config.skeleton_components)
@@ -181,7 +181,7 @@ def run(config, log=print):
     return dict(
         config=config, names=names, parents=parents, table=table, rig=rig, base=base,
         faces=faces, face_uvs=face_uvs, uvs=base.uvs, eye_count=eye_count,
-        template=template, shape_basis=shape_basis.reshape(len(shape_basis), -1, 3), shape_ratio=shape_ratio,
+        template=template, surface_basis=surface_basis.reshape(len(surface_basis), -1, 3), surface_ratio=surface_ratio,
         skel_mean=skel_mean, skel_basis=skel_basis, skel_ratio=skel_ratio,
         skin_idx=skin_idx, skin_w=skin_w, skin_lost=lost, skin_dense=skin_source,
         attribute_ranges=(lo, hi), uncapped_ranges=(wide_lo, wide_hi), fold_bounds=(bound_lo, bound_hi),

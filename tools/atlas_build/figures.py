@@ -34,7 +34,7 @@ def template_picture(model, path):
 
 
 def component_picture(model, kind, component, path):
-    """Template at -SIGMAS, 0, +SIGMAS along one component (kind "skeleton" or "shape")."""
+    """Template at -SIGMAS, 0, +SIGMAS along one component (kind "skeleton" or "surface")."""
     faces = model.t["mesh.faces"].astype(np.int64)
     zero = fw.forward(model, fw.identity_params(model))
     frames = []
@@ -49,8 +49,7 @@ def component_picture(model, kind, component, path):
         bones = _bones(model, out["world"], zero["world"]) if kind == "skeleton" else None
         images += [render(out["vertices"], faces, "front", box=box, bones=bones, size=360),
                    render(out["vertices"], faces, "side", box=side_box, bones=bones, size=360)]
-        label = "surface" if kind == "shape" else kind
-        labels += [f"{label} component {component + 1}: {value:+.1f}", ""]
+        labels += [f"{kind} component {component + 1}: {value:+.1f}", ""]
     side_by_side(images, labels).save(path)
 
 

@@ -57,7 +57,7 @@ def float16_errors(b):
     from tools.atlas_check import precision as pr
 
     n, seed = pr.BODIES, pr.SEED
-    shape, expr = b["shape_basis"], b["expr_basis"]
+    shape, expr = b["surface_basis"], b["expr_basis"]
     return {"bodies": n, "seed": seed,
             "shape.basis": pr.basis_error_mm(shape, pr.surface_coefficients(n, len(shape), seed)),
             "expression.basis": pr.basis_error_mm(expr, pr.expression_coefficients(n, len(expr), seed))}
@@ -90,7 +90,7 @@ def tensors_of(b):
         core[f"keypoints.{name}.weights"] = weights
     bases = {
         # Through float32 (the values version 1 stored), so that the recorded error is against those.
-        "shape.basis": b["shape_basis"].astype(np.float32).astype(np.float16),
+        "shape.basis": b["surface_basis"].astype(np.float32).astype(np.float16),
         "expression.vertexIndices": b["expr_idx"].astype(np.uint32),
         "expression.basis": b["expr_basis"].astype(np.float32).astype(np.float16),
     }
@@ -129,7 +129,7 @@ def model_json(b, tensors, files, provenance, lods):
              "mirror": int(b["attr_mirror"][a]), "units": "log2" if kind == "scale" else "meters"}
             for a, (name, kind, joint, _) in enumerate(b["table"])
         ],
-        "shapeComponents": int(len(b["shape_basis"])),
+        "shapeComponents": int(len(b["surface_basis"])),
         "skeletonComponents": int(len(b["skel_basis"])),
         "expressions": list(b["expression_names"]),
         "maxInfluences": int(b["skin_idx"].shape[1]),
@@ -138,7 +138,7 @@ def model_json(b, tensors, files, provenance, lods):
         "faceMeshIndices": b["face_mesh_index"],
         "learned": {"poseCorrectives": None, "posePrior": None, "handPoseSpace": None, "jointLimits": None},
         "statistics": {
-            "shapeExplainedVariance": float(b["shape_ratio"][: len(b["shape_basis"])].sum()),
+            "shapeExplainedVariance": float(b["surface_ratio"][: len(b["surface_basis"])].sum()),
             "skeletonExplainedVariance": float(b["skel_ratio"][: len(b["skel_basis"])].sum()),
             "skeletonMeanMaxAbs": float(np.abs(b["skel_mean"]).max()),
             "float16": float16_errors(b),

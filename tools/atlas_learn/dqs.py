@@ -18,7 +18,7 @@ from tools.atlas_ref import forward as fw
 def rest_world(model):
     """[J,4,4] the rest skeleton T_j(0)."""
     p = fw.identity_params(model)
-    return fw.forward_kinematics(model.parents, fw.local_transforms(model, np.zeros(len(p["attributes"])),
+    return fw.forward_kinematics(model.parents, fw.local_transforms(model, np.zeros(len(p["attribute_offsets"])),
                                                                      p["rotations"], p["translation"]))
 
 

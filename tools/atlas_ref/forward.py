@@ -25,20 +25,20 @@ def identity_params(model):
     """Zero parameters: the template in its rest pose."""
     meta = model.meta
     return {
-        "shape": np.zeros(meta["shapeComponents"]),
+        "surface": np.zeros(meta["shapeComponents"]),
         "skeleton": np.zeros(meta["skeletonComponents"]),
-        "attributes": np.zeros(len(meta["skeletalAttributes"])),
+        "attribute_offsets": np.zeros(len(meta["skeletalAttributes"])),
         "expression": np.zeros(len(meta["expressions"])),
         "rotations": np.zeros((len(meta["joints"]), 3)),
         "translation": np.zeros(3),
     }
 
 
-def rest_vertices(model, shape, expression):
+def rest_vertices(model, surface, expression):
     """Eq. 1: X̃ [V,3] from surface β^s [<=S] and expression β^f [E] coefficients."""
     t = model.t
-    basis = t["shape.basis"][: len(shape)]
-    x = t["template.vertices"] + np.tensordot(shape, basis, axes=1)
+    basis = t["shape.basis"][: len(surface)]
+    x = t["template.vertices"] + np.tensordot(surface, basis, axes=1)
     idx = t["expression.vertexIndices"].astype(np.int64)
     x[idx] += np.tensordot(expression, t["expression.basis"], axes=1)
     return x
@@ -144,8 +144,8 @@ def keypoints(model, name, joints, vertices):
 def forward(model, params):
     """Chain the stages. Returns posed vertices [V,3], joint world transforms [J,4,4] and
     skinning transforms [J,4,4]."""
-    x_rest = rest_vertices(model, params["shape"], params["expression"]) + pose_correctives(model, params["rotations"])
-    world, rest_world = joint_transforms(model, params["skeleton"], params["attributes"], params["rotations"],
+    x_rest = rest_vertices(model, params["surface"], params["expression"]) + pose_correctives(model, params["rotations"])
+    world, rest_world = joint_transforms(model, params["skeleton"], params["attribute_offsets"], params["rotations"],
                                          params["translation"])
     g = skinning_transforms(world, rest_world)
     x = linear_blend_skinning(x_rest, model.t["skin.indices"], model.t["skin.weights"], g)

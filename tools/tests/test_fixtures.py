@@ -27,7 +27,7 @@ def test_fixtures_were_made_from_the_committed_model(model):
 def test_forward_fixture_reproduces(model):
     data = _load(FORWARD)
     subset = np.array(data["vertexIndices"])
-    assert {c["name"] for c in data["cases"]} == {"zero", "shape", "skeleton", "pose", "expression", "all"}
+    assert {c["name"] for c in data["cases"]} == {"zero", "surface", "skeleton", "pose", "expression", "all"}
     # Measured 0 (the writer's code, and JSON keeps float64 exactly); 1e-14 m, ~50 float64 steps at
     # 1 m, leaves room for another BLAS's summation order, not for a changed model or formula.
     for case in data["cases"]:

@@ -107,16 +107,16 @@ def test_joints_are_computed_from_the_template_skeleton_and_pose_only(model):
     p["rotations"] = rng.normal(0, 0.2, p["rotations"].shape)
     p["translation"] = rng.normal(0, 0.2, 3)
     p["skeleton"] = rng.normal(size=p["skeleton"].shape)
-    p["attributes"] = rng.normal(0, 0.02, p["attributes"].shape)
-    p["shape"] = rng.normal(0, 2.0, p["shape"].shape)
+    p["attribute_offsets"] = rng.normal(0, 0.02, p["attribute_offsets"].shape)
+    p["surface"] = rng.normal(0, 2.0, p["surface"].shape)
     p["expression"] = rng.uniform(0, 1, p["expression"].shape)
-    world, _ = fw.joint_transforms(skeleton_only, p["skeleton"], p["attributes"], p["rotations"], p["translation"])
+    world, _ = fw.joint_transforms(skeleton_only, p["skeleton"], p["attribute_offsets"], p["rotations"], p["translation"])
     assert np.array_equal(fw.forward(model, p)["world"], world)
 
 
 def _joints(model, attributes):
     p = fw.identity_params(model)
-    p["attributes"] = attributes
+    p["attribute_offsets"] = attributes
     return fw.forward(model, p)["world"]
 
 

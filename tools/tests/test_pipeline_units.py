@@ -29,14 +29,14 @@ def test_batched_kinematics_match_the_reference(model):
     rig = rig_from_model(model)
     rng = np.random.default_rng(2)
     p = fw.identity_params(model)
-    p["attributes"] = rng.normal(0, 0.05, 76)
+    p["attribute_offsets"] = rng.normal(0, 0.05, 76)
     p["rotations"] = rng.normal(0, 0.3, p["rotations"].shape)
     p["translation"] = rng.normal(0, 0.1, 3)
     ref = fw.forward(model, p)
-    world = world_matrices(rig.parents, local_matrices(rig, p["attributes"][None], p["rotations"][None], p["translation"][None]))[0]
+    world = world_matrices(rig.parents, local_matrices(rig, p["attribute_offsets"][None], p["rotations"][None], p["translation"][None]))[0]
     # Measured 0, 0 and 3.1e-16 m: the same float64 steps batched; 1e-14 m allows another order.
     assert np.abs(world - ref["world"]).max() < 1e-14
-    g = skinning_transforms(rig, p["attributes"][None], p["rotations"][None], p["translation"][None])
+    g = skinning_transforms(rig, p["attribute_offsets"][None], p["rotations"][None], p["translation"][None])
     # the reference's rest surface X̃ (with the pose correctives when the model has them), skinned here
     posed = skin(t["skin.indices"], t["skin.weights"], g, ref["restVertices"])[0]
     assert np.abs(posed - ref["vertices"]).max() < 1e-14

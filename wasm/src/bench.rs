@@ -43,7 +43,7 @@ pub fn mesh(rig: &Rig, vertices: usize, shapes: usize, expressions: usize, seed:
     let m = base_data(rig, vertices, shapes, expressions, seed);
     let mut mesh = m.to_mesh();
     let mut rng = Lcg(seed ^ 0x5151);
-    for x in mesh.shape_mut() {
+    for x in mesh.surface_mut() {
         *x = rng.symmetric(1.0) + 2.0;
     }
     for x in mesh.expression_mut() {
@@ -188,7 +188,7 @@ impl Run {
                 Case::Fk => {}
                 Case::Jacobian => self.keypoints.evaluate(&self.rig, true).expect("same rig"),
                 Case::Mesh { .. } => {
-                    self.levels[0].shape_mut()[0] = r as f32 * 1e-3;
+                    self.levels[0].surface_mut()[0] = r as f32 * 1e-3;
                     evaluate_levels(&mut self.levels, &self.rig).expect("valid levels");
                 }
             }

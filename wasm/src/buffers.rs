@@ -143,7 +143,7 @@ buffer_table! {
         /// Data `[V,3]` f32: template X̄ (base level; empty on a finer one).
         Template(F32) = 0,
         /// Data `[S,V,3]` f32 component-major: surface basis.
-        ShapeBasis(F32) = 1,
+        SurfaceBasis(F32) = 1,
         /// Data `[E,Ve,3]` f32: expression basis over the expression vertices.
         ExpressionBasis(F32) = 2,
         /// Data `[Ve]` u32: vertex index of each expression vertex.
@@ -162,7 +162,7 @@ buffer_table! {
         /// Data `[nnz]` f32: weight of each stencil entry.
         StencilWeights(F32) = 9,
         /// Input `[S]` f32: surface coefficients β^s.
-        ShapeCoefficients(F32) = 10,
+        SurfaceCoefficients(F32) = 10,
         /// Input `[E]` f32: expression coefficients β^f.
         ExpressionCoefficients(F32) = 11,
         /// Output `[V,3]` f32: X̃, before skinning.
@@ -242,7 +242,7 @@ mod tests {
         assert!(KeypointBuffer::ALL.iter().all(|b| b.element() == Element::F32));
         let sizes = MeshSizes {
             vertex_count: 4,
-            shape_count: 1,
+            surface_count: 1,
             expression_count: 1,
             expression_vertex_count: 1,
             face_count: 1,

@@ -23,7 +23,7 @@ pub struct MeshSizes {
     /// V
     pub vertex_count: usize,
     /// S, surface components.
-    pub shape_count: usize,
+    pub surface_count: usize,
     /// E, expression components.
     pub expression_count: usize,
     /// Ve, vertices the expression basis covers.
@@ -71,7 +71,7 @@ impl Stages {
 pub struct Mesh {
     sizes: MeshSizes,
     template: Vec<f32>,
-    shape_basis: Vec<f32>,
+    surface_basis: Vec<f32>,
     expression_basis: Vec<f32>,
     expression_indices: Vec<u32>,
     skin_joints: Vec<u8>,
@@ -80,7 +80,7 @@ pub struct Mesh {
     stencil_row_offsets: Vec<u32>,
     stencil_cols: Vec<u32>,
     stencil_weights: Vec<f32>,
-    shape: Vec<f32>,
+    surface: Vec<f32>,
     expression: Vec<f32>,
     rest: Vec<f32>,
     positions: Vec<f32>,
@@ -96,7 +96,7 @@ impl Mesh {
     pub fn new(sizes: MeshSizes) -> Mesh {
         let MeshSizes {
             vertex_count: v,
-            shape_count: s,
+            surface_count: s,
             expression_count: e,
             expression_vertex_count: ve,
             face_count: f,
@@ -106,7 +106,7 @@ impl Mesh {
         Mesh {
             sizes,
             template: vec![0.0; if base { v * 3 } else { 0 }],
-            shape_basis: vec![0.0; s * v * 3],
+            surface_basis: vec![0.0; s * v * 3],
             expression_basis: vec![0.0; e * ve * 3],
             expression_indices: vec![0; ve],
             skin_joints: vec![0; v * MAX_INFLUENCES],
@@ -115,7 +115,7 @@ impl Mesh {
             stencil_row_offsets: vec![0; if base { 0 } else { v + 1 }],
             stencil_cols: vec![0; nnz],
             stencil_weights: vec![0.0; nnz],
-            shape: vec![0.0; s],
+            surface: vec![0.0; s],
             expression: vec![0.0; e],
             rest: vec![0.0; v * 3],
             positions: vec![0.0; v * 3],
@@ -136,13 +136,13 @@ impl Mesh {
         use MeshBuffer::*;
         match id {
             Template => BufferMut::F32(&mut self.template),
-            ShapeBasis => BufferMut::F32(&mut self.shape_basis),
+            SurfaceBasis => BufferMut::F32(&mut self.surface_basis),
             ExpressionBasis => BufferMut::F32(&mut self.expression_basis),
             ExpressionIndices => BufferMut::U32(&mut self.expression_indices),
             SkinJoints => BufferMut::U8(&mut self.skin_joints),
             SkinWeights => BufferMut::F32(&mut self.skin_weights),
             Faces => BufferMut::U32(&mut self.faces),
-            ShapeCoefficients => BufferMut::F32(&mut self.shape),
+            SurfaceCoefficients => BufferMut::F32(&mut self.surface),
             ExpressionCoefficients => BufferMut::F32(&mut self.expression),
             RestVertices => BufferMut::F32(&mut self.rest),
             Positions => BufferMut::F32(&mut self.positions),
@@ -154,8 +154,8 @@ impl Mesh {
     }
 
     /// Input `[S]` surface coefficients.
-    pub fn shape_mut(&mut self) -> &mut [f32] {
-        &mut self.shape
+    pub fn surface_mut(&mut self) -> &mut [f32] {
+        &mut self.surface
     }
     /// Input `[E]` expression coefficients.
     pub fn expression_mut(&mut self) -> &mut [f32] {
@@ -185,7 +185,7 @@ impl Mesh {
     pub fn validate(&self) -> Result<(), KinematicsError> {
         let floats = [
             &self.template,
-            &self.shape_basis,
+            &self.surface_basis,
             &self.expression_basis,
             &self.skin_weights,
             &self.stencil_weights,
@@ -237,7 +237,7 @@ impl Mesh {
         if j_count > MAX_JOINTS {
             return Err(KinematicsError::TooManyJoints);
         }
-        if !self.shape.iter().chain(&self.expression).all(|x| x.is_finite()) {
+        if !self.surface.iter().chain(&self.expression).all(|x| x.is_finite()) {
             return Err(KinematicsError::NonFinite);
         }
         let max_joint = self.skin_joints.iter().copied().fold(0u8, u8::max);
@@ -269,7 +269,7 @@ impl Mesh {
                 &mut self.rest,
             ),
             None => {
-                blend_surface(&mut self.rest, &self.template, &self.shape_basis, &self.shape);
+                blend_surface(&mut self.rest, &self.template, &self.surface_basis, &self.surface);
                 add_sparse_blend(
                     &mut self.rest,
                     &self.expression_indices,

@@ -16,7 +16,7 @@ use crate::rig::Rig;
 #[no_mangle]
 pub unsafe extern "C" fn atlas_mesh_new(
     vertex_count: usize,
-    shape_count: usize,
+    surface_count: usize,
     expression_count: usize,
     expression_vertex_count: usize,
     face_count: usize,
@@ -25,7 +25,7 @@ pub unsafe extern "C" fn atlas_mesh_new(
 ) -> *mut Mesh {
     let sizes = MeshSizes {
         vertex_count,
-        shape_count,
+        surface_count,
         expression_count,
         expression_vertex_count,
         face_count,

@@ -13,7 +13,7 @@ pub struct SyntheticMesh {
     /// `[V,3]` (empty for a subdivided level)
     pub template: Vec<f32>,
     /// `[S,V,3]`
-    pub shape_basis: Vec<f32>,
+    pub surface_basis: Vec<f32>,
     /// `[E,Ve,3]`
     pub expression_basis: Vec<f32>,
     /// `[Ve]`
@@ -81,7 +81,7 @@ pub fn mesh(
             *w /= sum;
         }
     }
-    let shape_basis = (0..shapes * v * 3).map(|_| rng.symmetric(0.002)).collect();
+    let surface_basis = (0..shapes * v * 3).map(|_| rng.symmetric(0.002)).collect();
     let ve = v / 10;
     let expression_indices: Vec<u32> = (0..ve).map(|i| (v - ve + i) as u32).collect();
     let expression_basis = (0..expressions * ve * 3).map(|_| rng.symmetric(0.001)).collect();
@@ -89,14 +89,14 @@ pub fn mesh(
     SyntheticMesh {
         sizes: MeshSizes {
             vertex_count: v,
-            shape_count: shapes,
+            surface_count: shapes,
             expression_count: expressions,
             expression_vertex_count: ve,
             face_count: faces.len() / 4,
             stencil_entry_count: 0,
         },
         template,
-        shape_basis,
+        surface_basis,
         expression_basis,
         expression_indices,
         skin_joints,
@@ -140,14 +140,14 @@ pub fn subdivided(coarse: &SyntheticMesh, seed: u64) -> SyntheticMesh {
     SyntheticMesh {
         sizes: MeshSizes {
             vertex_count: v,
-            shape_count: 0,
+            surface_count: 0,
             expression_count: 0,
             expression_vertex_count: 0,
             face_count: faces.len() / 4,
             stencil_entry_count: cols.len(),
         },
         template: vec![],
-        shape_basis: vec![],
+        surface_basis: vec![],
         expression_basis: vec![],
         expression_indices: vec![],
         skin_joints,
@@ -165,7 +165,7 @@ impl SyntheticMesh {
         let mut mesh = Mesh::new(self.sizes);
         for (id, data) in [
             (MeshBuffer::Template, &self.template),
-            (MeshBuffer::ShapeBasis, &self.shape_basis),
+            (MeshBuffer::SurfaceBasis, &self.surface_basis),
             (MeshBuffer::ExpressionBasis, &self.expression_basis),
             (MeshBuffer::SkinWeights, &self.skin_weights),
             (MeshBuffer::StencilWeights, &self.stencil_weights),

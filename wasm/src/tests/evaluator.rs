@@ -35,11 +35,11 @@ fn evaluation_matches_the_literal_model() {
     let m = synthetic::mesh(rig.buffer(RigBuffer::JointPositions), &s.parents, 3001, 7, 5, 33);
     let mut mesh = m.to_mesh();
     mesh.validate().unwrap();
-    let shape: Vec<f32> = (0..7)
+    let surface: Vec<f32> = (0..7)
         .map(|i| if i == 3 { 0.0 } else { rng.symmetric(3.0) })
         .collect();
     let expression: Vec<f32> = (0..5).map(|_| rng.next_f32()).collect();
-    mesh.shape_mut().copy_from_slice(&shape);
+    mesh.surface_mut().copy_from_slice(&surface);
     mesh.expression_mut().copy_from_slice(&expression);
     mesh.evaluate(&rig, None, Stages::ALL).unwrap();
 
@@ -49,7 +49,7 @@ fn evaluation_matches_the_literal_model() {
         coefficients: rig.buffer(RigBuffer::SkeletonCoefficients),
         offsets: rig.buffer(RigBuffer::AttributeOffsets),
     };
-    let rest = literal::rest_vertices(&m, &shape, &expression);
+    let rest = literal::rest_vertices(&m, &surface, &expression);
     let posed = literal::lbs(&m, &literal::skinning(&s, &x), &rest);
     let normals = literal::normals(&posed, &m.faces);
     // Measured 2.9e-7 m, 4.2e-7 m and 6.4e-6 (f32 against f64).
@@ -182,12 +182,12 @@ fn bad_mesh_data_gives_errors_not_crashes() {
     let mut mesh = m.to_mesh();
     mesh.evaluate(&rig, None, Stages::ALL).unwrap();
     let good = mesh.positions().to_vec();
-    mesh.shape_mut()[1] = f32::NAN;
+    mesh.surface_mut()[1] = f32::NAN;
     assert_eq!(
         mesh.evaluate(&rig, None, Stages::ALL),
         Err(KinematicsError::NonFinite)
     );
-    mesh.shape_mut()[1] = 0.0;
+    mesh.surface_mut()[1] = 0.0;
     let set = |mesh: &mut crate::mesh::Mesh, id, i: usize, v: u32| match mesh.buffer_mut(id) {
         BufferMut::U32(b) => b[i] = v,
         BufferMut::U8(b) => b[i] = v as u8,
@@ -214,7 +214,7 @@ fn bad_mesh_data_gives_errors_not_crashes() {
     set(&mut mesh, MeshBuffer::SkinJoints, 9, 0);
     set(&mut mesh, MeshBuffer::Template, 0, u32::MAX);
     assert!(mesh.validate().is_ok(), "large is finite");
-    if let BufferMut::F32(b) = mesh.buffer_mut(MeshBuffer::ShapeBasis) {
+    if let BufferMut::F32(b) = mesh.buffer_mut(MeshBuffer::SurfaceBasis) {
         b[3] = f32::INFINITY;
     }
     assert_eq!(mesh.validate(), Err(KinematicsError::NonFinite));
@@ -232,7 +232,7 @@ fn finer_levels_subdivide_the_blended_base_then_skin() {
     let high = synthetic::subdivided(&base, 46);
     let (mut base_mesh, mut high_mesh) = (base.to_mesh(), high.to_mesh());
     high_mesh.validate().unwrap();
-    base_mesh.shape_mut().copy_from_slice(&[1.0, -2.0, 0.5]);
+    base_mesh.surface_mut().copy_from_slice(&[1.0, -2.0, 0.5]);
     base_mesh.expression_mut().copy_from_slice(&[0.3, 0.7]);
     assert_eq!(
         high_mesh.evaluate(&rig, None, Stages::ALL),
@@ -276,8 +276,8 @@ fn keeping_the_rest_shape_after_a_skeleton_edit_skins_what_a_full_evaluation_doe
     let m = synthetic::mesh(rig.buffer(RigBuffer::JointPositions), &s.parents, 800, 6, 3, 42);
     let mut mesh = m.to_mesh();
     let mut rng = Lcg(43);
-    let shape: Vec<f32> = (0..6).map(|_| rng.symmetric(2.0)).collect();
-    mesh.shape_mut().copy_from_slice(&shape);
+    let surface: Vec<f32> = (0..6).map(|_| rng.symmetric(2.0)).collect();
+    mesh.surface_mut().copy_from_slice(&surface);
     mesh.evaluate(&rig, None, Stages::ALL).unwrap();
     randomize(&mut rig, RigBuffer::AttributeOffsets, 0.2, &mut rng);
     rig.update().unwrap();
@@ -292,7 +292,7 @@ fn keeping_the_rest_shape_after_a_skeleton_edit_skins_what_a_full_evaluation_doe
     assert_eq!(kept.1, mesh.normals());
     // The blend shapes are skipped: a surface change is not seen until X̃ is recomputed.
     let rest = mesh.rest_vertices().to_vec();
-    mesh.shape_mut()[0] += 1.0;
+    mesh.surface_mut()[0] += 1.0;
     mesh.evaluate(&rig, None, keep).unwrap();
     assert_eq!(rest, mesh.rest_vertices());
     mesh.evaluate(&rig, None, Stages::ALL).unwrap();

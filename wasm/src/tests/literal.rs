@@ -153,11 +153,11 @@ pub fn to_cols(m: &[M4]) -> Vec<f32> {
 }
 
 /// Eq. 1 without correctives: X̄ + Σ β^s S + scattered Σ β^f F.
-pub fn rest_vertices(m: &SyntheticMesh, shape: &[f32], expression: &[f32]) -> Vec<f64> {
+pub fn rest_vertices(m: &SyntheticMesh, surface: &[f32], expression: &[f32]) -> Vec<f64> {
     let n = m.template.len();
     let mut x: Vec<f64> = m.template.iter().map(|&v| f64::from(v)).collect();
-    for (c, &b) in shape.iter().enumerate() {
-        (0..n).for_each(|i| x[i] += f64::from(b) * f64::from(m.shape_basis[c * n + i]));
+    for (c, &b) in surface.iter().enumerate() {
+        (0..n).for_each(|i| x[i] += f64::from(b) * f64::from(m.surface_basis[c * n + i]));
     }
     let ne = m.expression_indices.len() * 3;
     for (c, &b) in expression.iter().enumerate() {
