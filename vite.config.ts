@@ -1,8 +1,9 @@
 import react from '@vitejs/plugin-react';
 import { defineConfig } from 'vite';
+import { ortFiles } from './scripts/ortFiles.ts';
 
 export default defineConfig({
-  plugins: [react()],
+  plugins: [react(), ortFiles()],
   server: {
     // Opening a browser is what `npm start` promises; a headless machine just prints the URL.
     open: !process.env.CI,
@@ -17,6 +18,9 @@ export default defineConfig({
       'react',
       'react-dom/client',
       'react/jsx-dev-runtime',
+      // Imported on demand by loadOrt, after the first frame.
+      'onnxruntime-web/wasm',
+      'onnxruntime-web',
     ],
   },
   build: {
