@@ -109,6 +109,25 @@ export async function loadModel(modelJsonUrl: URL, options: LoadModelOptions = {
 }
 
 /**
+ * Reads one file that `model.json` lists, alone, with the checks {@link loadModel} makes (size,
+ * sha256): for an ONNX graph a `graphs: false` load left out, fetched later when a runtime wants it.
+ * @param modelJsonUrl URL of the folder's `model.json`
+ * @param meta the model's `model.json` (`AtlasModel.meta`)
+ * @param name the file, e.g. `meta.learned.poseCorrectives.mlp`
+ * @throws ModelFormatError naming the file where it is not listed, not readable or not as listed
+ */
+export async function loadModelFile(
+  modelJsonUrl: URL,
+  meta: ModelMeta,
+  name: string,
+  options: LoadModelOptions = {},
+): Promise<ArrayBuffer> {
+  const info = meta.files[name];
+  if (!info) throw new ModelFormatError('model.json', `files.${name}`, 'is missing');
+  return readFile(modelJsonUrl, name, info, options);
+}
+
+/**
  * Loads a model folder in two steps, so that a viewer can draw the mean body from the first ~0.6 MB
  * (gzip): `model.json` and {@link CORE_FILE} first, handed to `onCore` as {@link AtlasModel.core}; then
  * the bases and learned parts (requested once the core file is in, so that they do not share its
