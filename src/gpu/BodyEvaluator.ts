@@ -8,8 +8,9 @@ import type { StageTimer } from './StageTimer';
  *
  *   identity  = X̄ + Σ β^s_n S_n             (surface; on shape change)
  *   expressed = identity + Σ β^f_n F_n        (expressions; on expression change)
- *   corrected = expressed + Σ_j P_j h_j(θ)    (pose correctives, where the model has them; h from
- *                                              the wasm MLP stage; after either or a pose change)
+ *   corrected = expressed + Σ_j P_j h_j(θ)    (pose correctives, where the model has them; h uploaded
+ *                                              from a CPU MLP stage or written on the GPU by
+ *                                              onnxruntime-web; after either or a pose change)
  *   rest_l    = stencil_l × rest_{l−1}        (subdivision to the level; after any of these)
  *   skinned   = LBS(rest_L, G)                 (skinning; on pose change)
  *   drawn     = positions and normals per render vertex (after skinning)
@@ -35,6 +36,8 @@ export class BodyEvaluator {
   /** `[V,3]` X̃ with correctives; the same buffer as `expressed` where the model has none. */
   private readonly corrected: GPUBuffer;
   private readonly correctiveOutputs: GPUBuffer | null;
+  /** An external h buffer bound instead of {@link BodyEvaluator.correctiveOutputs}, if any. */
+  private externalOutputs: GPUBuffer | null = null;
   private readonly levelRest: GPUBuffer[];
   private readonly skinned: GPUBuffer;
   private readonly owned: GPUBuffer[];
@@ -146,13 +149,34 @@ export class BodyEvaluator {
 
   /**
    * Sets the pose correctives' MLP outputs h `[G,C]` for the current pose (`CorrectiveMlp.outputs`);
-   * ignored where the model has no correctives.
+   * ignored where the model has no correctives. Goes to this body's own buffer, which is read unless
+   * an external one is bound ({@link BodyEvaluator.useCorrectiveOutputBuffer}).
    */
   setCorrectiveOutputs(h: Float32Array): void {
     const corr = this.model.correctives;
     if (!corr || !this.correctiveOutputs) return;
     this.write(this.correctiveOutputs, corr.padOutputs(h), corr.groupCount * corr.paddedWidth, 'corrective output');
     this.correctiveDirty = true;
+  }
+
+  /**
+   * Reads the correctives' h from `buffer` (`[G,C4]` f32 with `STORAGE`, e.g. `OrtGpuCorrectiveMlp.output`)
+   * instead of this body's own upload buffer, until called with `null`. The buffer stays its owner's;
+   * after each write into it call {@link BodyEvaluator.correctiveOutputsWritten}. Ignored where the model
+   * has no correctives.
+   * @throws Error where `buffer` is too small for `[G,C4]`
+   */
+  useCorrectiveOutputBuffer(buffer: GPUBuffer | null): void {
+    const corr = this.model.correctives;
+    if (!corr || !this.correctiveOutputs || buffer === this.externalOutputs) return;
+    this.bindings.correctives = corr.bindBuffers(buffer ?? this.correctiveOutputs, this.expressed, this.corrected);
+    this.externalOutputs = buffer;
+    this.correctiveDirty = true;
+  }
+
+  /** Marks the external h buffer as rewritten, so that the next encode reruns the correctives. */
+  correctiveOutputsWritten(): void {
+    if (this.externalOutputs) this.correctiveDirty = true;
   }
 
   /** Sets surface coefficients β^s `[N_s]` (shorter arrays leave the rest at zero). */

@@ -5,9 +5,10 @@ import { packCorrectiveParams } from './layouts';
 
 /**
  * The sparse stage of the pose correctives on the GPU (`shaders/corrective_add.wgsl`): X̃ = expressed
- * + Σ P_j h_j at base resolution, h from the MLP stage (wasm, `CorrectiveMlp`). The model's group-major
- * tables are turned vertex-major once at load so that each invocation owns one vertex. One per model
- * and device.
+ * + Σ P_j h_j at base resolution, h from the MLP stage: uploaded from the CPU (the crate's
+ * `CorrectiveMlp`, onnxruntime-web's wasm EP), or a buffer another GPU producer writes (onnxruntime-web's
+ * WebGPU EP, `OrtGpuCorrectiveMlp`). The model's group-major tables are turned vertex-major once at load
+ * so that each invocation owns one vertex. One per model and device.
  */
 export class CorrectivePass {
   /** Groups G. */
@@ -84,12 +85,30 @@ export class CorrectivePass {
     this.tables = this.kernel.bind(0, this.buffers);
   }
 
+  /** Bytes of the h buffer the kernel reads: `[G,C4]` f32. */
+  get outputBytes(): number {
+    return this.groupCount * this.paddedWidth * 4;
+  }
+
   /**
-   * Binds one body's MLP outputs (`[G,C4]`, as {@link CorrectivePass.padOutputs} lays them out), its
-   * `[V,3]` expressed rest shape and its `[V,3]` output.
+   * Whether an unpadded `[G,C]` f32 h buffer (an ONNX graph's output) is what the kernel reads: C is a
+   * multiple of 4, so `[G,C]` is `[G,C4]`. Elsewhere h must go through {@link CorrectivePass.padOutputs}.
+   */
+  get acceptsUnpadded(): boolean {
+    return this.paddedWidth === this.outputWidth;
+  }
+
+  /**
+   * Binds one body's MLP outputs (`[G,C4]` f32, as {@link CorrectivePass.padOutputs} lays them out), its
+   * `[V,3]` expressed rest shape and its `[V,3]` output. `h` may be a buffer this pass's owner did not
+   * create (e.g. `OrtGpuCorrectiveMlp.output`), on the same device, with `STORAGE` usage.
    * @returns bind groups 1 and 2
+   * @throws Error where `h` is smaller than `[G,C4]` or not a storage buffer
    */
   bindBuffers(h: GPUBuffer, expressed: GPUBuffer, corrected: GPUBuffer): [GPUBindGroup, GPUBindGroup] {
+    if (h.size < this.outputBytes || !(h.usage & GPUBufferUsage.STORAGE)) {
+      throw new Error(`CorrectivePass: h needs ${this.outputBytes} bytes of STORAGE ([G,C4] f32), got ${h.size}`);
+    }
     return [this.kernel.bind(1, [h, expressed]), this.kernel.bind(2, [corrected])];
   }
 

@@ -32,6 +32,7 @@ export class BodyRig {
   /** `[J,3]` joint positions of the template skeleton (zero parameters), metres. */
   readonly restJointPositions: Float32Array;
   private readonly mlp: CorrectiveMlp | null;
+  private crateMlp = true;
   private revision = -1;
   private clampedCount = 0;
 
@@ -55,9 +56,28 @@ export class BodyRig {
     return new BodyRig(rig, mlp);
   }
 
-  /** `[G,C]` the correctives' MLP outputs h at the last sync, or `null` where the model has none. */
+  /**
+   * `[G,C]` the correctives' MLP outputs h at the last sync, or `null` where the model has none or
+   * {@link BodyRig.useCrateMlp} turned it off.
+   */
   get correctiveOutputs(): Float32Array | null {
-    return this.mlp ? this.mlp.outputs : null;
+    return this.mlp && this.crateMlp ? this.mlp.outputs : null;
+  }
+
+  /** Whether {@link BodyRig.sync} runs the crate's corrective MLP (see {@link BodyRig.useCrateMlp}). */
+  get runsCorrectiveMlp(): boolean {
+    return this.crateMlp;
+  }
+
+  /**
+   * Turns the crate's corrective MLP on (the default) or off. Off while onnxruntime-web serves h
+   * (`OrtCorrectiveMlp`, `OrtGpuCorrectiveMlp`), so that each pose's h is computed once;
+   * {@link BodyRig.correctiveOutputs} is then null. Turned back on (e.g. when the WebGPU EP's device is
+   * lost), it evaluates the current pose at once.
+   */
+  useCrateMlp(on: boolean): void {
+    if (on && !this.crateMlp) this.mlp?.evaluate(this.rig);
+    this.crateMlp = on;
   }
 
   /** How many angles and attributes the last sync clamped to their limits. */
@@ -78,7 +98,7 @@ export class BodyRig {
     r.rotations.set(params.rotations);
     r.translation.set(params.translation);
     this.clampedCount = r.update();
-    this.mlp?.evaluate(r);
+    if (this.crateMlp) this.mlp?.evaluate(r);
     this.revision = params.revisions.rig;
     return true;
   }

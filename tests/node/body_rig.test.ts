@@ -33,6 +33,24 @@ describe('BodyRig', async () => {
     rig.dispose();
   });
 
+  it('leaves the corrective MLP to another evaluator while the crate’s is off, and catches up when on', () => {
+    const rig = BodyRig.create(kinematics, source);
+    const reference = BodyRig.create(kinematics, source);
+    const params = new BodyParameters(model.meta);
+    rig.useCrateMlp(false);
+    expect(rig.runsCorrectiveMlp).toBe(false);
+    params.setJointRotation('lowerarm01.L', [0, 0, 1.2]);
+    expect(rig.sync(params)).toBe(true);
+    expect(rig.correctiveOutputs).toBeNull();
+    reference.sync(params);
+    // On again: the current pose's h at once, without waiting for the next pose change.
+    rig.useCrateMlp(true);
+    expect(rig.sync(params)).toBe(false);
+    expect(Array.from(rig.correctiveOutputs ?? [])).toEqual(Array.from(reference.correctiveOutputs ?? [1]));
+    rig.dispose();
+    reference.dispose();
+  });
+
   it('clamps attributes and angles above or below the model limits to those limits, and counts them', () => {
     const rig = BodyRig.create(kinematics, source);
     const params = new BodyParameters(model.meta);
