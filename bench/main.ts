@@ -32,7 +32,7 @@ async function run(): Promise<BenchPageResult> {
     kinematics: () => benchKinematics(),
     body: () => benchBody(got.device, frames),
     'body-stages': () => benchBodyStages(got.device, frames),
-    'correctives-mlp': () => benchCorrectiveMlp(),
+    'correctives-mlp': () => benchCorrectiveMlp(got.device),
     load: () => benchLoad(got.device),
   };
   const suites = [];

@@ -87,8 +87,14 @@ await build({
   logLevel: 'error',
   build: { outDir: dist, emptyOutDir: true },
 });
-// The viewer loads model.json and the safetensors; the ONNX graphs are for other runtimes and the fitter.
-const sizes = { code: [0, 0], model: [0, 0], assets: [0, 0], 'model ONNX graphs (not loaded by the viewer)': [0, 0] };
+// The viewer loads model.json and the safetensors; the ONNX graphs are for other runtimes and the fitter,
+// and onnxruntime-web's files (dist/ort/, the vite config's ortFiles plugin) for the correctives once
+// something turns onnxruntime-web on.
+const GRAPHS = 'model ONNX graphs (not loaded by the viewer)';
+const ORT = 'onnxruntime-web wasm + glue, dist/ort/ (not loaded by the viewer)';
+const sizes = { code: [0, 0], model: [0, 0], assets: [0, 0], [GRAPHS]: [0, 0], [ORT]: [0, 0] };
+// Per file of dist/ort/ and the corrective graph: [files, gzip] bytes.
+const ortBytes = new Map();
 const walk = (dir) => {
   for (const name of readdirSync(dir)) {
     const path = join(dir, name);
@@ -97,23 +103,53 @@ const walk = (dir) => {
       continue;
     }
     const bytes = readFileSync(path);
+    const pair = [bytes.length, gzipSync(bytes, { level: 6 }).length];
     const kind = path.endsWith('.onnx')
-      ? 'model ONNX graphs (not loaded by the viewer)'
-      : path.includes('/models/')
-        ? 'model'
-        : path.includes('/assets/skin/')
-          ? 'assets'
-          : 'code';
-    sizes[kind][0] += bytes.length;
-    sizes[kind][1] += gzipSync(bytes, { level: 6 }).length;
+      ? GRAPHS
+      : path.slice(dist.length).startsWith('/ort/')
+        ? ORT
+        : path.includes('/models/')
+          ? 'model'
+          : path.includes('/assets/skin/')
+            ? 'assets'
+            : 'code';
+    if (kind === ORT || path.endsWith('pose_correctives.onnx')) ortBytes.set(name, pair);
+    sizes[kind][0] += pair[0];
+    sizes[kind][1] += pair[1];
   }
 };
 walk(dist);
 rmSync(dist, { recursive: true, force: true });
 const mib = (b) => b / 2 ** 20;
+// What turning onnxruntime-web on for the correctives adds: its wasm and glue (as the build serves
+// them), its JavaScript (the bundle `loadOrt` imports, minified already: measured from the package,
+// since the viewer does not import it yet) and the corrective graph.
+const ortDist = join(root, 'node_modules', 'onnxruntime-web', 'dist');
+const fileBytes = (path) => {
+  const bytes = readFileSync(path);
+  return [bytes.length, gzipSync(bytes, { level: 6 }).length];
+};
+const added = {
+  'wasm EP': ['ort.wasm.bundle.min.mjs', 'ort-wasm-simd-threaded.wasm', 'ort-wasm-simd-threaded.mjs'],
+  'WebGPU EP (JSEP)': ['ort.bundle.min.mjs', 'ort-wasm-simd-threaded.jsep.wasm', 'ort-wasm-simd-threaded.jsep.mjs'],
+};
+const addedFacts = Object.entries(added).flatMap(([ep, names]) => {
+  const total = [0, 0];
+  for (const name of [...names, 'pose_correctives.onnx']) {
+    const pair = ortBytes.get(name) ?? (name.startsWith('ort.') ? fileBytes(join(ortDist, name)) : undefined);
+    if (!pair) throw new Error(`${name} is not in the build (dist/ort/ or the model)`);
+    total[0] += pair[0];
+    total[1] += pair[1];
+  }
+  return [
+    { label: `ORT correctives, ${ep}: JS + wasm + glue + graph, files`, value: mib(total[0]), unit: 'MiB' },
+    { label: `ORT correctives, ${ep}: JS + wasm + glue + graph, gzip`, value: mib(total[1]), unit: 'MiB' },
+  ];
+});
 suites.push({
   name: 'download',
-  method: 'Files of `vite build` (index.html, JS, CSS, wasm) and of public/ that it copies; gzip level 6 for the wire.',
+  method:
+    'Files of `vite build` (index.html, JS, CSS, wasm, dist/ort/) and of public/ that it copies; gzip level 6 for the wire.',
   rows: [],
   facts: Object.entries(sizes)
     .flatMap(([kind, [raw, gz]]) => [
@@ -130,7 +166,8 @@ suites.push({
         ),
         unit: 'MiB',
       })),
-    ),
+    )
+    .concat(addedFacts),
 });
 const report = {
   date: new Date().toISOString(),
