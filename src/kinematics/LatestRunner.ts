@@ -1,8 +1,7 @@
 /**
  * Runs one asynchronous job at a time and, while one is in flight, keeps only the newest request: a
  * pose that changes every frame faster than an onnxruntime-web run finishes is evaluated at its latest
- * value, never queued up frame by frame, and no two runs of one session overlap (onnxruntime-web
- * rejects that).
+ * value, never queued up frame by frame, and no two runs of one session overlap.
  */
 export class LatestRunner {
   private readonly job: () => Promise<void>;

@@ -13,7 +13,8 @@ export interface LoadModelOptions {
   verifyHashes?: boolean;
   /**
    * Also fetch the ONNX graphs of the learned parts (default: true). The viewer does without them: it
-   * runs the correctives' MLP stage in wasm from the tensors, so it saves their download.
+   * runs the correctives' MLP stage in wasm from the tensors, so it saves their download
+   * ({@link loadModelFile} fetches one later, for onnxruntime-web).
    */
   graphs?: boolean;
 }
