@@ -34,7 +34,7 @@ async function run(): Promise<BenchPageResult> {
     body: () => benchBody(got.device, frames),
     'body-stages': () => benchBodyStages(got.device, frames),
     'body-edits': () => benchBodyEdits(got.device, frames),
-    'correctives-mlp': () => benchCorrectiveMlp(),
+    'correctives-mlp': () => benchCorrectiveMlp(got.device),
     load: () => benchLoad(got.device),
   };
   const suites = [];

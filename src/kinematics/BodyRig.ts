@@ -24,11 +24,13 @@ export function createLimitedRig(kinematics: Kinematics, source: RigSource): Rig
 export interface RigChanges {
   /** The skinning transforms G (and joints, attributes): after a skeleton, pose or translation edit. */
   transforms: boolean;
-  /** The correctives' MLP outputs h: after a pose edit, where the model has correctives. */
+  /** The crate's corrective MLP outputs h: after a pose edit, where the model has correctives and the crate's MLP runs. */
   correctives: boolean;
+  /** The pose θ: after a pose edit (an MLP outside the rig, e.g. onnxruntime-web's, reruns then). */
+  pose: boolean;
 }
 
-const UNCHANGED: RigChanges = Object.freeze({ transforms: false, correctives: false });
+const UNCHANGED: RigChanges = Object.freeze({ transforms: false, correctives: false, pose: false });
 
 /**
  * A body's wasm rig, kept in step with its {@link BodyParameters}: {@link BodyRig.sync} copies the
@@ -44,6 +46,7 @@ export class BodyRig {
   readonly restJointPositions: Float32Array;
   private readonly mlp: CorrectiveMlp | null;
   private readonly seen = { skeleton: -1, pose: -1, translation: -1 };
+  private crateMlp = true;
   private clampedCount = 0;
 
   private constructor(rig: Rig, mlp: CorrectiveMlp | null) {
@@ -66,9 +69,28 @@ export class BodyRig {
     return new BodyRig(rig, mlp);
   }
 
-  /** `[G,C]` the correctives' MLP outputs h at the last pose sync, or `null` where the model has none. */
+  /**
+   * `[G,C]` the correctives' MLP outputs h at the last pose sync, or `null` where the model has none or
+   * {@link BodyRig.useCrateMlp} turned it off.
+   */
   get correctiveOutputs(): Float32Array | null {
-    return this.mlp ? this.mlp.outputs : null;
+    return this.mlp && this.crateMlp ? this.mlp.outputs : null;
+  }
+
+  /** Whether {@link BodyRig.sync} runs the crate's corrective MLP (see {@link BodyRig.useCrateMlp}). */
+  get runsCorrectiveMlp(): boolean {
+    return this.crateMlp;
+  }
+
+  /**
+   * Turns the crate's corrective MLP on (the default) or off. Off while onnxruntime-web serves h
+   * (`OrtCorrectiveMlp`, `OrtGpuCorrectiveMlp`), so that each pose's h is computed once;
+   * {@link BodyRig.correctiveOutputs} is then null. Turned back on (e.g. when the WebGPU EP's device is
+   * lost), it evaluates the current pose at once.
+   */
+  useCrateMlp(on: boolean): void {
+    if (on && !this.crateMlp) this.mlp?.evaluate(this.rig);
+    this.crateMlp = on;
   }
 
   /** How many angles and attributes the last sync clamped to their limits. */
@@ -97,11 +119,12 @@ export class BodyRig {
     if (pose) r.rotations.set(params.rotations);
     if (translation) r.translation.set(params.translation);
     this.clampedCount = r.update();
-    if (pose) this.mlp?.evaluate(r);
+    const crate = this.crateMlp && this.mlp !== null;
+    if (pose && crate) this.mlp?.evaluate(r);
     seen.skeleton = rev.skeleton;
     seen.pose = rev.pose;
     seen.translation = rev.translation;
-    return { transforms: true, correctives: pose && this.mlp !== null };
+    return { transforms: true, correctives: pose && crate, pose };
   }
 
   /** Frees the wasm rig and corrective MLP. */

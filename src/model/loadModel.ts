@@ -13,7 +13,8 @@ export interface LoadModelOptions {
   verifyHashes?: boolean;
   /**
    * Also fetch the ONNX graphs of the learned parts (default: true). The viewer does without them: it
-   * runs the correctives' MLP stage in wasm from the tensors, so it saves their download.
+   * runs the correctives' MLP stage in wasm from the tensors, so it saves their download
+   * ({@link loadModelFile} fetches one later, for onnxruntime-web).
    */
   graphs?: boolean;
 }
@@ -106,6 +107,25 @@ export async function loadModel(modelJsonUrl: URL, options: LoadModelOptions = {
     wanted.map(async ([name, info]) => files.set(name, await readFile(modelJsonUrl, name, info, options))),
   );
   return AtlasModel.fromFiles(meta, files, skipped);
+}
+
+/**
+ * Reads one file that `model.json` lists, alone, with the checks {@link loadModel} makes (size,
+ * sha256): for an ONNX graph a `graphs: false` load left out, fetched later when a runtime wants it.
+ * @param modelJsonUrl URL of the folder's `model.json`
+ * @param meta the model's `model.json` (`AtlasModel.meta`)
+ * @param name the file, e.g. `meta.learned.poseCorrectives.mlp`
+ * @throws ModelFormatError naming the file where it is not listed, not readable or not as listed
+ */
+export async function loadModelFile(
+  modelJsonUrl: URL,
+  meta: ModelMeta,
+  name: string,
+  options: LoadModelOptions = {},
+): Promise<ArrayBuffer> {
+  const info = meta.files[name];
+  if (!info) throw new ModelFormatError('model.json', `files.${name}`, 'is missing');
+  return readFile(modelJsonUrl, name, info, options);
 }
 
 /**
