@@ -150,7 +150,7 @@ export class BodyEvaluator {
   /**
    * Sets the pose correctives' MLP outputs h `[G,C]` for the current pose (`CorrectiveMlp.outputs`);
    * ignored where the model has no correctives. Goes to this body's own buffer, which is read unless
-   * an external one is bound ({@link BodyEvaluator.useCorrectiveOutputBuffer}).
+   * an external one is bound ({@link BodyEvaluator.bindCorrectiveOutputBuffer}).
    */
   setCorrectiveOutputs(h: Float32Array): void {
     const corr = this.model.correctives;
@@ -166,7 +166,7 @@ export class BodyEvaluator {
    * has no correctives.
    * @throws Error where `buffer` is too small for `[G,C4]`
    */
-  useCorrectiveOutputBuffer(buffer: GPUBuffer | null): void {
+  bindCorrectiveOutputBuffer(buffer: GPUBuffer | null): void {
     const corr = this.model.correctives;
     if (!corr || !this.correctiveOutputs || buffer === this.externalOutputs) return;
     this.bindings.correctives = corr.bindBuffers(buffer ?? this.correctiveOutputs, this.expressed, this.corrected);

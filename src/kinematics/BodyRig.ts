@@ -71,13 +71,13 @@ export class BodyRig {
 
   /**
    * `[G,C]` the correctives' MLP outputs h at the last pose sync, or `null` where the model has none or
-   * {@link BodyRig.useCrateMlp} turned it off.
+   * {@link BodyRig.setCrateMlp} turned it off.
    */
   get correctiveOutputs(): Float32Array | null {
     return this.mlp && this.crateMlp ? this.mlp.outputs : null;
   }
 
-  /** Whether {@link BodyRig.sync} runs the crate's corrective MLP (see {@link BodyRig.useCrateMlp}). */
+  /** Whether {@link BodyRig.sync} runs the crate's corrective MLP (see {@link BodyRig.setCrateMlp}). */
   get runsCorrectiveMlp(): boolean {
     return this.crateMlp;
   }
@@ -88,7 +88,7 @@ export class BodyRig {
    * {@link BodyRig.correctiveOutputs} is then null. Turned back on (e.g. when the WebGPU EP's device is
    * lost), it evaluates the current pose at once.
    */
-  useCrateMlp(on: boolean): void {
+  setCrateMlp(on: boolean): void {
     if (on && !this.crateMlp) this.mlp?.evaluate(this.rig);
     this.crateMlp = on;
   }

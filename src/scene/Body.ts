@@ -1,11 +1,12 @@
 import { Box3, Group, type Material, type Object3DEventMap, type Vector3, type WebGPURenderer } from 'three/webgpu';
 import type { BodyModelGpu } from '../gpu/BodyModelGpu';
+import type { OrtCorrectives } from '../gpu/loadOrtCorrectives';
 import type { Kinematics } from '../kinematics/Kinematics';
 import type { AtlasModel } from '../model/AtlasModel';
 import { BodyParameters } from '../model/BodyParameters';
 import type { LevelName } from '../model/lod';
 import type { ModelSource } from '../model/ModelSource';
-import type { BodyBackend, BodyBackendKind } from './BodyBackend';
+import type { BodyBackend, BodyBackendKind, CorrectiveRunner } from './BodyBackend';
 import { CpuBodyBackend } from './CpuBodyBackend';
 import { GpuBodyBackend } from './GpuBodyBackend';
 import { SkeletonOverlay } from './SkeletonOverlay';
@@ -112,6 +113,19 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
   /** Switches the level of detail; the next frame evaluates the parameters at it. */
   setLevel(level: LevelName): void {
     this.evaluator.setLevel(level);
+  }
+
+  /** What runs the correctives' MLP now (`crate` until {@link Body.handCorrectivesToOrt}). */
+  get correctiveRunner(): CorrectiveRunner {
+    return this.evaluator.correctiveRunner;
+  }
+
+  /**
+   * Hands the correctives' MLP to onnxruntime-web (`loadOrtCorrectives`); the body owns `ort` then.
+   * @returns false on the CPU backend, which keeps the crate's MLP (dispose `ort` yourself then)
+   */
+  handCorrectivesToOrt(ort: OrtCorrectives): boolean {
+    return this.evaluator.handCorrectivesToOrt(ort);
   }
 
   /** Shows or hides the skeleton overlay. */

@@ -1,9 +1,13 @@
 import type { Box3, BufferGeometry, Material, Mesh } from 'three/webgpu';
+import type { OrtCorrectives } from '../gpu/loadOrtCorrectives';
 import type { BodyParameters } from '../model/BodyParameters';
 import type { LevelName } from '../model/lod';
 
 /** Where a body is evaluated: WGSL passes on the GPU, or the wasm reference evaluator on the CPU. */
 export type BodyBackendKind = 'webgpu' | 'cpu';
+
+/** What runs the correctives' MLP: the crate (wasm, the default), or onnxruntime-web on an EP. */
+export type CorrectiveRunner = 'crate' | 'onnxruntime-web (wasm)' | 'onnxruntime-web (webgpu)';
 
 /**
  * What a {@link Body} asks of the evaluator behind it; the GPU ({@link GpuBodyBackend}) and CPU
@@ -41,6 +45,14 @@ export interface BodyBackend {
   setLevel(level: LevelName): void;
   /** Sets the bounds three.js frames the body by (the backend may not know them: GPU vertices). */
   setBounds(box: Box3): void;
+  /** What runs the correctives' MLP now. */
+  readonly correctiveRunner: CorrectiveRunner;
+  /**
+   * Hands the correctives' MLP to onnxruntime-web (`loadOrtCorrectives`); the crate's MLP serves until
+   * then and again if it fails. The backend owns `ort` from here on and disposes of it.
+   * @returns false where this backend cannot take it (the CPU evaluator runs the crate's MLP inside)
+   */
+  handCorrectivesToOrt(ort: OrtCorrectives): boolean;
   /** Frees the backend's GPU or wasm buffers and its geometry. */
   dispose(): void;
 }

@@ -24,6 +24,7 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
   private readonly model: BodyModelGpu;
   private readonly renderer: WebGPURenderer;
   private evaluator: BodyEvaluator;
+  private externalOutputs: GPUBuffer | null = null;
   private readonly restBounds: Box3;
 
   /**
@@ -92,6 +93,22 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
   }
 
   /**
+   * Binds a GPU buffer that something else writes h into (onnxruntime-web's WebGPU EP,
+   * `OrtGpuCorrectiveMlp.output`) as the correctives' input, on this level and every later one; null
+   * goes back to {@link BodyMesh.setCorrectiveOutputs}. Call {@link BodyMesh.correctiveOutputsWritten}
+   * after each write into it.
+   */
+  bindCorrectiveOutputBuffer(buffer: GPUBuffer | null): void {
+    this.externalOutputs = buffer;
+    this.evaluator.bindCorrectiveOutputBuffer(buffer);
+  }
+
+  /** The buffer bound by {@link BodyMesh.bindCorrectiveOutputBuffer} holds new h: rerun the correctives. */
+  correctiveOutputsWritten(): void {
+    this.evaluator.correctiveOutputsWritten();
+  }
+
+  /**
    * Sets the bounds used to frame the body; the GPU holds the vertices, so the caller (which knows
    * the posed joints) provides them. They start as the template's rest-pose bounds.
    */
@@ -129,6 +146,7 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
 
   private createEvaluator(level: LevelName): BodyEvaluator {
     const evaluator = new BodyEvaluator(this.model, level);
+    if (this.externalOutputs) evaluator.bindCorrectiveOutputBuffer(this.externalOutputs);
     const geometry = createBodyGeometry(this.model.level(level).level, level, this.model.source.parts);
     // The CPU arrays only size the attributes; their contents are never uploaded.
     const position = geometry.getAttribute('position') as BufferAttribute;

@@ -138,6 +138,14 @@ export class CpuBodyBackend implements BodyBackend {
     return true;
   }
 
+  /** The CPU evaluator runs the crate's MLP inside its wasm mesh. */
+  readonly correctiveRunner = 'crate';
+
+  /** Declines: the CPU evaluator runs the crate's MLP inside its wasm mesh and takes no outside h. */
+  handCorrectivesToOrt(): boolean {
+    return false;
+  }
+
   /** Nothing to do: three.js computes the bounds of CPU vertices when it needs them. */
   setBounds(_box: Box3): void {}
 

@@ -1,11 +1,12 @@
 import type { Box3, Material, WebGPURenderer } from 'three/webgpu';
 import type { BodyModelGpu } from '../gpu/BodyModelGpu';
+import type { OrtCorrectives } from '../gpu/loadOrtCorrectives';
 import { BodyRig } from '../kinematics/BodyRig';
 import type { Kinematics } from '../kinematics/Kinematics';
 import type { BodyParameters } from '../model/BodyParameters';
 import type { LevelName } from '../model/lod';
 import type { ModelSource } from '../model/ModelSource';
-import type { BodyBackend } from './BodyBackend';
+import type { BodyBackend, CorrectiveRunner } from './BodyBackend';
 import { BodyMesh } from './BodyMesh';
 
 /**
@@ -13,6 +14,10 @@ import { BodyMesh } from './BodyMesh';
  * {@link BodyMesh} whose WGSL passes evaluate and draw it. Per group: a surface or expression edit
  * reruns the blend shapes and what follows them; a skeleton or translation edit forward kinematics,
  * skinning and normals; a pose edit also the MLP, the correctives and subdivision.
+ *
+ * The correctives' MLP is the crate's until {@link GpuBodyBackend.handCorrectivesToOrt} hands it to
+ * onnxruntime-web. Its runs are asynchronous: after a pose edit the new skinning transforms wait for the
+ * pose's h, so that no frame draws a pose with another pose's correctives.
  */
 export class GpuBodyBackend implements BodyBackend {
   /** This is the GPU path. */
@@ -22,6 +27,10 @@ export class GpuBodyBackend implements BodyBackend {
   private readonly rig: BodyRig;
   private readonly seen = { surface: -1, expression: -1 };
   private stages: readonly string[] = [];
+  private ort: OrtCorrectives | null = null;
+  private disposed = false;
+  /** `[J,4,4]` the latest transforms, held back while the MLP of onnxruntime-web runs for their pose. */
+  private pendingTransforms: Float32Array | null = null;
 
   /**
    * @param gpuModel the model on the renderer's device (share it between bodies)
@@ -91,7 +100,12 @@ export class GpuBodyBackend implements BodyBackend {
       changed = true;
     }
     const rig = this.rig.sync(params);
-    if (rig.transforms) this.mesh.setSkinTransforms(this.rig.rig.skinningTransforms);
+    if (rig.transforms) {
+      if (this.ort && (rig.pose || this.pendingTransforms)) {
+        this.pendingTransforms = this.rig.rig.skinningTransforms.slice();
+        if (rig.pose) this.runOrt(this.ort);
+      } else this.mesh.setSkinTransforms(this.rig.rig.skinningTransforms);
+    }
     const h = this.rig.correctiveOutputs;
     if (rig.correctives && h) this.mesh.setCorrectiveOutputs(h);
     this.mesh.submit();
@@ -106,8 +120,25 @@ export class GpuBodyBackend implements BodyBackend {
     this.seen.surface = -1;
     this.seen.expression = -1;
     this.mesh.setSkinTransforms(this.rig.rig.skinningTransforms);
-    const h = this.rig.correctiveOutputs;
+    // The webgpu EP's buffer is bound to every new level by the mesh itself.
+    const h = this.ort?.provider === 'wasm' ? this.ort.mlp.outputs : this.rig.correctiveOutputs;
     if (h) this.mesh.setCorrectiveOutputs(h);
+  }
+
+  /** What runs the correctives' MLP now. */
+  get correctiveRunner(): CorrectiveRunner {
+    return this.ort ? `onnxruntime-web (${this.ort.provider})` : 'crate';
+  }
+
+  /** Hands the correctives' MLP to onnxruntime-web; h of the current pose follows at once. */
+  handCorrectivesToOrt(ort: OrtCorrectives): boolean {
+    if (this.disposed) return false;
+    this.dropOrt();
+    this.ort = ort;
+    this.rig.setCrateMlp(false);
+    if (ort.provider === 'webgpu') this.mesh.bindCorrectiveOutputBuffer(ort.mlp.output);
+    this.runOrt(ort);
+    return true;
   }
 
   /** Sets the bounds three.js frames the body by. */
@@ -115,9 +146,42 @@ export class GpuBodyBackend implements BodyBackend {
     this.mesh.setBounds(box);
   }
 
-  /** Frees the mesh's GPU buffers and the wasm rig. */
+  /** Frees the mesh's GPU buffers, the wasm rig and onnxruntime-web's session. */
   dispose(): void {
+    this.disposed = true;
+    this.dropOrt();
     this.mesh.dispose();
     this.rig.dispose();
+  }
+
+  private runOrt(ort: OrtCorrectives): void {
+    ort.mlp.evaluate(this.rig.rig).then(
+      (ran) => {
+        // A newer pose superseded this run, or the evaluator was replaced or dropped meanwhile.
+        if (!ran || this.ort !== ort) return;
+        if (ort.provider === 'wasm') this.mesh.setCorrectiveOutputs(ort.mlp.outputs);
+        else this.mesh.correctiveOutputsWritten();
+        if (this.pendingTransforms) this.mesh.setSkinTransforms(this.pendingTransforms);
+        this.pendingTransforms = null;
+      },
+      () => {
+        // onnxruntime-web failed (e.g. its device was lost): the crate's MLP takes over at this pose.
+        if (this.ort === ort) this.dropOrt();
+      },
+    );
+  }
+
+  /** Back to the crate's MLP, with its h of the current pose and the transforms held back. */
+  private dropOrt(): void {
+    const ort = this.ort;
+    if (!ort) return;
+    this.ort = null;
+    if (ort.provider === 'webgpu') this.mesh.bindCorrectiveOutputBuffer(null);
+    this.rig.setCrateMlp(true);
+    const h = this.rig.correctiveOutputs;
+    if (h) this.mesh.setCorrectiveOutputs(h);
+    if (this.pendingTransforms) this.mesh.setSkinTransforms(this.pendingTransforms);
+    this.pendingTransforms = null;
+    void ort.mlp.dispose();
   }
 }

@@ -81,6 +81,11 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
         show(whole);
         setWaiting(null);
         setShown(whole);
+        // The status line names what runs the correctives' MLP once onnxruntime-web has taken it over.
+        whole.correctives?.then(
+          () => !cancelled && setStatus({ text: whole.describe(), failed: false }),
+          () => !cancelled && setStatus({ text: whole.describe(), failed: false }),
+        );
       } catch (error) {
         if (cancelled) return;
         const text = `The shape bases could not be loaded: ${message(error)}. The mean body stays; reload to try again.`;

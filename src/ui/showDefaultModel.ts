@@ -1,5 +1,6 @@
 import type { Material } from 'three/webgpu';
 import { BodyModelGpu } from '../gpu/BodyModelGpu';
+import { loadOrtCorrectives } from '../gpu/loadOrtCorrectives';
 import { Kinematics } from '../kinematics/Kinematics';
 import type { AtlasModel } from '../model/AtlasModel';
 import { loadModelProgressive } from '../model/loadModel';
@@ -26,6 +27,12 @@ export interface ShownBody {
    * parts have arrived. Rejects if they fail; the mean body then stays in the scene.
    */
   next?: Promise<ShownBody>;
+  /**
+   * Only on the whole body drawn on the GPU: settles once onnxruntime-web has taken over the correctives'
+   * MLP from the crate's, with why it kept the wasm EP or, where it failed, why the crate's MLP stayed
+   * (`describe()` then says which runs it).
+   */
+  correctives?: Promise<string | null>;
 }
 
 /**
@@ -41,6 +48,7 @@ function createBody(viewer: Viewer, model: AtlasModel, kinematics: Kinematics, m
   let freed = false;
   return {
     body,
+    gpuModel,
     free: () => {
       if (freed) return;
       freed = true;
@@ -48,6 +56,36 @@ function createBody(viewer: Viewer, model: AtlasModel, kinematics: Kinematics, m
       gpuModel?.destroy();
     },
   };
+}
+
+/**
+ * Hands the GPU body's correctives' MLP to onnxruntime-web (`provider: 'auto'`: the WebGPU EP where a
+ * probe measures it faster on this adapter, else the wasm EP), after the whole model is in: its ~15 MB
+ * (4 MB gzip) of wasm and graph never delay the first frame, and the crate's MLP serves meanwhile.
+ * @returns why the WebGPU EP was not used, or null
+ */
+async function moveCorrectivesToOrt(
+  viewer: Viewer,
+  model: AtlasModel,
+  body: Body,
+  gpuModel: BodyModelGpu,
+  kinematics: Kinematics,
+): Promise<string | null> {
+  const rig = kinematics.createRig(toModelSource(model).skeleton);
+  try {
+    const loaded = await loadOrtCorrectives({
+      modelJsonUrl: new URL(DEFAULT_MODEL_URL, globalThis.location.href),
+      meta: model.meta,
+      rig,
+      provider: 'auto',
+      device: viewer.device,
+      pass: gpuModel.correctives,
+    });
+    if (!body.handCorrectivesToOrt(loaded.correctives)) await loaded.correctives.mlp.dispose();
+    return loaded.fallback;
+  } finally {
+    rig.dispose();
+  }
 }
 
 /**
@@ -87,18 +125,24 @@ export async function showDefaultModel(viewer: Viewer): Promise<ShownBody> {
   viewer.scene.add(mean);
   viewer.frameObject(mean.boundingBox);
   const next = whole.then((model) => {
-    const { body, free: freeBody } = createBody(viewer, model, kinematics, materials);
+    const { body, gpuModel, free: freeBody } = createBody(viewer, model, kinematics, materials);
     // Added before the mean body goes, so that no frame is drawn without a body.
     viewer.scene.add(body);
     viewer.scene.remove(mean);
     free();
     const loaded = Math.round(performance.now() - started);
+    const correctives =
+      gpuModel?.correctives && model.meta.learned.poseCorrectives
+        ? moveCorrectivesToOrt(viewer, model, body, gpuModel, kinematics)
+        : undefined;
     return {
       body,
       dispose: freeBody,
+      correctives,
       describe: () =>
         `${model.meta.name} model: ${body.vertexCount.toLocaleString('en')} vertices (${body.level} detail), ` +
-        `${model.counts.J} joints, loaded in ${loaded} ms, evaluated on ${where(body)}`,
+        `${model.counts.J} joints, loaded in ${loaded} ms, evaluated on ${where(body)}` +
+        (model.meta.learned.poseCorrectives ? `, correctives' MLP on ${body.correctiveRunner}` : ''),
     };
   });
   return { ...first, next };

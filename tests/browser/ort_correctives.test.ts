@@ -91,7 +91,7 @@ describe('corrective MLP in onnxruntime-web in Chromium', () => {
     const fromCrate = new BodyEvaluator(gpuModel, 'base', GPUBufferUsage.COPY_SRC);
     const withoutH = new BodyEvaluator(gpuModel, 'base', GPUBufferUsage.COPY_SRC);
     for (const body of [fromOrt, fromCrate, withoutH]) body.setSkinTransforms(transforms);
-    fromOrt.useCorrectiveOutputBuffer(mlp.output);
+    fromOrt.bindCorrectiveOutputBuffer(mlp.output);
     fromCrate.setCorrectiveOutputs(crate.outputs);
     const [a, b, zero] = [await evaluateOnGpu(fromOrt), await evaluateOnGpu(fromCrate), await evaluateOnGpu(withoutH)];
     expect(fromOrt.lastStages).toContain('correctives');

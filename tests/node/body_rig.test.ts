@@ -18,27 +18,27 @@ describe('BodyRig', async () => {
   it('reruns FK on skeleton, pose and translation edits and the corrective MLP on pose edits only', () => {
     const rig = BodyRig.create(kinematics, source);
     const params = new BodyParameters(model.meta);
-    expect(rig.sync(params)).toEqual({ transforms: true, correctives: true });
+    expect(rig.sync(params)).toEqual({ transforms: true, correctives: true, pose: true });
     const h = rig.correctiveOutputs;
     expect(h).not.toBeNull();
     const atRest = Float32Array.from(h ?? []);
     params.setSurface(0, 2);
     params.setExpression('jawOpen', 1);
-    expect(rig.sync(params)).toEqual({ transforms: false, correctives: false });
+    expect(rig.sync(params)).toEqual({ transforms: false, correctives: false, pose: false });
     // A bone-length edit moves joints but leaves the pose features, and so the MLP's outputs, alone.
     const joints = Float32Array.from(rig.rig.jointPositions);
     params.setAttributeOffset('length.lowerarm.L', 0.02);
-    expect(rig.sync(params)).toEqual({ transforms: true, correctives: false });
+    expect(rig.sync(params)).toEqual({ transforms: true, correctives: false, pose: false });
     expect(rig.rig.jointPositions.some((v, i) => v !== joints[i])).toBe(true);
     params.setTranslation([0, 0.1, 0]);
-    expect(rig.sync(params)).toEqual({ transforms: true, correctives: false });
+    expect(rig.sync(params)).toEqual({ transforms: true, correctives: false, pose: false });
     expect(Array.from(rig.correctiveOutputs ?? [])).toEqual(Array.from(atRest));
     // At the zero pose every feature is zero; bending the elbow changes the outputs.
     params.setJointRotation('lowerarm01.L', [0, 0, 1.2]);
-    expect(rig.sync(params)).toEqual({ transforms: true, correctives: true });
+    expect(rig.sync(params)).toEqual({ transforms: true, correctives: true, pose: true });
     const bent = Float32Array.from(rig.correctiveOutputs ?? []);
     expect(bent.some((v, i) => v !== atRest[i])).toBe(true);
-    expect(rig.sync(params)).toEqual({ transforms: false, correctives: false });
+    expect(rig.sync(params)).toEqual({ transforms: false, correctives: false, pose: false });
     rig.dispose();
   });
 
@@ -46,15 +46,15 @@ describe('BodyRig', async () => {
     const rig = BodyRig.create(kinematics, source);
     const reference = BodyRig.create(kinematics, source);
     const params = new BodyParameters(model.meta);
-    rig.useCrateMlp(false);
+    rig.setCrateMlp(false);
     expect(rig.runsCorrectiveMlp).toBe(false);
     params.setJointRotation('lowerarm01.L', [0, 0, 1.2]);
-    expect(rig.sync(params)).toBe(true);
+    expect(rig.sync(params)).toEqual({ transforms: true, correctives: false, pose: true });
     expect(rig.correctiveOutputs).toBeNull();
     reference.sync(params);
     // On again: the current pose's h at once, without waiting for the next pose change.
-    rig.useCrateMlp(true);
-    expect(rig.sync(params)).toBe(false);
+    rig.setCrateMlp(true);
+    expect(rig.sync(params)).toEqual({ transforms: false, correctives: false, pose: false });
     expect(Array.from(rig.correctiveOutputs ?? [])).toEqual(Array.from(reference.correctiveOutputs ?? [1]));
     rig.dispose();
     reference.dispose();
