@@ -26,7 +26,7 @@ export const MUTANTS = [
     bug: 'every stage rerun on a pose change',
     file: 'src/gpu/BodyEvaluator.ts',
     find: 'if (!this.dirty) return false;',
-    replace: 'if (!this.dirty) return false;\n    this.shapeDirty = true;',
+    replace: 'if (!this.dirty) return false;\n    this.surfaceDirty = true;',
     command: vitest('browser', 'tests/browser/body_evaluator.test.ts'),
   },
   {
@@ -64,10 +64,26 @@ export const MUTANTS = [
   {
     name: 'cpu-basis-bf16',
     bug: "the CPU evaluator's surface basis rounded to bfloat16",
-    file: 'src/model/toGpuSource.ts',
+    file: 'src/model/toModelSource.ts',
     find: "surface: { basis: model.f32('shape.basis'), rows: all, componentCount: S },",
     replace: `surface: { basis: model.f32('shape.basis').map(${toBfloat16}), rows: all, componentCount: S },`,
     command: vitest('node', 'tests/node/kinematics_shared_fixtures.test.ts'),
+  },
+  {
+    name: 'mlp-on-skeleton-edit',
+    bug: "the correctives' MLP rerun on a skeleton or translation edit, which it does not read",
+    file: 'src/kinematics/BodyRig.ts',
+    find: 'if (pose && crate) this.mlp?.evaluate(r);',
+    replace: 'if (crate) this.mlp?.evaluate(r);',
+    command: vitest('node', 'tests/node/body_rig.test.ts'),
+  },
+  {
+    name: 'ort-pose-not-held',
+    bug: "a pose drawn before onnxruntime-web's h for it is in",
+    file: 'src/scene/GpuBodyBackend.ts',
+    find: 'if (this.ort && (rig.pose || this.pendingTransforms)) {',
+    replace: 'if (this.ort && rig.pose && false) {',
+    command: vitest('browser', 'tests/browser/body_ort.test.ts'),
   },
   {
     name: 'catmull-clark-vertex-rule',
