@@ -73,8 +73,8 @@ export const MUTANTS = [
     name: 'mlp-on-skeleton-edit',
     bug: "the correctives' MLP rerun on a skeleton or translation edit, which it does not read",
     file: 'src/kinematics/BodyRig.ts',
-    find: 'if (pose && crate) this.mlp?.evaluate(r);',
-    replace: 'if (crate) this.mlp?.evaluate(r);',
+    find: 'if (pose && crate) this.evaluateMlp();',
+    replace: 'if (crate) this.evaluateMlp();',
     command: vitest('node', 'tests/node/body_rig.test.ts'),
   },
   {

@@ -48,6 +48,7 @@ export class BodyRig {
   private readonly seen = { skeleton: -1, pose: -1, translation: -1 };
   private crateMlp = true;
   private clampedCount = 0;
+  private mlpRuns = 0;
 
   private constructor(rig: Rig, mlp: CorrectiveMlp | null) {
     this.rig = rig;
@@ -89,8 +90,13 @@ export class BodyRig {
    * lost), it evaluates the current pose at once.
    */
   setCrateMlp(on: boolean): void {
-    if (on && !this.crateMlp) this.mlp?.evaluate(this.rig);
+    if (on && !this.crateMlp) this.evaluateMlp();
     this.crateMlp = on;
+  }
+
+  /** How many times the crate's corrective MLP has run (what a skeleton edit must not add to). */
+  get correctiveMlpRuns(): number {
+    return this.mlpRuns;
   }
 
   /** How many angles and attributes the last sync clamped to their limits. */
@@ -120,11 +126,17 @@ export class BodyRig {
     if (translation) r.translation.set(params.translation);
     this.clampedCount = r.update();
     const crate = this.crateMlp && this.mlp !== null;
-    if (pose && crate) this.mlp?.evaluate(r);
+    if (pose && crate) this.evaluateMlp();
     seen.skeleton = rev.skeleton;
     seen.pose = rev.pose;
     seen.translation = rev.translation;
     return { transforms: true, correctives: pose && crate, pose };
+  }
+
+  private evaluateMlp(): void {
+    if (!this.mlp) return;
+    this.mlp.evaluate(this.rig);
+    this.mlpRuns++;
   }
 
   /** Frees the wasm rig and corrective MLP. */

@@ -27,12 +27,14 @@ describe('BodyRig', async () => {
     expect(rig.sync(params)).toEqual({ transforms: false, correctives: false, pose: false });
     // A bone-length edit moves joints but leaves the pose features, and so the MLP's outputs, alone.
     const joints = Float32Array.from(rig.rig.jointPositions);
+    const runs = rig.correctiveMlpRuns;
     params.setAttributeOffset('length.lowerarm.L', 0.02);
     expect(rig.sync(params)).toEqual({ transforms: true, correctives: false, pose: false });
     expect(rig.rig.jointPositions.some((v, i) => v !== joints[i])).toBe(true);
     params.setTranslation([0, 0.1, 0]);
     expect(rig.sync(params)).toEqual({ transforms: true, correctives: false, pose: false });
     expect(Array.from(rig.correctiveOutputs ?? [])).toEqual(Array.from(atRest));
+    expect(rig.correctiveMlpRuns).toBe(runs);
     // At the zero pose every feature is zero; bending the elbow changes the outputs.
     params.setJointRotation('lowerarm01.L', [0, 0, 1.2]);
     expect(rig.sync(params)).toEqual({ transforms: true, correctives: true, pose: true });
