@@ -81,7 +81,7 @@ export const MUTANTS = [
     name: 'ort-pose-not-held',
     bug: "a pose drawn before onnxruntime-web's h for it is in",
     file: 'src/scene/GpuBodyBackend.ts',
-    find: 'if (this.ort && (rig.pose || this.pendingTransforms)) {',
+    find: 'if (this.ort && (rig.pose || this.holding)) {',
     replace: 'if (this.ort && rig.pose && false) {',
     command: vitest('browser', 'tests/browser/body_ort.test.ts'),
   },

@@ -30,7 +30,8 @@ export class GpuBodyBackend implements BodyBackend {
   private ort: OrtCorrectives | null = null;
   private disposed = false;
   /** `[J,4,4]` the latest transforms, held back while the MLP of onnxruntime-web runs for their pose. */
-  private pendingTransforms: Float32Array | null = null;
+  private readonly heldTransforms: Float32Array;
+  private holding = false;
 
   /**
    * @param gpuModel the model on the renderer's device (share it between bodies)
@@ -47,6 +48,7 @@ export class GpuBodyBackend implements BodyBackend {
     level: LevelName,
   ) {
     this.rig = BodyRig.create(kinematics, gpuModel.source);
+    this.heldTransforms = new Float32Array(this.rig.rig.skinningTransforms.length);
     try {
       this.mesh = new BodyMesh(gpuModel, renderer, material, level);
     } catch (error) {
@@ -101,8 +103,9 @@ export class GpuBodyBackend implements BodyBackend {
     }
     const rig = this.rig.sync(params);
     if (rig.transforms) {
-      if (this.ort && (rig.pose || this.pendingTransforms)) {
-        this.pendingTransforms = this.rig.rig.skinningTransforms.slice();
+      if (this.ort && (rig.pose || this.holding)) {
+        this.heldTransforms.set(this.rig.rig.skinningTransforms);
+        this.holding = true;
         if (rig.pose) this.runOrt(this.ort);
       } else this.mesh.setSkinTransforms(this.rig.rig.skinningTransforms);
     }
@@ -161,8 +164,7 @@ export class GpuBodyBackend implements BodyBackend {
         if (!ran || this.ort !== ort) return;
         if (ort.provider === 'wasm') this.mesh.setCorrectiveOutputs(ort.mlp.outputs);
         else this.mesh.correctiveOutputsWritten();
-        if (this.pendingTransforms) this.mesh.setSkinTransforms(this.pendingTransforms);
-        this.pendingTransforms = null;
+        this.releaseTransforms();
       },
       () => {
         // onnxruntime-web failed (e.g. its device was lost): the crate's MLP takes over at this pose.
@@ -180,8 +182,12 @@ export class GpuBodyBackend implements BodyBackend {
     this.rig.setCrateMlp(true);
     const h = this.rig.correctiveOutputs;
     if (h) this.mesh.setCorrectiveOutputs(h);
-    if (this.pendingTransforms) this.mesh.setSkinTransforms(this.pendingTransforms);
-    this.pendingTransforms = null;
+    this.releaseTransforms();
     void ort.mlp.dispose();
+  }
+
+  private releaseTransforms(): void {
+    if (this.holding) this.mesh.setSkinTransforms(this.heldTransforms);
+    this.holding = false;
   }
 }
