@@ -16,7 +16,7 @@ const message = (error: unknown) => (error instanceof Error ? error.message : St
 /**
  * A canvas with a {@link Viewer} on it, redrawn every frame, a status line (the level's vertex count,
  * or what failed) and the customizer. Where `onReady` first shows a mean body (`ShownBody.next`), a
- * "loading shape bases" notice stands in for the customizer until the whole body replaces it; if that
+ * "loading the surface and expression bases" notice stands in for the customizer until the whole body replaces it; if that
  * fails, the mean body stays and the status line says why.
  */
 export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
@@ -71,7 +71,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
         setShown(result);
         return;
       }
-      setWaiting('Loading shape bases… The sliders appear when they have arrived.');
+      setWaiting('Loading the surface and expression bases… The sliders appear when they have arrived.');
       try {
         const whole = await result.next;
         if (cancelled) {
@@ -88,7 +88,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
         );
       } catch (error) {
         if (cancelled) return;
-        const text = `The shape bases could not be loaded: ${message(error)}. The mean body stays; reload to try again.`;
+        const text = `The surface and expression bases could not be loaded: ${message(error)}. The mean body stays; reload to try again.`;
         setStatus({ text, failed: true });
         setWaiting(text);
       }

@@ -120,7 +120,7 @@ export async function showDefaultModel(viewer: Viewer): Promise<ShownBody> {
     dispose: free,
     describe: () =>
       `${coreModel.meta.name} model: the mean body, ${mean.vertexCount.toLocaleString('en')} vertices, drawn ` +
-      `on ${where(mean)} after ${ms} ms; loading shape bases…`,
+      `on ${where(mean)} after ${ms} ms; loading the surface and expression bases…`,
   };
   viewer.scene.add(mean);
   viewer.frameObject(mean.boundingBox);

@@ -47,10 +47,12 @@ describe('progressive loading: the mean body first, the bases after', () => {
       async (page) => {
         if (!held) throw new Error('no route');
         expect(await waitForMeanBody(page)).toMatch(
-          /the mean body, 13,524 vertices, drawn on WebGPU.*loading shape bases…/,
+          /the mean body, 13,524 vertices, drawn on WebGPU.*loading the surface and expression bases…/,
         );
         await expectBodyDrawn(page);
-        expect(await page.getByTestId('customizer-loading').textContent()).toMatch(/Loading shape bases…/);
+        expect(await page.getByTestId('customizer-loading').textContent()).toMatch(
+          /Loading the surface and expression bases…/,
+        );
         expect(await page.getByTestId('customizer').count()).toBe(0);
         // The bases were asked for (and are still held): the body came from model.json + model.safetensors.
         expect(held.requested).toEqual(expect.arrayContaining(['model.json', 'model.safetensors', ...LATER]));
@@ -83,7 +85,7 @@ describe('progressive loading: the mean body first, the bases after', () => {
       async (page) => {
         await expect
           .poll(() => statusText(page), { timeout: 60_000 })
-          .toMatch(/^The shape bases could not be loaded: /);
+          .toMatch(/^The surface and expression bases could not be loaded: /);
         const status = await statusText(page);
         expect(status).toMatch(/bases\.safetensors: \(file\): could not be read \(HTTP 404\)/);
         expect(status).toMatch(/The mean body stays/);
