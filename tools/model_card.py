@@ -194,8 +194,14 @@ PyPI wheel `anny==0.6.2`. Its file format is documented in [model-format.md](mod
 WHO-calibrated phenotype distribution (ages 18-80, both sexes, all MakeHuman macro targets) plus random
 symmetric local targets. For each body the pipeline computed its MakeHuman rig joints, fitted the 76
 attributes and a rest-pose correction to them on the template skeleton, un-posed and un-scaled the mesh
-onto the template skeleton by inverse LBS, and took the residual as soft tissue. PCA of the attributes and
-of the residuals (training bodies and their mirror images) gives the two bases. The template is the mean
+onto the template skeleton by inverse LBS, and took the residual as soft tissue. Before the surface PCA the
+residuals lose their part in the span of the 76 attributes' vertex fields and of the crown's and soles'
+heights, removed along smooth directions so that no step appears at a joint (`tools/atlas_build/decouple.py`),
+and their crotch height, acromions and fingertips are held by smooth corrections
+(`tools/atlas_build/landmarks.py`): no surface component does what a skeleton edit does ("Decoupling in
+substance" below). A crease under the ribcage of the first surface component at −2.5σ is left (fainter in
+a basis built without the removal). PCA of the attributes and of the residuals (training bodies and their
+mirror images) gives the two bases. The template is the mean
 residual; the template skeleton is re-centred until the fitted attributes average to zero (largest mean
 attribute left: {ev['skeletonMeanMaxAbs']:.1e}). The build took {f['buildSeconds']} s on the 2-core build machine.
 
