@@ -51,8 +51,9 @@ def test_hold_zeroes_the_landmarks_and_stays_off_the_span(setup):
     rng = np.random.default_rng(5)
     residual = span.remove(rng.normal(0.0, 0.005, (4, template.size)))
     kept = hold.remove(residual)
-    # Measured 3.5e-17 m against residual coordinates of ~5 mm: the held coordinates are brought to 0.
-    assert np.abs(kept[:, hold.index]).max() < 4e-16
+    # Measured 6.6e-16 m against residual coordinates of ~5 mm (3.5e-17 m when the span's removal was
+    # orthogonal, before the smooth removal's (UᵀAU)⁻¹): the held coordinates are brought to 0.
+    assert np.abs(kept[:, hold.index]).max() < 7e-15
     inside, total = span.energy(kept)
     # Measured 2.0e-29 of the energy (rounding of the smooth removal's (UᵀAU)⁻¹; 6.5e-33 when the removal was
     # orthogonal): the bumps were made orthogonal to the span, so the result stays off it.

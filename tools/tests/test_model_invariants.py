@@ -70,8 +70,10 @@ def test_template_mesh_and_bases_are_symmetric(model):
     mirror = model.t["mesh.mirror"].astype(np.int64)
     assert np.all(mirror[mirror] == np.arange(len(mirror)))
     x = model.t["template.vertices"]
-    # Measured 5.4e-18 m (midline vertices a float32 step off x = 0).
-    assert np.abs(x[mirror] * MIRROR - x).max() < 5e-17
+    # Measured 1.3e-16 m: midline vertices (their own twins) sit a rounding step off x = 0, where the
+    # float64 mean of the training bodies and their mirror images leaves them (5.4e-18 m on the model
+    # before the smooth span removal); 1e-15 m is rounding, any real asymmetry is orders above it.
+    assert np.abs(x[mirror] * MIRROR - x).max() < 1e-15
     attr_mirror = np.array([a["mirror"] for a in model.meta["skeletalAttributes"]])
     joint_mirror = np.array([j["mirror"] for j in model.meta["joints"]])
     assert np.all(joint_mirror[model.t["attributes.joint"]] == model.t["attributes.joint"][attr_mirror])
