@@ -57,8 +57,10 @@ describe('LatestRunner', () => {
     const runner = new LatestRunner(c.job);
     const a = runner.request();
     const b = runner.request();
+    // The expectation holds a's handler before the run fails, so its rejection is never unhandled.
+    const failed = expect(a).rejects.toThrow('device lost');
     await c.finish(new Error('device lost'));
-    await expect(a).rejects.toThrow('device lost');
+    await failed;
     await c.finish();
     expect(await b).toBe(true);
   });
