@@ -1,11 +1,10 @@
-import type { InferenceSession, Tensor } from 'onnxruntime-web';
+import type { InferenceSession } from 'onnxruntime-web';
+import { CorrectiveSessionRunner } from '../kinematics/CorrectiveSessionRunner';
 import {
-  CORRECTIVE_GRAPH_INPUT,
   CORRECTIVE_GRAPH_OUTPUT,
   type CorrectiveGraphSizes,
   createCorrectiveSession,
 } from '../kinematics/correctiveGraph';
-import { LatestRunner } from '../kinematics/LatestRunner';
 import type { Ort } from '../kinematics/loadOrt';
 import type { Rig } from '../kinematics/Rig';
 import type { CorrectivePass } from './CorrectivePass';
@@ -28,37 +27,26 @@ export class OrtGpuCorrectiveMlp {
   readonly jointCount: number;
   /** `[G,C]` f32 row-major h, `STORAGE | COPY_SRC | COPY_DST`, written by every run; owned here. */
   readonly output: GPUBuffer;
-  private readonly session: InferenceSession;
-  private readonly staged: Float32Array;
-  private readonly input: Tensor;
-  private readonly outputTensor: Tensor;
-  private readonly runner: LatestRunner;
-  private released = false;
+  private readonly runs: CorrectiveSessionRunner;
 
   private constructor(ort: Ort, device: GPUDevice, session: InferenceSession, sizes: CorrectiveGraphSizes) {
-    this.session = session;
     this.groupCount = sizes.groupCount;
     this.outputWidth = sizes.outputWidth;
     this.jointCount = sizes.jointCount;
-    this.staged = new Float32Array(sizes.jointCount * 6);
-    const features = new Float32Array(sizes.jointCount * 6);
-    this.input = new ort.Tensor('float32', features, [1, sizes.jointCount, 6]);
     this.output = device.createBuffer({
       label: 'correctives/ort-h',
       size: Math.max(16, sizes.groupCount * sizes.outputWidth * 4),
       usage: GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST,
     });
     // A pre-allocated GPU output: onnxruntime-web writes this very buffer, so its bind groups stay valid.
-    this.outputTensor = ort.Tensor.fromGpuBuffer(this.output, {
-      dataType: 'float32',
-      dims: [1, sizes.groupCount, sizes.outputWidth],
-    });
-    this.runner = new LatestRunner(async () => {
-      features.set(this.staged);
-      await this.session.run(
-        { [CORRECTIVE_GRAPH_INPUT]: this.input },
-        { [CORRECTIVE_GRAPH_OUTPUT]: this.outputTensor },
-      );
+    const fetches = {
+      [CORRECTIVE_GRAPH_OUTPUT]: ort.Tensor.fromGpuBuffer(this.output, {
+        dataType: 'float32',
+        dims: [1, sizes.groupCount, sizes.outputWidth],
+      }),
+    };
+    this.runs = new CorrectiveSessionRunner(ort, session, sizes.jointCount, 'OrtGpuCorrectiveMlp', async (s, feeds) => {
+      await s.run(feeds, fetches);
     });
   }
 
@@ -103,7 +91,7 @@ export class OrtGpuCorrectiveMlp {
 
   /** Whether a run is in flight. */
   get busy(): boolean {
-    return this.runner.busy;
+    return this.runs.busy;
   }
 
   /**
@@ -112,23 +100,11 @@ export class OrtGpuCorrectiveMlp {
    * @returns true once the run for this pose is submitted; false where a newer call superseded it
    */
   evaluate(rig: Rig): Promise<boolean> {
-    if (this.released) return Promise.reject(new Error('OrtGpuCorrectiveMlp: used after dispose()'));
-    const features = rig.poseFeatures;
-    if (features.length !== this.staged.length)
-      return Promise.reject(
-        new Error(`OrtGpuCorrectiveMlp: the rig has ${features.length / 6} joints, the graph ${this.jointCount}`),
-      );
-    this.staged.set(features);
-    return this.runner.request();
+    return this.runs.request(rig);
   }
 
   /** Releases the session and the output buffer, after the run in flight. */
   async dispose(): Promise<void> {
-    if (this.released) return;
-    this.released = true;
-    this.runner.cancel();
-    await this.runner.settled();
-    await this.session.release();
-    this.output.destroy();
+    if (await this.runs.release()) this.output.destroy();
   }
 }

@@ -1,11 +1,6 @@
-import type { InferenceSession, Tensor } from 'onnxruntime-web';
-import {
-  CORRECTIVE_GRAPH_INPUT,
-  CORRECTIVE_GRAPH_OUTPUT,
-  type CorrectiveGraphSizes,
-  createCorrectiveSession,
-} from './correctiveGraph';
-import { LatestRunner } from './LatestRunner';
+import type { InferenceSession } from 'onnxruntime-web';
+import { CorrectiveSessionRunner } from './CorrectiveSessionRunner';
+import { CORRECTIVE_GRAPH_OUTPUT, type CorrectiveGraphSizes, createCorrectiveSession } from './correctiveGraph';
 import type { Ort } from './loadOrt';
 import type { Rig } from './Rig';
 
@@ -24,27 +19,18 @@ export class OrtCorrectiveMlp {
   readonly outputWidth: number;
   /** Joints J of the pose features it reads. */
   readonly jointCount: number;
-  private readonly session: InferenceSession;
-  private readonly staged: Float32Array;
-  private readonly input: Tensor;
   private readonly out: Float32Array;
-  private readonly runner: LatestRunner;
-  private released = false;
+  private readonly runs: CorrectiveSessionRunner;
 
   private constructor(ort: Ort, session: InferenceSession, sizes: CorrectiveGraphSizes) {
-    this.session = session;
     this.groupCount = sizes.groupCount;
     this.outputWidth = sizes.outputWidth;
     this.jointCount = sizes.jointCount;
-    this.staged = new Float32Array(sizes.jointCount * 6);
-    const features = new Float32Array(sizes.jointCount * 6);
-    this.input = new ort.Tensor('float32', features, [1, sizes.jointCount, 6]);
     this.out = new Float32Array(sizes.groupCount * sizes.outputWidth);
-    this.runner = new LatestRunner(async () => {
-      features.set(this.staged);
+    this.runs = new CorrectiveSessionRunner(ort, session, sizes.jointCount, 'OrtCorrectiveMlp', async (s, feeds) => {
       // Not a pre-allocated output tensor: onnxruntime-web 1.31's wasm EP leaves a CPU one all zeros
       // (tests/node/ort_correctives.test.ts would catch it), so the result is copied.
-      const result = await this.session.run({ [CORRECTIVE_GRAPH_INPUT]: this.input });
+      const result = await s.run(feeds);
       const h = result[CORRECTIVE_GRAPH_OUTPUT];
       this.out.set(h.data as Float32Array);
       h.dispose();
@@ -74,7 +60,7 @@ export class OrtCorrectiveMlp {
 
   /** Whether a run is in flight. */
   get busy(): boolean {
-    return this.runner.busy;
+    return this.runs.busy;
   }
 
   /**
@@ -83,22 +69,11 @@ export class OrtCorrectiveMlp {
    *   superseded it before its run started
    */
   evaluate(rig: Rig): Promise<boolean> {
-    if (this.released) return Promise.reject(new Error('OrtCorrectiveMlp: used after dispose()'));
-    const features = rig.poseFeatures;
-    if (features.length !== this.staged.length)
-      return Promise.reject(
-        new Error(`OrtCorrectiveMlp: the rig has ${features.length / 6} joints, the graph ${this.jointCount}`),
-      );
-    this.staged.set(features);
-    return this.runner.request();
+    return this.runs.request(rig);
   }
 
   /** Releases the session, after the run in flight (a waiting pose is not run). */
   async dispose(): Promise<void> {
-    if (this.released) return;
-    this.released = true;
-    this.runner.cancel();
-    await this.runner.settled();
-    await this.session.release();
+    await this.runs.release();
   }
 }

@@ -117,16 +117,23 @@ export class BodyMesh extends Mesh<BufferGeometry, Material | Material[]> {
     this.geometry.boundingSphere = box.getBoundingSphere(new Sphere());
   }
 
-  /** The stages the last {@link BodyMesh.submit} recorded (`BodyEvaluator.lastStages`). */
+  /** The stages the last {@link BodyMesh.submit} that had work recorded (`BodyEvaluator.lastStages`). */
   get lastStages(): readonly string[] {
     return this.evaluator.lastStages;
   }
 
-  /** Records and submits the stages downstream of what was set since the last submit, if any. */
-  submit(): void {
+  /**
+   * Records and submits the stages downstream of what was set since the last submit, if any.
+   * @returns whether there was anything to submit
+   */
+  submit(): boolean {
+    // An idle frame makes no encoder at all.
+    if (!this.evaluator.dirty) return false;
     const device = this.model.device;
     const encoder = device.createCommandEncoder({ label: 'body' });
-    if (this.evaluator.encode(encoder)) device.queue.submit([encoder.finish()]);
+    this.evaluator.encode(encoder);
+    device.queue.submit([encoder.finish()]);
+    return true;
   }
 
   /**

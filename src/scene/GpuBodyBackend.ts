@@ -111,8 +111,7 @@ export class GpuBodyBackend implements BodyBackend {
     }
     const h = this.rig.correctiveOutputs;
     if (rig.correctives && h) this.mesh.setCorrectiveOutputs(h);
-    this.mesh.submit();
-    if (this.mesh.lastStages.length) this.stages = [...this.mesh.lastStages];
+    if (this.mesh.submit()) this.stages = [...this.mesh.lastStages];
     return changed || rig.transforms;
   }
 

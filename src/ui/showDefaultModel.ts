@@ -4,6 +4,7 @@ import { loadOrtCorrectives } from '../gpu/loadOrtCorrectives';
 import { Kinematics } from '../kinematics/Kinematics';
 import type { AtlasModel } from '../model/AtlasModel';
 import { loadModelProgressive } from '../model/loadModel';
+import type { ModelSource } from '../model/ModelSource';
 import { toModelSource } from '../model/toModelSource';
 import { Body } from '../scene/Body';
 import { createEyeMaterial } from '../scene/eyeMaterial';
@@ -68,10 +69,11 @@ async function moveCorrectivesToOrt(
   viewer: Viewer,
   model: AtlasModel,
   body: Body,
-  gpuModel: BodyModelGpu,
+  gpuModel: BodyModelGpu<ModelSource>,
   kinematics: Kinematics,
 ): Promise<string | null> {
-  const rig = kinematics.createRig(toModelSource(model).skeleton);
+  // A scratch rig for the provider probe, so that the body's own rig is not touched.
+  const rig = kinematics.createRig(gpuModel.source.skeleton);
   try {
     const loaded = await loadOrtCorrectives({
       modelJsonUrl: new URL(DEFAULT_MODEL_URL, globalThis.location.href),
