@@ -62,6 +62,18 @@ export function ortFiles(): Plugin {
       for (const name of names) {
         this.emitFile({ type: 'asset', fileName: `${ORT_DIR}${name}`, source: readFileSync(join(dist, name)) });
       }
+      // Where the copied files come from and under which license, beside them.
+      const pkg = JSON.parse(readFileSync(join(dist, '..', 'package.json'), 'utf8')) as {
+        version: string;
+        license: string;
+      };
+      this.emitFile({
+        type: 'asset',
+        fileName: `${ORT_DIR}SOURCE.txt`,
+        source:
+          `${[...names].sort().join(', ')}: from the npm package onnxruntime-web ${pkg.version} (dist/), ` +
+          `Microsoft Corporation, license ${pkg.license} (https://github.com/microsoft/onnxruntime).\n`,
+      });
     },
   };
 }
