@@ -7,7 +7,8 @@ names it makes (`const_fold_opt__709`, `new_shape__414`). Here every value gets 
 and bytes) once the nodes that change nothing are gone (the optimizer leaves one identity Reshape
 or another, by run); the nodes are sorted topologically with ties broken by that hash, initializers
 are put in order of first use, twins (nodes that compute the same thing from the same inputs) are merged, and
-the numbers tf2onnx put in names (`__709`) are replaced by one counter in that order.
+every name but the graph's inputs and outputs is made from that order (`conv_12`, `const_40`): tf2onnx
+also merges twins itself and keeps either one's TFLite name, by run.
 """
 
 import hashlib
@@ -168,40 +169,29 @@ def canonicalize(model: onnx.ModelProto) -> onnx.ModelProto:
             if x in initializers and x not in used:
                 used.append(x)
     # Initializers that only a merged twin read are dropped with it.
-    # Renumber tf2onnx's numbered names in the canonical order; graph inputs and outputs keep theirs.
+    # Every name but the graph's inputs and outputs is replaced by one made from the canonical order:
+    # tf2onnx numbers the names it makes by run, and where it merges twins it keeps either one's name.
     fixed = {v.name for v in graph.input} | {v.name for v in graph.output}
-    taken = {x for x in list(initializers) + [o for n in nodes for o in n.output] if not _NUMBER.search(x)} | fixed
-    taken |= {n.name for n in nodes if not _NUMBER.search(n.name)}
-    rename, counter = {}, [0]
-
-    def renumber(name: str) -> str:
-        if not _NUMBER.search(name) or name in fixed:
-            return name
-        if name not in rename:
-            base = _NUMBER.sub("", name)
-            while True:
-                counter[0] += 1
-                new = f"{base}__{counter[0]}"
-                if new not in taken:
-                    break
-            taken.add(new)
-            rename[name] = new
-        return rename[name]
-
-    for x in used:
-        renumber(x)
-    for n in nodes:
-        n.name = renumber(n.name)
-        for k, x in enumerate(n.input):
-            n.input[k] = renumber(x)
+    rename = {x: x for x in fixed}
+    rename[""] = ""
+    for k, x in enumerate(used):
+        rename[x] = f"const_{k}"
+    for i, n in enumerate(nodes):
+        n.name = f"{n.op_type.lower()}_{i}"
         for k, x in enumerate(n.output):
-            n.output[k] = renumber(x)
+            if x not in fixed:
+                rename[x] = n.name if k == 0 else f"{n.name}:{k}"
+    if len(set(rename.values())) != len(rename):
+        raise ValueError("canonical names collide with the graph's input or output names")
+    for n in nodes:
+        for k, x in enumerate(n.input):
+            n.input[k] = rename[x]
+        for k, x in enumerate(n.output):
+            n.output[k] = rename[x]
     inits = [initializers[x] for x in used]
     for t in inits:
-        t.name = renumber(t.name)
-    for v in graph.value_info:
-        v.name = renumber(v.name)
-    graph.value_info.sort(key=lambda v: v.name)
+        t.name = rename[t.name]
+    del graph.value_info[:]
     del graph.node[:]
     graph.node.extend(nodes)
     del graph.initializer[:]

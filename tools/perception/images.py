@@ -5,6 +5,7 @@ uniform noise over the model's input range.
 Each surface-N.png is four 360×360 panels (front, side, front, side). The front panels 0 and 2 of
 surface-1 and surface-2 give four bodies; the boxes below (left, top, right, bottom in panel pixels,
 the same on all four: the renders share a camera) cut the head and shoulders, the face and the hands.
+The crop is resized to the model's input with PIL's bilinear filter.
 """
 
 from pathlib import Path
@@ -25,8 +26,11 @@ BOXES = {
     "upper": ((120, 0, 240, 120),),
     "face": ((150, 8, 210, 68),),
     "palm": ((30, 100, 130, 200), (230, 100, 330, 200)),
-    "hand": ((50, 135, 110, 195), (250, 135, 310, 195)),
+    "hand": ((60, 135, 100, 175), (260, 135, 300, 175)),
 }
+# MediaPipe turns the hand crop so that the fingers point up; the renders' hands hang down. (Upright,
+# the hand model's presence score on these crops is 0.99; as they hang, 0.04.)
+UPRIGHT = {"hand"}
 
 RANDOM_SEEDS = (0, 1)
 
@@ -41,8 +45,12 @@ def image_pixels(kind: str, size: tuple[int, int]) -> list[tuple[str, np.ndarray
         boxes = BOXES[kind]
         box = boxes[i % len(boxes)]
         image = Image.open(ROOT / file).convert("RGB").crop((PANEL * panel, 0, PANEL * (panel + 1), PANEL))
-        crop = image.crop(box).resize((w, h), Image.BILINEAR)
-        out.append((f"{Path(file).stem}[panel {panel}, {kind} {box}]", np.asarray(crop, np.uint8)))
+        crop = image.crop(box)
+        if kind in UPRIGHT:
+            crop = crop.transpose(Image.Transpose.ROTATE_180)
+        crop = crop.resize((w, h), Image.BILINEAR)
+        turned = ", turned 180°" if kind in UPRIGHT else ""
+        out.append((f"{Path(file).stem}[panel {panel}, {kind} {box}{turned}]", np.asarray(crop, np.uint8)))
     return out
 
 
