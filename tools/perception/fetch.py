@@ -31,7 +31,8 @@ def fetch(spec: str, cache: Path) -> Path:
     path = cache / tarball_name(spec)
     if not path.exists():
         # npm pack fetches from the registry without installing or running any package script.
-        subprocess.run(["npm", "pack", spec, "--pack-destination", str(cache), "--silent"], check=True)
+        subprocess.run(["npm", "pack", spec, "--pack-destination", str(cache), "--silent"], check=True,
+                       stdout=subprocess.DEVNULL)
         if not path.exists():
             raise RuntimeError(f"npm pack {spec} did not write {path}")
     check_integrity(path, PACKAGES[spec])

@@ -50,7 +50,7 @@ def image_pixels(kind: str, size: tuple[int, int]) -> list[tuple[str, np.ndarray
             crop = crop.transpose(Image.Transpose.ROTATE_180)
         crop = crop.resize((w, h), Image.BILINEAR)
         turned = ", turned 180°" if kind in UPRIGHT else ""
-        out.append((f"{Path(file).stem}[panel {panel}, {kind} {box}{turned}]", np.asarray(crop, np.uint8)))
+        out.append((f"{file}[panel {panel}, {kind} {box}{turned}]", np.asarray(crop, np.uint8)))
     return out
 
 
