@@ -131,6 +131,7 @@ def check_unconvertible(spec, packages: dict, work: Path) -> dict:
 
 
 def main(argv=None) -> int:
+    """Convert every model (or those of --only), check them, write the manifest, fixtures and tables."""
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", type=Path, default=ROOT / "public/models/perception")
     parser.add_argument("--fixtures", type=Path, default=ROOT / "tests/fixtures/perception/tflite")
