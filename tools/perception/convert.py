@@ -33,6 +33,7 @@ from .tflite_fixes import FIXES
 ROOT = Path(__file__).resolve().parents[2]
 DTYPES = {onnx.TensorProto.FLOAT: "float32", onnx.TensorProto.FLOAT16: "float16"}
 PRECISION = "fp16 weights (exact: the TFLite weights are fp16), fp32 compute and I/O"
+PRECISION_MIXED = "fp16 weights where exact, {} fp32 weights, fp32 compute and I/O"
 
 
 def value_infos(values) -> list[dict]:
@@ -81,7 +82,7 @@ def convert_model(spec, packages: dict, work: Path, out: Path, fixture_dir: Path
     if bad:
         raise RuntimeError(f"{spec.name}: tf2onnx left non-ONNX ops {bad}")
     fp32 = serialize(model)
-    half, moved = store_weights_fp16(model)
+    half, moved, stayed = store_weights_fp16(model)
     data = serialize(half)
     pair = comparison.Pair(reference, data)
     storage = fp16_storage_difference(fp32, data, pair.input_shape)
@@ -93,7 +94,8 @@ def convert_model(spec, packages: dict, work: Path, out: Path, fixture_dir: Path
     outputs = value_infos(half.graph.output)
     for o in outputs:
         o.update(stats["outputs"][o["name"]])
-    print(f"  {len(data)} bytes ({len(fp32)} in fp32, {moved} weights fp16); max |ONNX − TFLite|: "
+    print(f"  {len(data)} bytes ({len(fp32)} in fp32; {moved} weights fp16, {len(stayed)} kept fp32); "
+          "max |ONNX − TFLite|: "
           + ", ".join(f"{o['name']} {o['max_abs_diff']['images']:.2e}/{o['max_abs_diff']['random']:.2e}" for o in outputs),
           flush=True)
     return {
@@ -101,7 +103,7 @@ def convert_model(spec, packages: dict, work: Path, out: Path, fixture_dir: Path
         "bytes": len(data),
         "gzip_bytes": len(gzip.compress(data, compresslevel=9, mtime=0)),
         "sha256": hashlib.sha256(data).hexdigest(),
-        "precision": PRECISION,
+        "precision": PRECISION_MIXED.format(len(stayed)) if stayed else PRECISION,
         "fp32_bytes": len(fp32),
         "source": {
             "package": spec.package,

@@ -42,18 +42,19 @@ def nonstandard_ops(model: onnx.ModelProto) -> list[str]:
     return sorted(set(bad))
 
 
-def store_weights_fp16(model: onnx.ModelProto) -> tuple[onnx.ModelProto, int]:
+def store_weights_fp16(model: onnx.ModelProto) -> tuple[onnx.ModelProto, int, list[str]]:
     """A copy that stores each float32 weight as float16 behind a Cast to float32, where that is exact.
 
     MediaPipe's TFLite files already hold their weights as float16 (DEQUANTIZE to float32 at load), so
     the round trip is exact for every weight and the graph computes the same float32 numbers as before;
-    onnxruntime folds the Casts when it loads the session. Returns the model and how many weights moved.
-    Raises if a weight would not survive the round trip, rather than rounding it silently.
+    onnxruntime folds the Casts when it loads the session. A weight that would not survive the round
+    trip stays float32, so nothing is ever rounded. Returns the model, how many weights moved and the
+    names of those that stayed float32.
     """
     out = onnx.ModelProto()
     out.CopyFrom(model)
     graph = out.graph
-    kept, casts, moved = [], [], 0
+    kept, casts, moved, stayed = [], [], 0, []
     names = {t.name for t in graph.initializer} | {n for node in graph.node for n in node.output}
     for tensor in graph.initializer:
         if tensor.data_type != onnx.TensorProto.FLOAT or int(np.prod(tensor.dims)) < FP16_MIN_ELEMENTS:
@@ -62,7 +63,9 @@ def store_weights_fp16(model: onnx.ModelProto) -> tuple[onnx.ModelProto, int]:
         values = numpy_helper.to_array(tensor)
         half = values.astype(np.float16)
         if not np.array_equal(half.astype(np.float32), values):
-            raise ValueError(f"weight {tensor.name} is not exactly float16: keep this model in float32")
+            kept.append(tensor)
+            stayed.append(tensor.name)
+            continue
         stored = tensor.name + "__fp16"
         if stored in names:
             raise ValueError(f"name {stored} is taken")
@@ -74,7 +77,7 @@ def store_weights_fp16(model: onnx.ModelProto) -> tuple[onnx.ModelProto, int]:
     nodes = list(graph.node)
     del graph.node[:]
     graph.node.extend(casts + nodes)
-    return out, moved
+    return out, moved, stayed
 
 
 def serialize(model: onnx.ModelProto) -> bytes:

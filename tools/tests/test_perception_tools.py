@@ -82,18 +82,19 @@ def test_canonical_form_is_independent_of_node_order_and_numbering_and_keeps_the
     np.testing.assert_array_equal(_run(a, x), _run(first, x))
 
 
-def test_fp16_storage_is_exact_or_refused():
+def test_fp16_storage_is_exact_and_leaves_other_weights_float32():
     exact = np.linspace(-2, 2, 64, dtype=np.float16).astype(np.float32).reshape(1, 64)
     model = _graph(["mul", "r1", "r2", "add", "out"], (1, 2), exact)
-    half, moved = store_weights_fp16(model)
-    assert moved == 1
+    half, moved, stayed = store_weights_fp16(model)
+    assert (moved, stayed) == (1, [])
     assert {t.data_type for t in half.graph.initializer} == {TensorProto.FLOAT16}
     x = np.random.default_rng(1).standard_normal((1, 64)).astype(np.float32)
     np.testing.assert_array_equal(_run(half, x), _run(model, x))
     inexact = exact.copy()
     inexact[0, 5] += 1e-4
-    with pytest.raises(ValueError, match="w__1 is not exactly float16"):
-        store_weights_fp16(_graph(["mul", "r1", "r2", "add", "out"], (1, 2), inexact))
+    mixed, moved, stayed = store_weights_fp16(_graph(["mul", "r1", "r2", "add", "out"], (1, 2), inexact))
+    assert (moved, stayed) == (0, ["w__1"])
+    np.testing.assert_array_equal(numpy_helper.to_array(mixed.graph.initializer[0]), inexact)
 
 
 def test_ops_left_by_tf2onnx_are_found():
