@@ -1,0 +1,179 @@
+"""MediaPipe's own pose results on the perception fixture images: the reference the TypeScript pipeline
+(`src/fit/perception/`) is tested against (`tests/node/perception_pose.test.ts`).
+
+Runs in a venv with mediapipe 0.10.14 (not tools/.venv: mediapipe pins its own numpy and protobuf):
+
+    python3.11 -m venv /tmp/venv-mp
+    /tmp/venv-mp/bin/pip install mediapipe==0.10.14 numpy==1.26.4 protobuf==4.25.9 \
+        opencv-contrib-python==4.11.0.86 jax==0.7.1 jaxlib==0.7.1
+    /tmp/venv-mp/bin/python tools/perception/mediapipe_reference.py --models DIR
+
+DIR holds the npm package @mediapipe/pose@0.5.1675469404's networks: pose_landmark_{lite,full,heavy}.tflite
+as the package has them and pose_detection.tflite as unpacked from its pose_solution_packed_assets.data.
+The wheel ships pose_landmark_full.tflite (byte-identical to the npm package's) but not the lite/heavy
+models that the Pose solution's graph also names, and its pose_detection.tflite differs from the npm
+package's; so MediaPipe reads its models from a scratch resource folder holding DIR's files, and runs
+the very networks we ship (converted to ONNX). The wheel itself is left as installed. Per image the JSON holds, in
+normalised image coordinates (x right, y down, both in [0,1] over the image):
+
+- `detections`: every person the pose detector keeps after its weighted NMS (box, 4 alignment
+  keypoints, score), in MediaPipe's order (highest score first);
+- `detection`, `roi`: the detection the Pose graph picks and the rotated ROI it crops from it;
+- `landmarks` `[33][5]` x, y, z (relative depth, scaled as x), visibility, presence;
+  `worldLandmarks` `[33][3]` metres, hip-centred; and the segmentation mask at image resolution,
+  subsampled every `maskStride` pixels (`mask` `[ceil(H/s)][ceil(W/s)]`, row-major, rounded to 1e-3).
+"""
+
+import argparse
+import hashlib
+import json
+import os
+import shutil
+import sys
+import tempfile
+
+import mediapipe as mp
+import numpy as np
+from mediapipe.framework import calculator_pb2
+from mediapipe.python import solution_base
+from mediapipe.python.solution_base import SolutionBase
+from google.protobuf import text_format
+from PIL import Image
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+IMAGES = os.path.join(ROOT, "tests/fixtures/perception/images")
+OUT = os.path.join(ROOT, "tests/fixtures/perception/reference")
+MASK_STRIDE = 8
+
+# The Pose solution's graph (pose_landmark_cpu.binarypb) with its detection and ROI streams observed as
+# well as the landmarks: the solution class itself hides them.
+POSE_OUTPUTS = [
+    "pose_landmarks",
+    "pose_world_landmarks",
+    "segmentation_mask",
+    "pose_detection",
+    "pose_rect_from_detection",
+]
+
+# The pose detector's subgraph alone, to see every detection (the Pose graph keeps only the first).
+DETECTION_GRAPH = """
+input_stream: "image"
+output_stream: "detections"
+node { calculator: "PoseDetectionCpu" input_stream: "IMAGE:image" output_stream: "DETECTIONS:detections" }
+"""
+
+
+MODELS = (
+    ("pose_detection.tflite", "pose_detection"),
+    ("pose_landmark_lite.tflite", "pose_landmark"),
+    ("pose_landmark_full.tflite", "pose_landmark"),
+    ("pose_landmark_heavy.tflite", "pose_landmark"),
+)
+
+
+def use_models(models, scratch):
+    """Points MediaPipe's resource loader at a scratch tree holding the npm models (see the module's doc).
+    SolutionBase resets the resource folder to the wheel on every construction, hence the patch."""
+    for name, folder in MODELS:
+        src = os.path.join(models, name)
+        if not os.path.exists(src):
+            sys.exit(f"{src} is missing: --models must hold the @mediapipe/pose@0.5.1675469404 networks")
+        dst = os.path.join(scratch, "mediapipe", "modules", folder)
+        os.makedirs(dst, exist_ok=True)
+        shutil.copy(src, os.path.join(dst, name))
+    set_dir = solution_base.resource_util.set_resource_dir
+    set_dir(scratch)
+    solution_base.resource_util.set_resource_dir = lambda _root: set_dir(scratch)
+
+
+def detection_json(d):
+    """A mediapipe Detection as {score, box: [xmin, ymin, width, height], keypoints: [[x, y]…]}."""
+    loc = d.location_data
+    b = loc.relative_bounding_box
+    return {
+        "score": float(d.score[0]),
+        "box": [b.xmin, b.ymin, b.width, b.height],
+        "keypoints": [[k.x, k.y] for k in loc.relative_keypoints],
+    }
+
+
+def sha256(path):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def reference(path, detector):
+    """Runs the Pose graph (model_complexity 1 = pose_landmark_full, static images) on one image."""
+    rgb = np.asarray(Image.open(path).convert("RGB"))
+    h, w = rgb.shape[:2]
+    all_dets = detector.process({"image": rgb}).detections or []
+    pose = SolutionBase(
+        binary_graph_path="mediapipe/modules/pose_landmark/pose_landmark_cpu.binarypb",
+        side_inputs={
+            "model_complexity": 1,
+            "smooth_landmarks": False,
+            "enable_segmentation": True,
+            "smooth_segmentation": False,
+            "use_prev_landmarks": False,
+        },
+        outputs=POSE_OUTPUTS,
+    )
+    try:
+        r = pose.process({"image": rgb})
+    finally:
+        pose.close()
+    out = {
+        "image": os.path.basename(path),
+        "sha256": sha256(path),
+        "width": w,
+        "height": h,
+        "detections": [detection_json(d) for d in all_dets],
+    }
+    if r.pose_landmarks is None:
+        out["landmarks"] = None
+        return out
+    roi = r.pose_rect_from_detection
+    out["detection"] = detection_json(r.pose_detection)
+    out["roi"] = {
+        "xCenter": roi.x_center,
+        "yCenter": roi.y_center,
+        "width": roi.width,
+        "height": roi.height,
+        "rotation": roi.rotation,
+    }
+    out["landmarks"] = [[p.x, p.y, p.z, p.visibility, p.presence] for p in r.pose_landmarks.landmark]
+    out["worldLandmarks"] = [[p.x, p.y, p.z] for p in r.pose_world_landmarks.landmark]
+    mask = np.asarray(r.segmentation_mask)[::MASK_STRIDE, ::MASK_STRIDE]
+    out["maskStride"] = MASK_STRIDE
+    out["mask"] = np.round(mask, 3).tolist()
+    return out
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--models", required=True, help="folder of the npm package's pose .tflite files")
+    args = parser.parse_args()
+    scratch = tempfile.mkdtemp(prefix="mediapipe-resources-")
+    use_models(args.models, scratch)
+    config = text_format.Parse(DETECTION_GRAPH, calculator_pb2.CalculatorGraphConfig())
+    detector = SolutionBase(graph_config=config, outputs=["detections"])
+    os.makedirs(OUT, exist_ok=True)
+    meta = {"mediapipe": mp.__version__, "modelSha256": {}}
+    for name in ("pose_detection.tflite", "pose_landmark_full.tflite"):
+        meta["modelSha256"][name] = sha256(os.path.join(args.models, name))
+    for name in sorted(os.listdir(IMAGES)):
+        if not name.endswith(".png"):
+            continue
+        res = reference(os.path.join(IMAGES, name), detector)
+        res["generator"] = meta
+        with open(os.path.join(OUT, name[: -len(".png")] + ".json"), "w") as f:
+            json.dump(res, f, separators=(",", ":"))
+            f.write("\n")
+        found = "no person" if res["landmarks"] is None else f"{len(res['detections'])} detection(s)"
+        print(f"{name}: {res['width']}x{res['height']}, {found}")
+    detector.close()
+    shutil.rmtree(scratch)
+
+
+if __name__ == "__main__":
+    main()
