@@ -1,0 +1,181 @@
+import type { Detection, LetterboxPadding, NormalizedRect } from './types';
+
+/**
+ * Regions of interest: the whole-image letterbox of a detector's input, the rotated rectangle a
+ * detection's alignment keypoints give (MediaPipe's `AlignmentPointsRectsCalculator` and
+ * `RectTransformationCalculator`), and the padding that keeps a crop's aspect ratio.
+ */
+
+/** A rotated rectangle in pixels of some image. */
+export interface PixelRect {
+  /** Centre x, pixels. */
+  xCenter: number;
+  /** Centre y, pixels. */
+  yCenter: number;
+  /** Width, pixels (before rotation). */
+  width: number;
+  /** Height, pixels (before rotation). */
+  height: number;
+  /** Radians; turns +x towards +y. */
+  rotation: number;
+}
+
+/** Wraps an angle into [-π, π) as MediaPipe's `NormalizeRadians`. */
+export function normalizeRadians(angle: number): number {
+  return angle - 2 * Math.PI * Math.floor((angle + Math.PI) / (2 * Math.PI));
+}
+
+/** A normalised rectangle in an image's pixels. */
+export function toPixelRect(rect: NormalizedRect, imageWidth: number, imageHeight: number): PixelRect {
+  return {
+    xCenter: rect.xCenter * imageWidth,
+    yCenter: rect.yCenter * imageHeight,
+    width: rect.width * imageWidth,
+    height: rect.height * imageHeight,
+    rotation: rect.rotation,
+  };
+}
+
+/**
+ * Grows a rectangle to the tensor's aspect ratio, as `ImageToTensorCalculator` does with
+ * `keep_aspect_ratio: true`, and says which fractions of the tensor are padding.
+ * @param rect in pixels; not modified
+ * @returns the grown rectangle and the padding, as fractions of the tensor's width and height
+ */
+export function padToAspect(
+  rect: PixelRect,
+  tensorWidth: number,
+  tensorHeight: number,
+): { rect: PixelRect; padding: LetterboxPadding } {
+  const tensorAspect = tensorHeight / tensorWidth;
+  const rectAspect = rect.height / rect.width;
+  if (tensorAspect > rectAspect) {
+    const v = (1 - rectAspect / tensorAspect) / 2;
+    return {
+      rect: { ...rect, height: rect.width * tensorAspect },
+      padding: { left: 0, top: v, right: 0, bottom: v },
+    };
+  }
+  const h = (1 - tensorAspect / rectAspect) / 2;
+  return {
+    rect: { ...rect, width: rect.height / tensorAspect },
+    padding: { left: h, top: 0, right: h, bottom: 0 },
+  };
+}
+
+/** The whole image as a rectangle in pixels (a detector's input: no rotation). */
+export function wholeImageRect(imageWidth: number, imageHeight: number): PixelRect {
+  return { xCenter: imageWidth / 2, yCenter: imageHeight / 2, width: imageWidth, height: imageHeight, rotation: 0 };
+}
+
+/**
+ * Maps a detection from a letterboxed tensor's normalised frame to the image's
+ * (`DetectionLetterboxRemovalCalculator`).
+ */
+export function removeDetectionLetterbox(d: Detection, padding: LetterboxPadding): Detection {
+  const sx = 1 - padding.left - padding.right;
+  const sy = 1 - padding.top - padding.bottom;
+  const keypoints = new Float32Array(d.keypoints.length);
+  for (let k = 0; k < keypoints.length; k += 2) {
+    keypoints[k] = (d.keypoints[k] - padding.left) / sx;
+    keypoints[k + 1] = (d.keypoints[k + 1] - padding.top) / sy;
+  }
+  return {
+    score: d.score,
+    xmin: (d.xmin - padding.left) / sx,
+    ymin: (d.ymin - padding.top) / sy,
+    width: d.width / sx,
+    height: d.height / sy,
+    keypoints,
+  };
+}
+
+/** Options of {@link alignmentRect}: which keypoints, and the angle the vector between them should have. */
+export interface AlignmentOptions {
+  /** Keypoint at the rectangle's centre. */
+  startKeypoint: number;
+  /** Keypoint whose distance from the start is half the rectangle's side. */
+  endKeypoint: number;
+  /** Angle, radians, that the start→end vector has in an upright crop (counter-clockwise, y up). */
+  targetAngle: number;
+}
+
+/** `posedetectiontoroi__AlignmentPointsRectsCalculator`: hip centre → above the head, upright at 90°. */
+export const POSE_ALIGNMENT: AlignmentOptions = { startKeypoint: 0, endKeypoint: 1, targetAngle: Math.PI / 2 };
+
+/**
+ * The square (in pixels) centred on the start keypoint whose half side is the distance to the end
+ * keypoint, rotated so that the start→end vector points at `targetAngle`.
+ * @param d a detection in normalised image coordinates
+ * @returns the rectangle, normalised to the image
+ */
+export function alignmentRect(
+  d: Detection,
+  imageWidth: number,
+  imageHeight: number,
+  options: AlignmentOptions,
+): NormalizedRect {
+  const x0 = d.keypoints[options.startKeypoint * 2] * imageWidth;
+  const y0 = d.keypoints[options.startKeypoint * 2 + 1] * imageHeight;
+  const x1 = d.keypoints[options.endKeypoint * 2] * imageWidth;
+  const y1 = d.keypoints[options.endKeypoint * 2 + 1] * imageHeight;
+  const size = 2 * Math.hypot(x1 - x0, y1 - y0);
+  return {
+    xCenter: x0 / imageWidth,
+    yCenter: y0 / imageHeight,
+    width: size / imageWidth,
+    height: size / imageHeight,
+    rotation: normalizeRadians(options.targetAngle - Math.atan2(-(y1 - y0), x1 - x0)),
+  };
+}
+
+/** The fields of `RectTransformationCalculatorOptions` that the shipped graphs use. */
+export interface RectTransformOptions {
+  /** Width multiplier. */
+  scaleX: number;
+  /** Height multiplier. */
+  scaleY: number;
+  /** Shift along the rectangle's own x axis, as a fraction of its width. */
+  shiftX: number;
+  /** Shift along its own y axis, as a fraction of its height. */
+  shiftY: number;
+  /** Make it square in pixels on its long side before scaling. */
+  squareLong: boolean;
+}
+
+/** `posedetectiontoroi__RectTransformationCalculator`. */
+export const POSE_ROI_TRANSFORM: RectTransformOptions = {
+  scaleX: 1.25,
+  scaleY: 1.25,
+  shiftX: 0,
+  shiftY: 0,
+  squareLong: true,
+};
+
+/** Shifts, squares and scales a rectangle as `RectTransformationCalculator` does. */
+export function transformRect(
+  rect: NormalizedRect,
+  imageWidth: number,
+  imageHeight: number,
+  options: RectTransformOptions,
+): NormalizedRect {
+  let { width, height } = rect;
+  const r = rect.rotation;
+  let xCenter = rect.xCenter;
+  let yCenter = rect.yCenter;
+  if (r === 0) {
+    xCenter += width * options.shiftX;
+    yCenter += height * options.shiftY;
+  } else {
+    const sx = imageWidth * width * options.shiftX;
+    const sy = imageHeight * height * options.shiftY;
+    xCenter += (sx * Math.cos(r) - sy * Math.sin(r)) / imageWidth;
+    yCenter += (sx * Math.sin(r) + sy * Math.cos(r)) / imageHeight;
+  }
+  if (options.squareLong) {
+    const long = Math.max(width * imageWidth, height * imageHeight);
+    width = long / imageWidth;
+    height = long / imageHeight;
+  }
+  return { xCenter, yCenter, width: width * options.scaleX, height: height * options.scaleY, rotation: r };
+}
