@@ -33,7 +33,13 @@ export class PerceptionError extends Error {
   }
 }
 
-/** Throws a `cancelled` {@link PerceptionError} when `signal` has aborted. */
-export function throwIfCancelled(signal: AbortSignal | undefined, stage: string): void {
-  if (signal?.aborted) throw new PerceptionError('cancelled', `perception cancelled before ${stage}`);
+/**
+ * Throws a `cancelled` {@link PerceptionError} when `signal` has aborted. With a signal it first
+ * lets the event loop run one task: onnxruntime's wasm runs resolve without one, and a Worker sees
+ * the page's "cancel" message only between tasks.
+ */
+export async function throwIfCancelled(signal: AbortSignal | undefined, stage: string): Promise<void> {
+  if (!signal) return;
+  await new Promise((resolve) => setTimeout(resolve, 0));
+  if (signal.aborted) throw new PerceptionError('cancelled', `perception cancelled before ${stage}`);
 }

@@ -117,7 +117,7 @@ export class PosePipeline {
     checkImage(image);
     const { signal, onProgress } = options;
     const start = performance.now();
-    throwIfCancelled(signal, 'detection');
+    await throwIfCancelled(signal, 'detection');
     onProgress?.('detect', 0);
     const found = await this.detector.detect(image);
     if (found.detections.length === 0) {
@@ -133,7 +133,7 @@ export class PosePipeline {
         `person ${person}: the detector found ${found.detections.length} (0 to ${found.detections.length - 1})`,
       );
     }
-    throwIfCancelled(signal, 'landmarks');
+    await throwIfCancelled(signal, 'landmarks');
     onProgress?.('landmarks', 0.5);
     const roi = personRoi(found.detections[person], image.width, image.height);
     const pose = await this.landmarker.estimate(image, roi);
@@ -144,7 +144,7 @@ export class PosePipeline {
         pose.presence,
       );
     }
-    throwIfCancelled(signal, 'returning the result');
+    await throwIfCancelled(signal, 'returning the result');
     onProgress?.('done', 1);
     const timings: Record<string, number> = {};
     for (const [k, v] of Object.entries(found.timings)) timings[`detect.${k}`] = v;

@@ -1,0 +1,43 @@
+import type { PerceptionErrorCode } from './PerceptionError';
+import type { PoseResult, PoseStage } from './PosePipeline';
+import type { RgbaImage } from './types';
+
+/**
+ * Messages between the page and the perception Worker (`perception.worker.ts`). Results carry typed
+ * arrays, which the Worker transfers rather than copies.
+ */
+
+/** Where the Worker finds its files: both on the page's own origin. */
+export interface PerceptionConfig {
+  /** Folder of the ONNX files (`<BASE_URL>models/perception/`), absolute URL. */
+  modelsBase: string;
+  /** Folder of onnxruntime-web's wasm files (default: loadOrt's, `<BASE_URL>ort/`), absolute URL. */
+  ortBase?: string;
+}
+
+/** Page → Worker. */
+export type PerceptionRequest =
+  /** Sets the files' places; sent once, first. */
+  | { type: 'configure'; config: PerceptionConfig }
+  /** Detects people and the pose of `person` (default 0, the best). */
+  | { type: 'pose'; id: number; image: ImageBitmap | RgbaImage; person?: number }
+  /** Cancels run `id` (queued or in flight; an in-flight network run stops at its next stage). */
+  | { type: 'cancel'; id: number };
+
+/** Stages a run reports: the models' download and load, then {@link PoseStage}s. */
+export type PerceptionStage = 'load' | PoseStage | 'done';
+
+/** Worker → page. */
+export type PerceptionResponse =
+  /** Run `id` reached `stage`; `fraction` of the whole run, 0 to 1. */
+  | { type: 'progress'; id: number; stage: PerceptionStage; fraction: number }
+  /** Run `id` finished. */
+  | { type: 'result'; id: number; result: PoseResult }
+  /** Run `id` failed; `code` is a {@link PerceptionErrorCode}, or `internal` for anything unforeseen. */
+  | {
+      type: 'error';
+      id: number;
+      code: PerceptionErrorCode | 'internal';
+      message: string;
+      bestScore?: number;
+    };

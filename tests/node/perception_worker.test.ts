@@ -1,0 +1,136 @@
+/**
+ * The perception Worker's protocol: `PerceptionClient` (the page's side) talking to
+ * `PerceptionService` (the Worker's side) through a stand-in port that structured-clones every
+ * message with its transfer list, as `postMessage` does. Results match the pipeline run directly;
+ * progress, cancellation and errors (with their codes and scores) cross the boundary. Needs the
+ * perception models (see perception_pose.test.ts); the missing-model case does not.
+ */
+import * as ort from 'onnxruntime-web';
+import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
+import { POSE_DETECTION_MODEL, POSE_LANDMARK_MODEL } from '../../src/fit/perception/modelSpecs';
+import { PerceptionClient, type PerceptionPort } from '../../src/fit/perception/PerceptionClient';
+import { PerceptionError } from '../../src/fit/perception/PerceptionError';
+import { PerceptionService } from '../../src/fit/perception/PerceptionService';
+import { type ModelLoader, PosePipeline } from '../../src/fit/perception/PosePipeline';
+import type { PerceptionRequest, PerceptionResponse } from '../../src/fit/perception/protocol';
+import { fixtureImage, loadModelFile, missingModels } from './perceptionFixtures';
+
+ort.env.wasm.numThreads = 1;
+
+/** A Worker stand-in: the client's messages go to a service, both ways through structuredClone. */
+function connect(load: ModelLoader): { port: PerceptionPort; loads: () => number } {
+  let listener: ((event: MessageEvent<PerceptionResponse>) => void) | null = null;
+  let creations = 0;
+  const service = new PerceptionService(
+    (message, transfer) => {
+      const copy = structuredClone(message, { transfer });
+      setTimeout(() => listener?.({ data: copy } as MessageEvent<PerceptionResponse>), 0);
+    },
+    {
+      createPipeline: () => {
+        creations++;
+        return PosePipeline.create(ort, load);
+      },
+      readBitmap: () => {
+        throw new Error('no bitmaps in Node');
+      },
+    },
+  );
+  const port: PerceptionPort = {
+    postMessage(message: PerceptionRequest, transfer: Transferable[]) {
+      const copy = structuredClone(message, { transfer });
+      if (copy.type !== 'configure') setTimeout(() => service.handle(copy), 0);
+    },
+    addEventListener(_type, l) {
+      listener = l;
+    },
+    terminate() {
+      listener = null;
+    },
+  };
+  return { port, loads: () => creations };
+}
+
+const ORIGIN = 'http://app.test';
+const config = { modelsBase: `${ORIGIN}/models/perception/` };
+
+describe('perception Worker protocol', () => {
+  beforeAll(() => {
+    vi.stubGlobal('location', new URL(`${ORIGIN}/`));
+  });
+  afterAll(() => {
+    vi.unstubAllGlobals();
+  });
+
+  it('refuses model folders on another origin', () => {
+    expect(
+      () => new PerceptionClient({ modelsBase: 'https://cdn.example/models/' }, connect(loadModelFile).port),
+    ).toThrow(/https:\/\/cdn\.example\/models\/ is not on this page's origin http:\/\/app\.test/);
+  });
+
+  it('reports a missing model as model-missing, naming the file, and tries again on the next run', async () => {
+    const { port, loads } = connect(async (file) => {
+      throw new Error(`${ORIGIN}/models/perception/${file}: HTTP 404 Not Found`);
+    });
+    const client = new PerceptionClient(config, port);
+    const image = { width: 8, height: 8, data: new Uint8Array(256) };
+    for (let i = 1; i <= 2; i++) {
+      const e = await client.detectPose(image).catch((x: unknown) => x);
+      expect(e).toBeInstanceOf(PerceptionError);
+      expect((e as PerceptionError).code).toBe('model-missing');
+      expect((e as Error).message).toMatch(/pose_detection\.onnx could not be read: .*HTTP 404/);
+      expect(loads()).toBe(i);
+    }
+    client.dispose();
+  });
+
+  const { missing, message } = missingModels([POSE_DETECTION_MODEL.file, POSE_LANDMARK_MODEL.file]);
+  if (missing.length > 0) {
+    if (process.env.CI) it('has its models', () => expect.fail(`${message} (CI is set: a missing input fails)`));
+    else it.skip(message, () => {});
+    return;
+  }
+
+  it('returns what the pipeline returns, with progress, loading the models once', async () => {
+    const { port, loads } = connect(loadModelFile);
+    const client = new PerceptionClient(config, port);
+    const image = fixtureImage('bodies-pair.png');
+    const stages: string[] = [];
+    const got = await client.detectPose(image, { onProgress: (s, f) => stages.push(`${s} ${f.toFixed(2)}`) });
+    expect(stages).toEqual(['load 0.00', 'detect 0.10', 'landmarks 0.55', 'done 1.00']);
+    const direct = await PosePipeline.create(ort, loadModelFile);
+    const want = await direct.run(image);
+    await direct.dispose();
+    expect(got.detections.length).toBe(2);
+    expect(got.pose.landmarks).toEqual(want.pose.landmarks);
+    expect(got.pose.worldLandmarks).toEqual(want.pose.worldLandmarks);
+    expect(got.pose.mask).toEqual(want.pose.mask);
+    const second = await client.detectPose(image, { person: 1 });
+    expect(second.person).toBe(1);
+    expect(loads()).toBe(1);
+    client.dispose();
+  });
+
+  it('cancels a run, queued or in flight, and carries no-person with its score', async () => {
+    const { port } = connect(loadModelFile);
+    const client = new PerceptionClient(config, port);
+    const image = fixtureImage('body-front.png');
+    // Aborted at once: the cancel message reaches the Worker while the run loads its models.
+    const controller = new AbortController();
+    const first = client.detectPose(image, { signal: controller.signal });
+    controller.abort();
+    const queued = new AbortController();
+    const second = client.detectPose(image, { signal: queued.signal });
+    queued.abort();
+    const [e1, e2] = await Promise.all([first.catch((e) => e), second.catch((e) => e)]);
+    expect((e1 as PerceptionError).code).toBe('cancelled');
+    expect((e2 as PerceptionError).code).toBe('cancelled');
+    const blank = { width: 32, height: 32, data: new Uint8Array(32 * 32 * 4).fill(255) };
+    const e3 = await client.detectPose(blank).catch((e) => e);
+    expect((e3 as PerceptionError).code).toBe('no-person');
+    expect((e3 as PerceptionError).bestScore).toBeLessThan(0.5);
+    const ok = await client.detectPose(image);
+    expect(ok.pose.landmarks.length).toBe(33 * 5);
+    client.dispose();
+  });
+});
