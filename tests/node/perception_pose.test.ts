@@ -36,6 +36,8 @@ const PIXEL_BOUNDS: Record<string, { mean: number; max: number }> = {
 
 /** Over all images. Measured: score 6.6e-6, box 9.1e-5, keypoints 1.3e-4 (normalised). */
 const DETECTION_BOUNDS = { score: 1e-4, box: 1e-3, keypoints: 1.5e-3 };
+/** Measured: centre 2.9e-5, size 8.4e-5 (normalised), rotation 3.0e-5 rad. */
+const ROI_BOUNDS = { place: 1e-3, rotation: 3e-4 };
 /** Measured: z 3.5e-3 (normalised like x), visibility/presence 2.1e-3, world 1.3e-3 m, mask mean |Δ| 4.2e-4. */
 const LANDMARK_BOUNDS = { z: 0.035, probability: 0.021, world: 0.013, maskMean: 4.2e-3 };
 
@@ -87,6 +89,11 @@ describe('PosePipeline against MediaPipe 0.10.14 (pose_landmark_full, static ima
         expect(r, 'the detection test ran first').toBeDefined();
         if (!r) return;
         const { width: w, height: h } = ref;
+        const { roi } = r.pose;
+        const place = [roi.xCenter, roi.yCenter, roi.width, roi.height];
+        const wantPlace = [ref.roi.xCenter, ref.roi.yCenter, ref.roi.width, ref.roi.height];
+        expect(maxAbs(place, wantPlace), 'ROI centre and size').toBeLessThan(ROI_BOUNDS.place);
+        expect(Math.abs(roi.rotation - ref.roi.rotation), 'ROI rotation').toBeLessThan(ROI_BOUNDS.rotation);
         const lm = r.pose.landmarks;
         let sum = 0;
         let max = 0;
