@@ -23,11 +23,12 @@ const { missing, message } = missingModels(FILES);
 /**
  * Per image: mean and max distance (image pixels) over the landmarks MediaPipe calls visible
  * (visibility > 0.5). Measured: astronaut 0.372 / 3.80 (14 visible; the crop is mostly outside
- * the image, below it), bodies-pair 0.250 / 1.42, body-front 0.114 / 0.684, body-side 0.151 / 1.03,
- * body-tilted 0.106 / 0.529.
+ * the image, below it), astronaut-tilted 0.555 / 3.35 (17 visible), bodies-pair 0.250 / 1.42,
+ * body-front 0.114 / 0.684, body-side 0.151 / 1.03, body-tilted 0.106 / 0.529.
  */
 const PIXEL_BOUNDS: Record<string, { mean: number; max: number }> = {
   'astronaut.png': { mean: 3.7, max: 38 },
+  'astronaut-tilted.png': { mean: 5.6, max: 34 },
   'bodies-pair.png': { mean: 2.5, max: 14 },
   'body-front.png': { mean: 1.2, max: 7 },
   'body-side.png': { mean: 1.5, max: 10 },

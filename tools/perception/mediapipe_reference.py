@@ -68,7 +68,13 @@ MODELS = (
     ("pose_landmark_lite.tflite", "pose_landmark"),
     ("pose_landmark_full.tflite", "pose_landmark"),
     ("pose_landmark_heavy.tflite", "pose_landmark"),
+    ("face_detection_short_range.tflite", "face_detection"),
+    ("face_landmark.tflite", "face_landmark"),
+    ("palm_detection_full.tflite", "palm_detection"),
+    ("hand_landmark_full.tflite", "hand_landmark"),
 )
+# Read by the hand graph from the resource folder; the wheel's copy is the one it expects.
+WHEEL_RESOURCES = (("handedness.txt", "hand_landmark"),)
 
 
 def use_models(models, scratch):
@@ -81,6 +87,9 @@ def use_models(models, scratch):
         dst = os.path.join(scratch, "mediapipe", "modules", folder)
         os.makedirs(dst, exist_ok=True)
         shutil.copy(src, os.path.join(dst, name))
+    for name, folder in WHEEL_RESOURCES:
+        src = os.path.join(os.path.dirname(mp.__file__), "modules", folder, name)
+        shutil.copy(src, os.path.join(scratch, "mediapipe", "modules", folder, name))
     set_dir = solution_base.resource_util.set_resource_dir
     set_dir(scratch)
     solution_base.resource_util.set_resource_dir = lambda _root: set_dir(scratch)
@@ -100,6 +109,73 @@ def detection_json(d):
 def sha256(path):
     with open(path, "rb") as f:
         return hashlib.sha256(f.read()).hexdigest()
+
+
+def rect_json(r):
+    return {"xCenter": r.x_center, "yCenter": r.y_center, "width": r.width, "height": r.height, "rotation": r.rotation}
+
+
+def faces(rgb):
+    """Face mesh (face_landmark_front_cpu: short-range face detection, face_landmark.tflite, 468 points)."""
+    graph = SolutionBase(
+        binary_graph_path="mediapipe/modules/face_landmark/face_landmark_front_cpu.binarypb",
+        side_inputs={"num_faces": 2, "with_attention": False, "use_prev_landmarks": False},
+        outputs=["multi_face_landmarks", "face_detections", "face_rects_from_detections"],
+    )
+    try:
+        r = graph.process({"image": rgb})
+    finally:
+        graph.close()
+    if not r.multi_face_landmarks:
+        return []
+    return [
+        {
+            "detection": detection_json(d),
+            "roi": rect_json(roi),
+            "landmarks": [[p.x, p.y, p.z] for p in lm.landmark],
+        }
+        for d, roi, lm in zip(r.face_detections, r.face_rects_from_detections, r.multi_face_landmarks)
+    ]
+
+
+def hands(rgb):
+    """Hands (hand_landmark_tracking_cpu, model_complexity 1: palm_detection_full, hand_landmark_full)."""
+    graph = SolutionBase(
+        binary_graph_path="mediapipe/modules/hand_landmark/hand_landmark_tracking_cpu.binarypb",
+        side_inputs={"num_hands": 2, "model_complexity": 1, "use_prev_landmarks": False},
+        outputs=[
+            "multi_hand_landmarks",
+            "multi_hand_world_landmarks",
+            "multi_handedness",
+            "palm_detections",
+            "hand_rects_from_palm_detections",
+        ],
+    )
+    try:
+        r = graph.process({"image": rgb})
+    finally:
+        graph.close()
+    if not r.multi_hand_landmarks:
+        return []
+    out = []
+    for d, roi, lm, world, side in zip(
+        r.palm_detections,
+        r.hand_rects_from_palm_detections,
+        r.multi_hand_landmarks,
+        r.multi_hand_world_landmarks,
+        r.multi_handedness,
+    ):
+        c = side.classification[0]
+        out.append(
+            {
+                "detection": detection_json(d),
+                "roi": rect_json(roi),
+                "landmarks": [[p.x, p.y, p.z] for p in lm.landmark],
+                "worldLandmarks": [[p.x, p.y, p.z] for p in world.landmark],
+                "handedness": {"label": c.label, "score": c.score},
+            }
+        )
+    return out
 
 
 def reference(path, detector):
@@ -128,19 +204,14 @@ def reference(path, detector):
         "width": w,
         "height": h,
         "detections": [detection_json(d) for d in all_dets],
+        "faces": faces(rgb),
+        "hands": hands(rgb),
     }
     if r.pose_landmarks is None:
         out["landmarks"] = None
         return out
-    roi = r.pose_rect_from_detection
     out["detection"] = detection_json(r.pose_detection)
-    out["roi"] = {
-        "xCenter": roi.x_center,
-        "yCenter": roi.y_center,
-        "width": roi.width,
-        "height": roi.height,
-        "rotation": roi.rotation,
-    }
+    out["roi"] = rect_json(r.pose_rect_from_detection)
     out["landmarks"] = [[p.x, p.y, p.z, p.visibility, p.presence] for p in r.pose_landmarks.landmark]
     out["worldLandmarks"] = [[p.x, p.y, p.z] for p in r.pose_world_landmarks.landmark]
     mask = np.asarray(r.segmentation_mask)[::MASK_STRIDE, ::MASK_STRIDE]
@@ -159,7 +230,14 @@ def main():
     detector = SolutionBase(graph_config=config, outputs=["detections"])
     os.makedirs(OUT, exist_ok=True)
     meta = {"mediapipe": mp.__version__, "modelSha256": {}}
-    for name in ("pose_detection.tflite", "pose_landmark_full.tflite"):
+    for name in (
+        "pose_detection.tflite",
+        "pose_landmark_full.tflite",
+        "face_detection_short_range.tflite",
+        "face_landmark.tflite",
+        "palm_detection_full.tflite",
+        "hand_landmark_full.tflite",
+    ):
         meta["modelSha256"][name] = sha256(os.path.join(args.models, name))
     for name in sorted(os.listdir(IMAGES)):
         if not name.endswith(".png"):
@@ -169,8 +247,8 @@ def main():
         with open(os.path.join(OUT, name[: -len(".png")] + ".json"), "w") as f:
             json.dump(res, f, separators=(",", ":"))
             f.write("\n")
-        found = "no person" if res["landmarks"] is None else f"{len(res['detections'])} detection(s)"
-        print(f"{name}: {res['width']}x{res['height']}, {found}")
+        found = "no person" if res["landmarks"] is None else f"{len(res['detections'])} person(s)"
+        print(f"{name}: {res['width']}x{res['height']}, {found}, {len(res['faces'])} face(s), {len(res['hands'])} hand(s)")
     detector.close()
     shutil.rmtree(scratch)
 
