@@ -21,6 +21,34 @@ export interface ReferenceDetection {
   keypoints: [number, number][];
 }
 
+/** A rotated rectangle, normalised. */
+export interface ReferenceRect {
+  xCenter: number;
+  yCenter: number;
+  width: number;
+  height: number;
+  rotation: number;
+}
+
+/** One face of MediaPipe's face mesh. */
+export interface ReferenceFace {
+  detection: ReferenceDetection;
+  roi: ReferenceRect;
+  /** `[468][3]` x, y, z. */
+  landmarks: number[][];
+}
+
+/** One hand of MediaPipe's hands. */
+export interface ReferenceHand {
+  detection: ReferenceDetection;
+  roi: ReferenceRect;
+  /** `[21][3]` x, y, z. */
+  landmarks: number[][];
+  /** `[21][3]` metres. */
+  worldLandmarks: number[][];
+  handedness: { label: string; score: number };
+}
+
 /** One image's reference (see the generator's doc for the fields). */
 export interface PoseReference {
   image: string;
@@ -29,7 +57,9 @@ export interface PoseReference {
   height: number;
   detections: ReferenceDetection[];
   detection: ReferenceDetection;
-  roi: { xCenter: number; yCenter: number; width: number; height: number; rotation: number };
+  roi: ReferenceRect;
+  faces: ReferenceFace[];
+  hands: ReferenceHand[];
   /** `[33][5]` x, y, z, visibility, presence. */
   landmarks: number[][];
   /** `[33][3]` metres. */

@@ -1,6 +1,6 @@
 import type { InferenceSession, Tensor } from 'onnxruntime-web';
 import type { Ort } from '../../kinematics/loadOrt';
-import type { ModelSpec } from './modelSpecs';
+import { type ModelSpec, shapeOf } from './modelSpecs';
 import { PerceptionError } from './PerceptionError';
 
 /** Options of {@link PerceptionModel.create}. */
@@ -21,7 +21,8 @@ function matches(shape: readonly (number | string)[], want: readonly number[]): 
 
 /**
  * One perception network in an onnxruntime-web session, its input and outputs checked against a
- * {@link ModelSpec} when it loads: the input by shape, each output found by its shape.
+ * {@link ModelSpec} when it loads: the input by shape, each output found by its shape (outputs that
+ * share a shape in the file's order).
  */
 export class PerceptionModel<Role extends string = string> {
   /** The spec it was checked against. */
@@ -90,19 +91,23 @@ export class PerceptionModel<Role extends string = string> {
         `${spec.file}: expected one float32 input ${describe(spec.input)} (NHWC), found ${got || 'none'}`,
       );
     }
-    const available = tensors(session.outputMetadata);
+    const available = tensors(session.outputMetadata).filter((m) => m.type === 'float32');
     const outputs = {} as Record<Role, string>;
-    for (const role of Object.keys(spec.outputs) as Role[]) {
-      const want = spec.outputs[role];
-      const found = available.filter((m) => m.type === 'float32' && matches(m.shape, want));
-      if (found.length !== 1) {
+    const roles = Object.keys(spec.outputs) as Role[];
+    for (const role of roles) {
+      const want = shapeOf(spec.outputs[role]);
+      const wanted = spec.outputs[role];
+      const nth = 'nth' in wanted ? wanted.nth : 0;
+      const sharing = roles.filter((r) => describe(shapeOf(spec.outputs[r])) === describe(want)).length;
+      const found = available.filter((m) => matches(m.shape, want));
+      if (found.length !== sharing) {
         const got = available.map((m) => `${m.name} ${describe(m.shape)}`).join(', ');
         throw new PerceptionError(
           'model-mismatch',
-          `${spec.file}: expected exactly one float32 output ${describe(want)} (${role}), found ${found.length} among ${got}`,
+          `${spec.file}: expected ${sharing} float32 output(s) ${describe(want)} (${role}), found ${found.length} among ${got || 'none'}`,
         );
       }
-      outputs[role] = found[0].name;
+      outputs[role] = found[nth].name;
     }
     return { input: inputs[0].name, outputs };
   }

@@ -9,7 +9,7 @@ import {
   refineFromHeatmap,
   removeLandmarkLetterbox,
 } from './landmarks';
-import type { POSE_LANDMARK_MODEL } from './modelSpecs';
+import { type POSE_LANDMARK_MODEL, shapeOf } from './modelSpecs';
 import type { PerceptionModel } from './PerceptionModel';
 import { toPixelRect } from './roi';
 import type { NormalizedRect, RgbaImage } from './types';
@@ -72,7 +72,7 @@ export class PoseLandmarker {
     const t1 = performance.now();
     const out = await this.model.run(crop.tensor);
     const t2 = performance.now();
-    const [, hh, hw, hc] = this.model.spec.outputs.heatmap;
+    const [, hh, hw, hc] = shapeOf(this.model.spec.outputs.heatmap);
     const total = hc;
     const all = decodeLandmarks(out.landmarks, { count: total, valuesPerLandmark: 5, inputWidth: w, inputHeight: h });
     refineFromHeatmap(all, out.heatmap, hh, hw, hc, POSE_HEATMAP_REFINE);
@@ -83,7 +83,7 @@ export class PoseLandmarker {
     for (let i = 0; i < n * 3; i++) world[i] = out.world[i];
     projectWorldLandmarks(world, roi);
     const t3 = performance.now();
-    const [, mh, mw] = this.model.spec.outputs.segmentation;
+    const [, mh, mw] = shapeOf(this.model.spec.outputs.segmentation);
     const logits = out.segmentation;
     const probs = new Float32Array(logits.length);
     for (let i = 0; i < logits.length; i++) probs[i] = sigmoid(logits[i]);

@@ -1,14 +1,16 @@
 import type { Ort } from '../../kinematics/loadOrt';
-import { type ModelSpec, POSE_DETECTION_MODEL, POSE_LANDMARK_MODEL } from './modelSpecs';
+import { POSE_DETECTOR } from './detectors';
+import { POSE_DETECTION_MODEL, POSE_LANDMARK_MODEL } from './modelSpecs';
+import { type ModelLoader, openModelPair } from './openModels';
 import { PerceptionError, throwIfCancelled } from './PerceptionError';
-import { PerceptionModel, type PerceptionModelOptions } from './PerceptionModel';
-import { PoseDetector } from './PoseDetector';
+import type { PerceptionModel, PerceptionModelOptions } from './PerceptionModel';
 import { POSE_PRESENCE_THRESHOLD, PoseLandmarker, type PoseLandmarks } from './PoseLandmarker';
 import { alignmentRect, POSE_ALIGNMENT, POSE_ROI_TRANSFORM, transformRect } from './roi';
+import { SsdDetector } from './SsdDetector';
 import type { Detection, NormalizedRect, RgbaImage } from './types';
 
-/** Reads one model file's bytes (a `fetch` from the app's origin, or a file in Node). */
-export type ModelLoader = (file: string) => Promise<Uint8Array>;
+/** Reads one model file's bytes (re-exported: the loader type of every pipeline). */
+export type { ModelLoader } from './openModels';
 
 /** Perception stages reported to `onProgress`, in order. */
 export type PoseStage = 'detect' | 'landmarks';
@@ -66,7 +68,7 @@ function checkImage(image: RgbaImage): void {
  * onnxruntime-web: person detection, then landmarks, world landmarks and mask of one person.
  */
 export class PosePipeline {
-  private readonly detector: PoseDetector;
+  private readonly detector: SsdDetector;
   private readonly landmarker: PoseLandmarker;
   private readonly models: PerceptionModel[];
 
@@ -74,7 +76,7 @@ export class PosePipeline {
     detection: PerceptionModel<'boxes' | 'scores'>,
     landmark: PerceptionModel<keyof typeof POSE_LANDMARK_MODEL.outputs>,
   ) {
-    this.detector = new PoseDetector(detection);
+    this.detector = new SsdDetector(detection, POSE_DETECTOR);
     this.landmarker = new PoseLandmarker(landmark);
     this.models = [detection, landmark];
   }
@@ -86,26 +88,8 @@ export class PosePipeline {
    * @throws PerceptionError `model-missing`, `model-corrupt` or `model-mismatch`
    */
   static async create(ort: Ort, load: ModelLoader, options: PerceptionModelOptions = {}): Promise<PosePipeline> {
-    const open = async <Role extends string>(spec: ModelSpec<Role>): Promise<PerceptionModel<Role>> => {
-      let bytes: Uint8Array;
-      try {
-        bytes = await load(spec.file);
-      } catch (e) {
-        throw new PerceptionError(
-          'model-missing',
-          `perception model ${spec.file} could not be read: ${(e as Error).message}`,
-        );
-      }
-      return PerceptionModel.create(ort, bytes, spec, options);
-    };
-    const detection = await open(POSE_DETECTION_MODEL);
-    try {
-      const landmark = await open(POSE_LANDMARK_MODEL);
-      return new PosePipeline(detection, landmark);
-    } catch (e) {
-      await detection.dispose();
-      throw e;
-    }
+    const [detection, landmark] = await openModelPair(ort, load, POSE_DETECTION_MODEL, POSE_LANDMARK_MODEL, options);
+    return new PosePipeline(detection, landmark);
   }
 
   /**

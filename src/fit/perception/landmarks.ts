@@ -22,16 +22,19 @@ export interface LandmarkDecodeOptions {
   inputWidth: number;
   /** Divisor of y. */
   inputHeight: number;
+  /** Further divisor of z (`normalize_z`; hand model: 0.4, default 1). */
+  normalizeZ?: number;
 }
 
 /**
- * Raw landmark tensor → landmarks normalised to the crop: x/W, y/H, z/W; visibility and presence
+ * Raw landmark tensor → landmarks normalised to the crop: x/W, y/H, z/W/normalizeZ; visibility and presence
  * through the sigmoid where the tensor has them (`visibility_activation: SIGMOID`).
  * @param raw `[count, valuesPerLandmark]` row-major
  * @returns `[count,5]` row-major
  */
 export function decodeLandmarks(raw: Float32Array, options: LandmarkDecodeOptions): Float32Array {
   const { count, valuesPerLandmark: v, inputWidth, inputHeight } = options;
+  const zScale = inputWidth * (options.normalizeZ ?? 1);
   if (raw.length !== count * v) {
     throw new Error(`decodeLandmarks: ${count} landmarks × ${v} values need ${count * v} floats, got ${raw.length}`);
   }
@@ -40,7 +43,7 @@ export function decodeLandmarks(raw: Float32Array, options: LandmarkDecodeOption
     const o = i * LANDMARK_STRIDE;
     out[o] = raw[i * v] / inputWidth;
     out[o + 1] = raw[i * v + 1] / inputHeight;
-    out[o + 2] = raw[i * v + 2] / inputWidth;
+    out[o + 2] = raw[i * v + 2] / zScale;
     out[o + 3] = v > 3 ? sigmoid(raw[i * v + 3]) : 0;
     out[o + 4] = v > 4 ? sigmoid(raw[i * v + 4]) : 0;
   }

@@ -125,7 +125,50 @@ export function alignmentRect(
     yCenter: y0 / imageHeight,
     width: size / imageWidth,
     height: size / imageHeight,
-    rotation: normalizeRadians(options.targetAngle - Math.atan2(-(y1 - y0), x1 - x0)),
+    rotation: keypointRotation(d, imageWidth, imageHeight, options),
+  };
+}
+
+/**
+ * The angle that turns the start→end keypoint vector (in pixels) to `targetAngle`
+ * (`DetectionsToRectsCalculator::ComputeRotation`).
+ */
+export function keypointRotation(
+  d: Detection,
+  imageWidth: number,
+  imageHeight: number,
+  options: AlignmentOptions,
+): number {
+  const x0 = d.keypoints[options.startKeypoint * 2] * imageWidth;
+  const y0 = d.keypoints[options.startKeypoint * 2 + 1] * imageHeight;
+  const x1 = d.keypoints[options.endKeypoint * 2] * imageWidth;
+  const y1 = d.keypoints[options.endKeypoint * 2 + 1] * imageHeight;
+  return normalizeRadians(options.targetAngle - Math.atan2(-(y1 - y0), x1 - x0));
+}
+
+/** `palmdetectiondetectiontoroi__DetectionsToRectsCalculator`: wrist → middle finger base, upright. */
+export const PALM_ALIGNMENT: AlignmentOptions = { startKeypoint: 0, endKeypoint: 2, targetAngle: Math.PI / 2 };
+
+/** `facedetectionfrontdetectiontoroi__DetectionsToRectsCalculator`: right eye → left eye, level. */
+export const FACE_ALIGNMENT: AlignmentOptions = { startKeypoint: 0, endKeypoint: 1, targetAngle: 0 };
+
+/**
+ * The detection's own box, turned by its keypoints' angle (`DetectionsToRectsCalculator` with a
+ * `NORM_RECT` output: palms and faces).
+ * @param d a detection in normalised image coordinates
+ */
+export function boxRect(
+  d: Detection,
+  imageWidth: number,
+  imageHeight: number,
+  options: AlignmentOptions,
+): NormalizedRect {
+  return {
+    xCenter: d.xmin + d.width / 2,
+    yCenter: d.ymin + d.height / 2,
+    width: d.width,
+    height: d.height,
+    rotation: keypointRotation(d, imageWidth, imageHeight, options),
   };
 }
 
@@ -147,6 +190,24 @@ export interface RectTransformOptions {
 export const POSE_ROI_TRANSFORM: RectTransformOptions = {
   scaleX: 1.25,
   scaleY: 1.25,
+  shiftX: 0,
+  shiftY: 0,
+  squareLong: true,
+};
+
+/** `palmdetectiondetectiontoroi__RectTransformationCalculator`: the palm box grown to the whole hand. */
+export const PALM_ROI_TRANSFORM: RectTransformOptions = {
+  scaleX: 2.6,
+  scaleY: 2.6,
+  shiftX: 0,
+  shiftY: -0.5,
+  squareLong: true,
+};
+
+/** `facedetectionfrontdetectiontoroi__RectTransformationCalculator`. */
+export const FACE_ROI_TRANSFORM: RectTransformOptions = {
+  scaleX: 1.5,
+  scaleY: 1.5,
   shiftX: 0,
   shiftY: 0,
   squareLong: true,
