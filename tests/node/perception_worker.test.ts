@@ -7,6 +7,8 @@
  */
 import * as ort from 'onnxruntime-web';
 import { afterAll, beforeAll, describe, expect, it, vi } from 'vitest';
+import { FacePipeline } from '../../src/fit/perception/FacePipeline';
+import { HandPipeline } from '../../src/fit/perception/HandPipeline';
 import { POSE_DETECTION_MODEL, POSE_LANDMARK_MODEL } from '../../src/fit/perception/modelSpecs';
 import { PerceptionClient, type PerceptionPort } from '../../src/fit/perception/PerceptionClient';
 import { PerceptionError } from '../../src/fit/perception/PerceptionError';
@@ -21,16 +23,19 @@ ort.env.wasm.numThreads = 1;
 function connect(load: ModelLoader): { port: PerceptionPort; loads: () => number } {
   let listener: ((event: MessageEvent<PerceptionResponse>) => void) | null = null;
   let creations = 0;
+  const count = <T>(make: () => Promise<T>) => {
+    creations++;
+    return make();
+  };
   const service = new PerceptionService(
     (message, transfer) => {
       const copy = structuredClone(message, { transfer });
       setTimeout(() => listener?.({ data: copy } as MessageEvent<PerceptionResponse>), 0);
     },
     {
-      createPipeline: () => {
-        creations++;
-        return PosePipeline.create(ort, load);
-      },
+      createPosePipeline: () => count(() => PosePipeline.create(ort, load)),
+      createHandPipeline: () => count(() => HandPipeline.create(ort, load)),
+      createFacePipeline: () => count(() => FacePipeline.create(ort, load)),
       readBitmap: () => {
         throw new Error('no bitmaps in Node');
       },
@@ -75,7 +80,7 @@ describe('perception Worker protocol', () => {
     const client = new PerceptionClient(config, port);
     const image = { width: 8, height: 8, data: new Uint8Array(256) };
     for (let i = 1; i <= 2; i++) {
-      const e = await client.detectPose(image).catch((x: unknown) => x);
+      const e = await client.perceive(image).catch((x: unknown) => x);
       expect(e).toBeInstanceOf(PerceptionError);
       expect((e as PerceptionError).code).toBe('model-missing');
       expect((e as Error).message).toMatch(/pose_detection\.onnx could not be read: .*HTTP 404/);
@@ -96,7 +101,7 @@ describe('perception Worker protocol', () => {
     const client = new PerceptionClient(config, port);
     const image = fixtureImage('bodies-pair.png');
     const stages: string[] = [];
-    const got = await client.detectPose(image, { onProgress: (s, f) => stages.push(`${s} ${f.toFixed(2)}`) });
+    const got = (await client.perceive(image, { onProgress: (s, f) => stages.push(`${s} ${f.toFixed(2)}`) })).pose;
     expect(stages).toEqual(['load 0.00', 'detect 0.10', 'landmarks 0.55', 'done 1.00']);
     const direct = await PosePipeline.create(ort, loadModelFile);
     const want = await direct.run(image);
@@ -105,9 +110,27 @@ describe('perception Worker protocol', () => {
     expect(got.pose.landmarks).toEqual(want.pose.landmarks);
     expect(got.pose.worldLandmarks).toEqual(want.pose.worldLandmarks);
     expect(got.pose.mask).toEqual(want.pose.mask);
-    const second = await client.detectPose(image, { person: 1 });
-    expect(second.person).toBe(1);
+    const second = await client.perceive(image, { person: 1 });
+    expect(second.pose.person).toBe(1);
+    expect(second.hands).toBeUndefined();
     expect(loads()).toBe(1);
+    client.dispose();
+  });
+
+  it('adds hands and face where asked, loading each pipeline on the first run that needs it', async () => {
+    const { port, loads } = connect(loadModelFile);
+    const client = new PerceptionClient(config, port);
+    const stages: string[] = [];
+    const image = fixtureImage('body-front.png');
+    const r = await client.perceive(image, { hands: true, face: true, onProgress: (s) => stages.push(s) });
+    expect(stages).toEqual(['load', 'detect', 'landmarks', 'hands', 'face', 'done']);
+    expect(loads()).toBe(3);
+    expect(r.hands?.hands.length).toBe(2);
+    expect(r.hands?.hands[0].landmarks.length).toBe(21 * 5);
+    expect(r.face?.faces).toEqual([]);
+    const again = await client.perceive(image, { hands: true });
+    expect(again.hands?.hands.length).toBe(2);
+    expect(loads()).toBe(3);
     client.dispose();
   });
 
@@ -117,20 +140,20 @@ describe('perception Worker protocol', () => {
     const image = fixtureImage('body-front.png');
     // Aborted at once: the cancel message reaches the Worker while the run loads its models.
     const controller = new AbortController();
-    const first = client.detectPose(image, { signal: controller.signal });
+    const first = client.perceive(image, { signal: controller.signal });
     controller.abort();
     const queued = new AbortController();
-    const second = client.detectPose(image, { signal: queued.signal });
+    const second = client.perceive(image, { signal: queued.signal });
     queued.abort();
     const [e1, e2] = await Promise.all([first.catch((e) => e), second.catch((e) => e)]);
     expect((e1 as PerceptionError).code).toBe('cancelled');
     expect((e2 as PerceptionError).code).toBe('cancelled');
     const blank = { width: 32, height: 32, data: new Uint8Array(32 * 32 * 4).fill(255) };
-    const e3 = await client.detectPose(blank).catch((e) => e);
+    const e3 = await client.perceive(blank).catch((e) => e);
     expect((e3 as PerceptionError).code).toBe('no-person');
     expect((e3 as PerceptionError).bestScore).toBeLessThan(0.5);
-    const ok = await client.detectPose(image);
-    expect(ok.pose.landmarks.length).toBe(33 * 5);
+    const ok = await client.perceive(image);
+    expect(ok.pose.pose.landmarks.length).toBe(33 * 5);
     client.dispose();
   });
 });

@@ -1,6 +1,12 @@
 import { PerceptionError } from './PerceptionError';
-import type { PoseResult } from './PosePipeline';
-import type { PerceptionConfig, PerceptionRequest, PerceptionResponse, PerceptionStage } from './protocol';
+import type {
+  PerceiveOptions,
+  PerceptionConfig,
+  PerceptionRequest,
+  PerceptionResponse,
+  PerceptionResult,
+  PerceptionStage,
+} from './protocol';
 import type { RgbaImage } from './types';
 
 /** The part of a `Worker` the client uses (a real one, or a stand-in in tests). */
@@ -10,10 +16,8 @@ export interface PerceptionPort {
   terminate(): void;
 }
 
-/** Options of {@link PerceptionClient.detectPose}. */
-export interface DetectPoseOptions {
-  /** Which detected person (index, best first; default 0). */
-  person?: number;
+/** Options of {@link PerceptionClient.perceive}. */
+export interface PerceiveRunOptions extends PerceiveOptions {
   /** Cancels the run: the promise rejects with a `cancelled` {@link PerceptionError}. */
   signal?: AbortSignal;
   /** Stage and fraction (0 to 1) of the run as the Worker reaches them. */
@@ -21,9 +25,9 @@ export interface DetectPoseOptions {
 }
 
 interface Pending {
-  resolve: (r: PoseResult) => void;
+  resolve: (r: PerceptionResult) => void;
   reject: (e: Error) => void;
-  onProgress?: DetectPoseOptions['onProgress'];
+  onProgress?: PerceiveRunOptions['onProgress'];
 }
 
 /** Where the app serves the perception models: `<BASE_URL>models/perception/` on its own origin. */
@@ -33,7 +37,7 @@ export function defaultModelsBase(): URL {
 
 /**
  * The page's side of perception: starts the Worker, sends it images, and resolves each run with
- * its {@link PoseResult} or rejects it with a {@link PerceptionError}. The models are fetched by the
+ * its {@link PerceptionResult} or rejects it with a {@link PerceptionError}. The models are fetched by the
  * Worker on the first run only, so that nothing is downloaded until the user starts a fit.
  */
 export class PerceptionClient {
@@ -59,19 +63,19 @@ export class PerceptionClient {
   }
 
   /**
-   * Detects the people in `image` and the pose of one of them, in the Worker. An `ImageBitmap` is
-   * transferred (unusable here afterwards); RGBA bytes are copied.
+   * Detects the people in `image` and the pose of one of them, in the Worker, and its hands and face
+   * where asked. An `ImageBitmap` is transferred (unusable here afterwards); RGBA bytes are copied.
    */
-  detectPose(image: ImageBitmap | RgbaImage, options: DetectPoseOptions = {}): Promise<PoseResult> {
-    const { signal } = options;
+  perceive(image: ImageBitmap | RgbaImage, options: PerceiveRunOptions = {}): Promise<PerceptionResult> {
+    const { signal, onProgress, ...perceive } = options;
     if (signal?.aborted)
       return Promise.reject(new PerceptionError('cancelled', 'perception cancelled before it started'));
     const id = this.nextId++;
-    return new Promise<PoseResult>((resolve, reject) => {
-      this.pending.set(id, { resolve, reject, onProgress: options.onProgress });
+    return new Promise<PerceptionResult>((resolve, reject) => {
+      this.pending.set(id, { resolve, reject, onProgress });
       signal?.addEventListener('abort', () => this.port.postMessage({ type: 'cancel', id }, []), { once: true });
       const transfer = 'data' in image ? [] : [image];
-      this.port.postMessage({ type: 'pose', id, image, person: options.person }, transfer);
+      this.port.postMessage({ type: 'perceive', id, image, options: perceive }, transfer);
     });
   }
 

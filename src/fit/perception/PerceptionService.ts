@@ -1,6 +1,14 @@
+import type { FacePipeline } from './FacePipeline';
+import type { HandPipeline } from './HandPipeline';
 import { PerceptionError } from './PerceptionError';
 import type { PosePipeline } from './PosePipeline';
-import type { PerceptionRequest, PerceptionResponse } from './protocol';
+import type {
+  PerceiveOptions,
+  PerceptionRequest,
+  PerceptionResponse,
+  PerceptionResult,
+  PerceptionStage,
+} from './protocol';
 import type { RgbaImage } from './types';
 
 /** Posts a response, transferring the listed buffers. */
@@ -8,8 +16,12 @@ export type PostResponse = (message: PerceptionResponse, transfer: Transferable[
 
 /** How the service gets what it runs; the Worker entry gives the browser's, tests give Node's. */
 export interface PerceptionServiceHooks {
-  /** Creates the pipeline (fetches and loads the models); called once, on the first run. */
-  createPipeline(): Promise<PosePipeline>;
+  /** Creates the pose pipeline (fetches and loads its models); called on the first run. */
+  createPosePipeline(): Promise<PosePipeline>;
+  /** Creates the hand pipeline; called on the first run that asks for hands. */
+  createHandPipeline(): Promise<HandPipeline>;
+  /** Creates the face pipeline; called on the first run that asks for a face. */
+  createFacePipeline(): Promise<FacePipeline>;
   /** Reads an `ImageBitmap` into RGBA bytes (an `OffscreenCanvas` in the Worker). */
   readBitmap(bitmap: ImageBitmap): RgbaImage;
 }
@@ -17,7 +29,7 @@ export interface PerceptionServiceHooks {
 interface Job {
   id: number;
   image: ImageBitmap | RgbaImage;
-  person?: number;
+  options: PerceiveOptions;
   controller: AbortController;
 }
 
@@ -25,32 +37,76 @@ function isRgba(image: ImageBitmap | RgbaImage): image is RgbaImage {
   return 'data' in image;
 }
 
+/** A pipeline made once and kept; a failed creation is forgotten so that the next run tries again. */
+interface Lazy<T> {
+  /** Whether creation has started (and not failed). */
+  started(): boolean;
+  /** The pipeline, created on the first call. */
+  get(): Promise<T>;
+}
+
+function lazy<T>(make: () => Promise<T>): Lazy<T> {
+  let value: Promise<T> | null = null;
+  return {
+    started: () => value !== null,
+    get() {
+      if (!value) {
+        const made = make();
+        value = made;
+        made.catch(() => {
+          if (value === made) value = null;
+        });
+      }
+      return value;
+    },
+  };
+}
+
+/** The typed arrays of a result, each its own buffer, to transfer rather than copy. */
+function buffersOf(result: PerceptionResult): ArrayBuffer[] {
+  const { pose, hands, face } = result;
+  const arrays: Float32Array[] = [pose.pose.landmarks, pose.pose.auxiliary, pose.pose.worldLandmarks, pose.pose.mask];
+  for (const d of pose.detections) arrays.push(d.keypoints);
+  for (const p of hands?.palms ?? []) arrays.push(p.keypoints);
+  for (const h of hands?.hands ?? []) arrays.push(h.landmarks, h.worldLandmarks);
+  for (const d of face?.detections ?? []) arrays.push(d.keypoints);
+  for (const f of face?.faces ?? []) arrays.push(f.landmarks);
+  // A palm or face detection appears in its list and in its hand or face: transfer each buffer once.
+  return [...new Set(arrays.map((a) => a.buffer as ArrayBuffer))];
+}
+
 /**
  * The Worker's side of perception, free of Worker globals so that it runs in Node: runs requests one
- * at a time in arrival order (one onnxruntime session cannot run twice at once), reports progress,
- * cancels, and turns every failure into an `error` response with a code.
+ * at a time in arrival order (one onnxruntime session cannot run twice at once), loads each
+ * pipeline's models on the first run that needs them, reports progress, cancels, and turns every
+ * failure into an `error` response with a code.
  */
 export class PerceptionService {
   private readonly post: PostResponse;
   private readonly hooks: PerceptionServiceHooks;
-  private pipeline: Promise<PosePipeline> | null = null;
+  private readonly pose: Lazy<PosePipeline>;
+  private readonly hands: Lazy<HandPipeline>;
+  private readonly face: Lazy<FacePipeline>;
   private readonly queue: Job[] = [];
   private current: Job | null = null;
 
   /**
    * @param post sends a response to the page
-   * @param hooks how to make the pipeline and read bitmaps
+   * @param hooks how to make the pipelines and read bitmaps
    */
   constructor(post: PostResponse, hooks: PerceptionServiceHooks) {
     this.post = post;
     this.hooks = hooks;
+    this.pose = lazy(() => hooks.createPosePipeline());
+    this.hands = lazy(() => hooks.createHandPipeline());
+    this.face = lazy(() => hooks.createFacePipeline());
   }
 
   /** Handles one request from the page (`configure` is the Worker entry's). */
   handle(request: PerceptionRequest): void {
-    if (request.type === 'pose') {
-      const { id, image, person } = request;
-      this.queue.push({ id, image, person, controller: new AbortController() });
+    if (request.type === 'perceive') {
+      const { id, image, options } = request;
+      this.queue.push({ id, image, options, controller: new AbortController() });
       void this.drain();
     } else if (request.type === 'cancel') {
       const queued = this.queue.findIndex((j) => j.id === request.id);
@@ -71,38 +127,41 @@ export class PerceptionService {
   }
 
   private async runJob(job: Job): Promise<void> {
-    const { id, controller } = job;
-    const progress = (stage: 'load' | 'detect' | 'landmarks' | 'done', fraction: number) =>
+    const { id, controller, options } = job;
+    const signal = controller.signal;
+    const progress = (stage: PerceptionStage, fraction: number) =>
       this.post({ type: 'progress', id, stage, fraction }, []);
     try {
       const image = isRgba(job.image) ? job.image : this.hooks.readBitmap(job.image);
       if (!isRgba(job.image)) job.image.close();
-      if (!this.pipeline) {
-        progress('load', 0);
-        this.pipeline = this.hooks.createPipeline();
-        // A failed load is not cached: the next run tries again (the file may have been a network blip).
-        this.pipeline.catch(() => {
-          this.pipeline = null;
-        });
+      const loading =
+        !this.pose.started() || (options.hands && !this.hands.started()) || (options.face && !this.face.started());
+      if (loading) progress('load', 0);
+      const [pose, hands, face] = await Promise.all([
+        this.pose.get(),
+        options.hands ? this.hands.get() : null,
+        options.face ? this.face.get() : null,
+      ]);
+      const share = 0.9 / (1 + (hands ? 1 : 0) + (face ? 1 : 0));
+      const result: PerceptionResult = {
+        pose: await pose.run(image, {
+          person: options.person,
+          signal,
+          onProgress: (stage, f) => {
+            if (stage !== 'done') progress(stage, 0.1 + share * f);
+          },
+        }),
+      };
+      if (hands) {
+        progress('hands', 0.1 + share);
+        result.hands = await hands.run(image, { signal });
       }
-      const pipeline = await this.pipeline;
-      const result = await pipeline.run(image, {
-        person: job.person,
-        signal: controller.signal,
-        onProgress: (stage, fraction) => progress(stage, 0.1 + 0.9 * fraction),
-      });
-      const p = result.pose;
-      const transfer = [
-        p.landmarks,
-        p.auxiliary,
-        p.worldLandmarks,
-        p.mask,
-        ...result.detections.map((d) => d.keypoints),
-      ];
-      this.post(
-        { type: 'result', id, result },
-        transfer.map((a) => a.buffer as ArrayBuffer),
-      );
+      if (face) {
+        progress('face', 1 - share);
+        result.face = await face.run(image, { signal });
+      }
+      progress('done', 1);
+      this.post({ type: 'result', id, result }, buffersOf(result));
     } catch (e) {
       this.fail(id, e);
     }

@@ -1,9 +1,11 @@
 /**
  * The perception Worker: onnxruntime-web's wasm EP (SIMD; threads where the page is
- * cross-origin isolated, as `loadOrt` decides) running {@link PosePipeline} off the page's main
- * thread. Every file comes from the page's own origin. Start it with {@link PerceptionClient}.
+ * cross-origin isolated, as `loadOrt` decides) running {@link PosePipeline}, {@link HandPipeline}
+ * and {@link FacePipeline} off the page's main thread. Every file comes from the page's own origin. Start it with {@link PerceptionClient}.
  */
-import { loadOrt } from '../../kinematics/loadOrt';
+import { loadOrt, type Ort } from '../../kinematics/loadOrt';
+import { FacePipeline } from './FacePipeline';
+import { HandPipeline } from './HandPipeline';
 import { PerceptionError } from './PerceptionError';
 import { PerceptionService } from './PerceptionService';
 import { PosePipeline } from './PosePipeline';
@@ -39,12 +41,24 @@ function readBitmap(bitmap: ImageBitmap): RgbaImage {
   return context.getImageData(0, 0, bitmap.width, bitmap.height);
 }
 
-const service = new PerceptionService((message, transfer) => scope.postMessage(message, transfer), {
-  async createPipeline() {
+let ort: Promise<Ort> | null = null;
+
+/** onnxruntime-web's wasm build, loaded once for all three pipelines. */
+function runtime(): Promise<Ort> {
+  if (!ort) {
     const base = config?.ortBase ? new URL(config.ortBase) : undefined;
-    const ort = await loadOrt('wasm', base ? { base } : {});
-    return PosePipeline.create(ort, fetchModel);
-  },
+    ort = loadOrt('wasm', base ? { base } : {});
+    ort.catch(() => {
+      ort = null;
+    });
+  }
+  return ort;
+}
+
+const service = new PerceptionService((message, transfer) => scope.postMessage(message, transfer), {
+  createPosePipeline: async () => PosePipeline.create(await runtime(), fetchModel),
+  createHandPipeline: async () => HandPipeline.create(await runtime(), fetchModel),
+  createFacePipeline: async () => FacePipeline.create(await runtime(), fetchModel),
   readBitmap,
 });
 

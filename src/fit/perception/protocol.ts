@@ -1,3 +1,5 @@
+import type { FaceResult } from './FacePipeline';
+import type { HandResult } from './HandPipeline';
 import type { PerceptionErrorCode } from './PerceptionError';
 import type { PoseResult, PoseStage } from './PosePipeline';
 import type { RgbaImage } from './types';
@@ -19,20 +21,40 @@ export interface PerceptionConfig {
 export type PerceptionRequest =
   /** Sets the files' places; sent once, first. */
   | { type: 'configure'; config: PerceptionConfig }
-  /** Detects people and the pose of `person` (default 0, the best). */
-  | { type: 'pose'; id: number; image: ImageBitmap | RgbaImage; person?: number }
+  /** Detects people and the pose of `person` (default 0, the best); hands and face where asked. */
+  | { type: 'perceive'; id: number; image: ImageBitmap | RgbaImage; options: PerceiveOptions }
   /** Cancels run `id` (queued or in flight; an in-flight network run stops at its next stage). */
   | { type: 'cancel'; id: number };
 
-/** Stages a run reports: the models' download and load, then {@link PoseStage}s. */
-export type PerceptionStage = 'load' | PoseStage | 'done';
+/** What a `perceive` request runs besides the pose. */
+export interface PerceiveOptions {
+  /** Which detected person (index, best first; default 0). */
+  person?: number;
+  /** Also run palm detection and hand landmarks (up to 2 hands). */
+  hands?: boolean;
+  /** Also run face detection and the face mesh (1 face). */
+  face?: boolean;
+}
+
+/** What a `perceive` request returns. */
+export interface PerceptionResult {
+  /** People, and the chosen person's landmarks and mask. */
+  pose: PoseResult;
+  /** Hands, where asked for. */
+  hands?: HandResult;
+  /** Face, where asked for. */
+  face?: FaceResult;
+}
+
+/** Stages a run reports: the models' download and load, then {@link PoseStage}s, hands, face. */
+export type PerceptionStage = 'load' | PoseStage | 'hands' | 'face' | 'done';
 
 /** Worker → page. */
 export type PerceptionResponse =
   /** Run `id` reached `stage`; `fraction` of the whole run, 0 to 1. */
   | { type: 'progress'; id: number; stage: PerceptionStage; fraction: number }
   /** Run `id` finished. */
-  | { type: 'result'; id: number; result: PoseResult }
+  | { type: 'result'; id: number; result: PerceptionResult }
   /** Run `id` failed; `code` is a {@link PerceptionErrorCode}, or `internal` for anything unforeseen. */
   | {
       type: 'error';
