@@ -1,27 +1,35 @@
-"""MediaPipe's own pose results on the perception fixture images: the reference the TypeScript pipeline
-(`src/fit/perception/`) is tested against (`tests/node/perception_pose.test.ts`).
+"""MediaPipe's own pose, hand and face results on the perception fixture images: the reference the
+TypeScript pipelines (`src/fit/perception/`) are tested against (`tests/node/perception_pose.test.ts`,
+`tests/node/perception_hands_face.test.ts`).
 
 Runs in a venv with mediapipe 0.10.14 (not tools/.venv: mediapipe pins its own numpy and protobuf):
 
     python3.11 -m venv /tmp/venv-mp
-    /tmp/venv-mp/bin/pip install mediapipe==0.10.14 numpy==1.26.4 protobuf==4.25.9 \
-        opencv-contrib-python==4.11.0.86 jax==0.7.1 jaxlib==0.7.1
+    /tmp/venv-mp/bin/pip install -r tools/perception/requirements-mediapipe.txt
     /tmp/venv-mp/bin/python tools/perception/mediapipe_reference.py --models DIR
 
-DIR holds the npm package @mediapipe/pose@0.5.1675469404's networks: pose_landmark_{lite,full,heavy}.tflite
-as the package has them and pose_detection.tflite as unpacked from its pose_solution_packed_assets.data.
-The wheel ships pose_landmark_full.tflite (byte-identical to the npm package's) but not the lite/heavy
-models that the Pose solution's graph also names, and its pose_detection.tflite differs from the npm
-package's; so MediaPipe reads its models from a scratch resource folder holding DIR's files, and runs
-the very networks we ship (converted to ONNX). The wheel itself is left as installed. Per image the JSON holds, in
-normalised image coordinates (x right, y down, both in [0,1] over the image):
+DIR holds the npm packages' networks: from @mediapipe/pose@0.5.1675469404,
+pose_landmark_{lite,full,heavy}.tflite as the package has them and pose_detection.tflite as unpacked
+from its pose_solution_packed_assets.data; from @mediapipe/holistic@0.5.1675471629,
+face_detection_short_range, face_landmark, palm_detection_full and hand_landmark_full (.tflite) as
+unpacked from its holistic_solution_packed_assets.data (the conversion step in tools/perception/
+unpacks both). The wheel's own pose_landmark_full.tflite is byte-identical to the npm package's, but
+it lacks the lite/heavy models that the Pose graph also names, and its pose detector, palm, hand and
+face models are other builds than the npm packages'; so MediaPipe reads its models from a scratch
+resource folder holding DIR's files, and runs the very networks we ship (converted to ONNX). The
+wheel itself is left as installed; the JSON records each model's sha256.
+
+Per image the JSON holds, in normalised image coordinates (x right, y down, [0,1] over the image):
 
 - `detections`: every person the pose detector keeps after its weighted NMS (box, 4 alignment
   keypoints, score), in MediaPipe's order (highest score first);
 - `detection`, `roi`: the detection the Pose graph picks and the rotated ROI it crops from it;
 - `landmarks` `[33][5]` x, y, z (relative depth, scaled as x), visibility, presence;
   `worldLandmarks` `[33][3]` metres, hip-centred; and the segmentation mask at image resolution,
-  subsampled every `maskStride` pixels (`mask` `[ceil(H/s)][ceil(W/s)]`, row-major, rounded to 1e-3).
+  subsampled every `maskStride` pixels (`mask` `[ceil(H/s)][ceil(W/s)]`, row-major, rounded to 1e-3);
+- `faces`: MediaPipe's face mesh (without attention), each with its detection, ROI and `[468][3]`
+  landmarks; `hands`: MediaPipe's hands (`model_complexity` 1), each with its palm detection, ROI,
+  `[21][3]` landmarks and world landmarks (metres) and handedness (label, score).
 """
 
 import argparse
