@@ -60,6 +60,12 @@ export interface PoseReference {
   roi: ReferenceRect;
   faces: ReferenceFace[];
   hands: ReferenceHand[];
+  /** MediaPipe's holistic: the face found from the pose, and the hands (each null where none). */
+  holistic: {
+    faceLandmarks: number[][] | null;
+    leftHandLandmarks: number[][] | null;
+    rightHandLandmarks: number[][] | null;
+  };
   /** `[33][5]` x, y, z, visibility, presence. */
   landmarks: number[][];
   /** `[33][3]` metres. */

@@ -17,9 +17,12 @@ import {
 import { personRoi } from '../../src/fit/perception/PosePipeline';
 import {
   alignmentRect,
+  keypointBounds,
   normalizeRadians,
   POSE_ALIGNMENT,
   padToAspect,
+  pointsDetection,
+  projectDetection,
   removeDetectionLetterbox,
   toPixelRect,
   transformRect,
@@ -174,6 +177,25 @@ describe('regions of interest', () => {
     expect(roi.width * 400).toBeCloseTo(150, 4);
     expect(roi.height * 200).toBeCloseTo(150, 4);
     expect([roi.xCenter, roi.yCenter]).toEqual([0.5, 0.75]);
+  });
+
+  it("projects a detection on a rotated crop back to the image, the box as its corners' bounds", () => {
+    // A 100×100 px crop centred at (200, 100) of a 400×200 image, turned a quarter turn.
+    const rect = { xCenter: 200, yCenter: 100, width: 100, height: 100, rotation: Math.PI / 2 };
+    const d = projectDetection(detection(0.7, 0.5, 0.25, 0.5, 0.25, [1, 0.5]), rect, 400, 200);
+    // Crop (u, v) → centre + R·((u − ½)·100, (v − ½)·100): (1, 0.5) → (200, 150) px.
+    expect(d.keypoints[0] * 400).toBeCloseTo(200, 4);
+    expect(d.keypoints[1] * 200).toBeCloseTo(150, 4);
+    // Corners u 0.5..1, v 0.25..0.5: local x 0..50, y −25..0 px; turned: x = 200 − y, y = 100 + x.
+    expect([d.xmin * 400, d.ymin * 200, d.width * 400, d.height * 200].map((v) => +v.toFixed(6))).toEqual([
+      200, 100, 25, 50,
+    ]);
+    const bounds = keypointBounds(Float32Array.from([0.2, 0.9, 0.6, 0.1, 0.4, 0.5]), 0.3);
+    expect([bounds.xmin, bounds.ymin, bounds.width, bounds.height].map((v) => +v.toFixed(6))).toEqual([
+      0.2, 0.1, 0.4, 0.8,
+    ]);
+    const points = pointsDetection(Float32Array.from([0.1, 0.2, 9, 9, 9, 0.3, 0.4, 9, 9, 9]), 5, 2);
+    expect(Array.from(points.keypoints)).toEqual([0.1, 0.2, 0.3, 0.4].map(Math.fround));
   });
 
   it('shifts along the rotated axes, squares on the long side, scales', () => {

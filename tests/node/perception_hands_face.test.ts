@@ -4,7 +4,9 @@
  * fixture images (`tests/fixtures/perception/reference/`, `tools/perception/mediapipe_reference.py`,
  * the same networks as TFLite). Bounds are about ten times the largest differences measured over all
  * hands (4, on body-front, -side, -tilted) and faces (2, on astronaut and astronaut-tilted), which
- * are beside them. Without the models the tests skip and say how to make them; under `CI` they fail.
+ * are beside them; and the face found from the pose, holistic's way, against MediaPipe's holistic
+ * (`model_complexity: 1`, no face refinement). Without the models the tests skip and say how to make
+ * them; under `CI` they fail.
  */
 import * as ort from 'onnxruntime-web';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -16,6 +18,7 @@ import {
   HAND_LANDMARK_MODEL,
   PALM_DETECTION_MODEL,
 } from '../../src/fit/perception/modelSpecs';
+import { PosePipeline } from '../../src/fit/perception/PosePipeline';
 import type { Detection, NormalizedRect } from '../../src/fit/perception/types';
 import {
   fixtureImage,
@@ -35,6 +38,14 @@ ort.env.wasm.numThreads = 1;
  */
 const HAND_BOUNDS = { mean: 2.5, max: 7.5, z: 9e-3, world: 0.03, handedness: 0.056, roi: 5e-3, palm: 0.01 };
 const FACE_BOUNDS = { mean: 0.2, max: 0.6, z: 1e-3, roi: 1e-3, detection: 5e-4 };
+/** Face from the pose, measured maxima over 5 images: mean 0.185 px, max 0.430 px (astronaut), z 6.2e-4. */
+const HOLISTIC_FACE_BOUNDS = { mean: 1.9, max: 4.3, z: 6.2e-3 };
+/**
+ * Where MediaPipe's holistic finds the face and we do not: the side view, whose eyes nearly coincide,
+ * so that the search box turns by 0.40 rad; our detector's best score there is 0.4975 (measured),
+ * MediaPipe's just reaches the 0.5 threshold. A borderline, held to within 0.01 of it.
+ */
+const HOLISTIC_BORDERLINE: Record<string, number> = { 'body-side.png': 0.4975 };
 
 function maxAbs(a: ArrayLike<number>, b: ArrayLike<number>): number {
   let m = 0;
@@ -73,13 +84,16 @@ describe('HandPipeline and FacePipeline against MediaPipe 0.10.14', () => {
   }
   let hands: HandPipeline;
   let faces: FacePipeline;
+  let poses: PosePipeline;
   beforeAll(async () => {
     hands = await HandPipeline.create(ort, loadModelFile);
     faces = await FacePipeline.create(ort, loadModelFile);
+    poses = await PosePipeline.create(ort, loadModelFile);
   });
   afterAll(async () => {
     await hands?.dispose();
     await faces?.dispose();
+    await poses?.dispose();
   });
 
   const references = poseReferences();
@@ -138,6 +152,35 @@ describe('HandPipeline and FacePipeline against MediaPipe 0.10.14', () => {
           'z',
         ).toBeLessThan(FACE_BOUNDS.z);
       });
+    });
+  }
+
+  for (const ref of references) {
+    const want = ref.holistic.faceLandmarks;
+    it(`${ref.image}: the face found from the pose is holistic's`, async () => {
+      expect(want, 'holistic found a face on every fixture').not.toBeNull();
+      if (!want) return;
+      const image = fixtureImage(ref.image);
+      const pose = await poses.run(image);
+      const r = await faces.runFromPose(image, pose.pose.landmarks);
+      const borderline = HOLISTIC_BORDERLINE[ref.image];
+      if (borderline !== undefined) {
+        expect(r.faces.length).toBe(0);
+        expect(Math.abs(r.bestScore - 0.5), 'best score near the threshold').toBeLessThan(0.01);
+        return;
+      }
+      expect(r.faces.length).toBe(1);
+      const px = pixelDistances(r.faces[0].landmarks, want, ref.width, ref.height);
+      expect(px.mean, 'mean px').toBeLessThan(HOLISTIC_FACE_BOUNDS.mean);
+      expect(px.max, 'max px').toBeLessThan(HOLISTIC_FACE_BOUNDS.max);
+      const z = Array.from({ length: 468 }, (_, i) => r.faces[0].landmarks[i * 5 + 2]);
+      expect(
+        maxAbs(
+          z,
+          want.map((l) => l[2]),
+        ),
+        'z',
+      ).toBeLessThan(HOLISTIC_FACE_BOUNDS.z);
     });
   }
 

@@ -127,7 +127,9 @@ describe('perception Worker protocol', () => {
     expect(loads()).toBe(3);
     expect(r.hands?.hands.length).toBe(2);
     expect(r.hands?.hands[0].landmarks.length).toBe(21 * 5);
-    expect(r.face?.faces).toEqual([]);
+    // Found from the pose, holistic's way (the whole-image face detector misses this small face).
+    expect(r.face?.faces.length).toBe(1);
+    expect(r.face?.faces[0].landmarks.length).toBe(468 * 5);
     const again = await client.perceive(image, { hands: true });
     expect(again.hands?.hands.length).toBe(2);
     expect(loads()).toBe(3);

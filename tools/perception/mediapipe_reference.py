@@ -29,7 +29,10 @@ Per image the JSON holds, in normalised image coordinates (x right, y down, [0,1
   subsampled every `maskStride` pixels (`mask` `[ceil(H/s)][ceil(W/s)]`, row-major, rounded to 1e-3);
 - `faces`: MediaPipe's face mesh (without attention), each with its detection, ROI and `[468][3]`
   landmarks; `hands`: MediaPipe's hands (`model_complexity` 1), each with its palm detection, ROI,
-  `[21][3]` landmarks and world landmarks (metres) and handedness (label, score).
+  `[21][3]` landmarks and world landmarks (metres) and handedness (label, score);
+- `holistic`: MediaPipe's holistic (`model_complexity` 1, no face refinement): `faceLandmarks`
+  `[468][3]` found from the pose, and `leftHandLandmarks`/`rightHandLandmarks` `[21][3]` (from the
+  pose and hand_recrop.tflite; not implemented in TypeScript yet), each null where not found.
 """
 
 import argparse
@@ -81,8 +84,9 @@ MODELS = (
     ("palm_detection_full.tflite", "palm_detection"),
     ("hand_landmark_full.tflite", "hand_landmark"),
 )
-# Read by the hand graph from the resource folder; the wheel's copy is the one it expects.
-WHEEL_RESOURCES = (("handedness.txt", "hand_landmark"),)
+# Read by the graphs from the resource folder; the wheel's copies are the ones they expect (holistic's
+# hand_recrop.tflite is byte-identical to the npm holistic package's).
+WHEEL_RESOURCES = (("handedness.txt", "hand_landmark"), ("hand_recrop.tflite", "holistic_landmark"))
 
 
 def use_models(models, scratch):
@@ -97,7 +101,9 @@ def use_models(models, scratch):
         shutil.copy(src, os.path.join(dst, name))
     for name, folder in WHEEL_RESOURCES:
         src = os.path.join(os.path.dirname(mp.__file__), "modules", folder, name)
-        shutil.copy(src, os.path.join(scratch, "mediapipe", "modules", folder, name))
+        dst = os.path.join(scratch, "mediapipe", "modules", folder)
+        os.makedirs(dst, exist_ok=True)
+        shutil.copy(src, os.path.join(dst, name))
     set_dir = solution_base.resource_util.set_resource_dir
     set_dir(scratch)
     solution_base.resource_util.set_resource_dir = lambda _root: set_dir(scratch)
@@ -186,6 +192,32 @@ def hands(rgb):
     return out
 
 
+def holistic(rgb):
+    """Holistic (model_complexity 1, no face refinement): the face (and hands) found from the pose."""
+    graph = SolutionBase(
+        binary_graph_path="mediapipe/modules/holistic_landmark/holistic_landmark_cpu.binarypb",
+        side_inputs={
+            "model_complexity": 1,
+            "smooth_landmarks": False,
+            "enable_segmentation": False,
+            "smooth_segmentation": False,
+            "refine_face_landmarks": False,
+            "use_prev_landmarks": False,
+        },
+        outputs=["face_landmarks", "left_hand_landmarks", "right_hand_landmarks"],
+    )
+    try:
+        r = graph.process({"image": rgb})
+    finally:
+        graph.close()
+    points = lambda lm: None if lm is None else [[p.x, p.y, p.z] for p in lm.landmark]  # noqa: E731
+    return {
+        "faceLandmarks": points(r.face_landmarks),
+        "leftHandLandmarks": points(r.left_hand_landmarks),
+        "rightHandLandmarks": points(r.right_hand_landmarks),
+    }
+
+
 def reference(path, detector):
     """Runs the Pose graph (model_complexity 1 = pose_landmark_full, static images) on one image."""
     rgb = np.asarray(Image.open(path).convert("RGB"))
@@ -214,6 +246,7 @@ def reference(path, detector):
         "detections": [detection_json(d) for d in all_dets],
         "faces": faces(rgb),
         "hands": hands(rgb),
+        "holistic": holistic(rgb),
     }
     if r.pose_landmarks is None:
         out["landmarks"] = None
@@ -256,7 +289,12 @@ def main():
             json.dump(res, f, separators=(",", ":"))
             f.write("\n")
         found = "no person" if res["landmarks"] is None else f"{len(res['detections'])} person(s)"
-        print(f"{name}: {res['width']}x{res['height']}, {found}, {len(res['faces'])} face(s), {len(res['hands'])} hand(s)")
+        hol = res["holistic"]
+        print(
+            f"{name}: {res['width']}x{res['height']}, {found}, {len(res['faces'])} face(s), {len(res['hands'])} hand(s);"
+            f" holistic face {hol['faceLandmarks'] is not None}, hands"
+            f" {hol['leftHandLandmarks'] is not None}/{hol['rightHandLandmarks'] is not None}"
+        )
     detector.close()
     shutil.rmtree(scratch)
 

@@ -158,7 +158,8 @@ export class PerceptionService {
       }
       if (face) {
         progress('face', 1 - share);
-        result.face = await face.run(image, { signal });
+        // Holistic's way: the chosen person's face, found from their pose (and small faces too).
+        result.face = await face.runFromPose(image, result.pose.pose.landmarks, { signal });
       }
       progress('done', 1);
       this.post({ type: 'result', id, result }, buffersOf(result));

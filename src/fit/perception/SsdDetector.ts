@@ -1,7 +1,7 @@
 import { cropToTensor } from './cropToTensor';
 import { type DetectionDecoderOptions, decodeDetections, detectionScore } from './decodeDetections';
 import type { PerceptionModel } from './PerceptionModel';
-import { removeDetectionLetterbox, wholeImageRect } from './roi';
+import { type PixelRect, projectDetection, removeDetectionLetterbox, wholeImageRect } from './roi';
 import { generateAnchors, type SsdAnchorOptions } from './ssdAnchors';
 import type { Detection, RgbaImage } from './types';
 import { weightedNms } from './weightedNms';
@@ -49,11 +49,15 @@ export class SsdDetector {
     this.anchors = generateAnchors(config.anchors);
   }
 
-  /** Detects the objects in `image`. */
-  async detect(image: RgbaImage): Promise<SsdDetections> {
+  /**
+   * Detects the objects in `image`, or in the rotated rectangle `within` it (holistic's face search:
+   * the detections projected back through the crop, `DetectionProjectionCalculator`).
+   * @param within image pixels (default: the whole image, letterboxed)
+   */
+  async detect(image: RgbaImage, within?: PixelRect): Promise<SsdDetections> {
     const t0 = performance.now();
     const [, h, w] = this.model.spec.input;
-    const crop = cropToTensor(image, wholeImageRect(image.width, image.height), {
+    const crop = cropToTensor(image, within ?? wholeImageRect(image.width, image.height), {
       width: w,
       height: h,
       range: this.config.range,
@@ -66,7 +70,10 @@ export class SsdDetector {
     let bestRaw = Number.NEGATIVE_INFINITY;
     for (const s of scores) bestRaw = Math.max(bestRaw, s);
     const raw = decodeDetections(boxes, scores, this.anchors, this.config.decoder);
-    const detections = weightedNms(raw, this.config.nmsThreshold).map((d) => removeDetectionLetterbox(d, crop.padding));
+    const merged = weightedNms(raw, this.config.nmsThreshold);
+    const detections = within
+      ? merged.map((d) => projectDetection(d, crop.rect, image.width, image.height))
+      : merged.map((d) => removeDetectionLetterbox(d, crop.padding));
     const t3 = performance.now();
     return {
       detections,

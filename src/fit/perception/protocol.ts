@@ -32,7 +32,7 @@ export interface PerceiveOptions {
   person?: number;
   /** Also run palm detection and hand landmarks (up to 2 hands). */
   hands?: boolean;
-  /** Also run face detection and the face mesh (1 face). */
+  /** Also find the chosen person's face from their pose and run the face mesh (holistic's way). */
   face?: boolean;
 }
 
@@ -42,7 +42,7 @@ export interface PerceptionResult {
   pose: PoseResult;
   /** Hands, where asked for. */
   hands?: HandResult;
-  /** Face, where asked for. */
+  /** The chosen person's face, where asked for ({@link FacePipeline.runFromPose}). */
   face?: FaceResult;
 }
 

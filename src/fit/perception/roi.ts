@@ -90,6 +90,39 @@ export function removeDetectionLetterbox(d: Detection, padding: LetterboxPadding
   };
 }
 
+/**
+ * Maps a detection made on a crop of `rect` back to the image (`DetectionProjectionCalculator`): the
+ * keypoints through the crop's mapping, the box as the axis-aligned bounds of its mapped corners.
+ * @param d a detection normalised to the crop's tensor
+ * @param rect the rectangle the crop sampled (padding included), image pixels
+ */
+export function projectDetection(d: Detection, rect: PixelRect, imageWidth: number, imageHeight: number): Detection {
+  const cos = Math.cos(rect.rotation);
+  const sin = Math.sin(rect.rotation);
+  const map = (u: number, v: number): [number, number] => {
+    const lx = (u - 0.5) * rect.width;
+    const ly = (v - 0.5) * rect.height;
+    return [(rect.xCenter + cos * lx - sin * ly) / imageWidth, (rect.yCenter + sin * lx + cos * ly) / imageHeight];
+  };
+  const corners = [
+    map(d.xmin, d.ymin),
+    map(d.xmin + d.width, d.ymin),
+    map(d.xmin + d.width, d.ymin + d.height),
+    map(d.xmin, d.ymin + d.height),
+  ];
+  const xs = corners.map((c) => c[0]);
+  const ys = corners.map((c) => c[1]);
+  const keypoints = new Float32Array(d.keypoints.length);
+  for (let k = 0; k < keypoints.length; k += 2) {
+    const [x, y] = map(d.keypoints[k], d.keypoints[k + 1]);
+    keypoints[k] = x;
+    keypoints[k + 1] = y;
+  }
+  const xmin = Math.min(...xs);
+  const ymin = Math.min(...ys);
+  return { score: d.score, xmin, ymin, width: Math.max(...xs) - xmin, height: Math.max(...ys) - ymin, keypoints };
+}
+
 /** Options of {@link alignmentRect}: which keypoints, and the angle the vector between them should have. */
 export interface AlignmentOptions {
   /** Keypoint at the rectangle's centre. */
@@ -210,6 +243,60 @@ export const FACE_ROI_TRANSFORM: RectTransformOptions = {
   scaleY: 1.5,
   shiftX: 0,
   shiftY: 0,
+  squareLong: true,
+};
+
+/**
+ * The axis-aligned bounds of `points` as a detection whose keypoints are the points
+ * (`LandmarksToDetectionCalculator`).
+ * @param points `[N,stride]` row-major, x and y first, normalised
+ */
+export function pointsDetection(points: Float32Array, stride: number, count: number): Detection {
+  const keypoints = new Float32Array(count * 2);
+  for (let i = 0; i < count; i++) {
+    keypoints[i * 2] = points[i * stride];
+    keypoints[i * 2 + 1] = points[i * stride + 1];
+  }
+  return keypointBounds(keypoints, 0);
+}
+
+/**
+ * A detection whose box is its keypoints' bounds (`DetectionsToRectsCalculator`'s `USE_KEYPOINTS`
+ * conversion, and `LandmarksToDetectionCalculator`).
+ * @param keypoints `[K,2]` row-major, normalised
+ */
+export function keypointBounds(keypoints: Float32Array, score: number): Detection {
+  let xmin = Number.POSITIVE_INFINITY;
+  let ymin = Number.POSITIVE_INFINITY;
+  let xmax = Number.NEGATIVE_INFINITY;
+  let ymax = Number.NEGATIVE_INFINITY;
+  for (let k = 0; k < keypoints.length; k += 2) {
+    xmin = Math.min(xmin, keypoints[k]);
+    xmax = Math.max(xmax, keypoints[k]);
+    ymin = Math.min(ymin, keypoints[k + 1]);
+    ymax = Math.max(ymax, keypoints[k + 1]);
+  }
+  return { score, xmin, ymin, width: xmax - xmin, height: ymax - ymin, keypoints };
+}
+
+/** `facelandmarksfromposecpu__facelandmarksfromposetorecroproi__DetectionsToRectsCalculator`: pose landmark 5 (right eye) → 2 (left eye), level. */
+export const FACE_FROM_POSE_ALIGNMENT: AlignmentOptions = { startKeypoint: 5, endKeypoint: 2, targetAngle: 0 };
+
+/** `…__facelandmarksfromposetorecroproi__RectTransformationCalculator`: where to look for the face. */
+export const FACE_FROM_POSE_TRANSFORM: RectTransformOptions = {
+  scaleX: 3,
+  scaleY: 3,
+  shiftX: 0,
+  shiftY: 0,
+  squareLong: true,
+};
+
+/** `facelandmarksfromposecpu__facedetectionfrontdetectionstoroi__RectTransformationCalculator`: the face crop from a detection's keypoints. */
+export const FACE_FROM_DETECTION_KEYPOINTS_TRANSFORM: RectTransformOptions = {
+  scaleX: 2,
+  scaleY: 2,
+  shiftX: 0,
+  shiftY: -0.1,
   squareLong: true,
 };
 
