@@ -1,6 +1,6 @@
 import react from '@vitejs/plugin-react';
 import { defineConfig } from 'vite';
-import { ortFiles } from './scripts/ortFiles.ts';
+import { ortFallbackUrls, ortFiles } from './scripts/ortFiles.ts';
 
 export default defineConfig({
   plugins: [react(), ortFiles()],
@@ -26,5 +26,12 @@ export default defineConfig({
   build: {
     target: 'es2022',
     chunkSizeWarningLimit: 2048,
+  },
+  // The perception Worker (src/fit/perception/perception.worker.ts) loads onnxruntime-web as the page
+  // does: as ES modules (its builds stay separate chunks), with the same fallback rewrite, or its
+  // bundle would carry a second copy of both wasm binaries (44 MB) into assets/.
+  worker: {
+    format: 'es',
+    plugins: () => [ortFallbackUrls()],
   },
 });

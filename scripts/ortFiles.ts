@@ -18,6 +18,18 @@ function fileNames(): string[] {
 /** onnxruntime-web's own fallback URL of its binary, `new URL("ort-wasm-….wasm", import.meta.url)`. */
 const FALLBACK_URL = /new URL\(("ort-wasm-simd-threaded[\w.]*\.wasm"),import\.meta\.url\)/g;
 
+/** The fallback rewrite of {@link ortFiles}, alone: what a Worker's bundle needs (`worker.plugins`). */
+export function ortFallbackUrls(): Plugin {
+  return { name: 'atlas:ort-fallback-urls', enforce: 'pre', transform: rewriteFallbackUrl };
+}
+
+function rewriteFallbackUrl(this: { warn(message: string): void }, code: string, id: string) {
+  if (!/onnxruntime-web[\\/]dist[\\/]ort[\w.]*\.bundle\.min\.mjs$/.test(id.split('?')[0])) return null;
+  const rewritten = code.replace(FALLBACK_URL, 'new URL($1,self.location.href)');
+  if (rewritten === code) this.warn(`${id}: no fallback wasm URL found (onnxruntime-web changed?)`);
+  return { code: rewritten, map: null };
+}
+
 /**
  * Serves onnxruntime-web's wasm binaries and glue from the app's own origin, under `<base>ort/`: the
  * dev server answers them from `node_modules`, `vite build` copies them into `dist/ort/`. Their names
@@ -36,12 +48,7 @@ export function ortFiles(): Plugin {
     name: 'atlas:ort-files',
     // Before vite's own handling of `new URL(…, import.meta.url)`.
     enforce: 'pre',
-    transform(code, id) {
-      if (!/onnxruntime-web[\\/]dist[\\/]ort[\w.]*\.bundle\.min\.mjs$/.test(id.split('?')[0])) return null;
-      const rewritten = code.replace(FALLBACK_URL, 'new URL($1,self.location.href)');
-      if (rewritten === code) this.warn(`${id}: no fallback wasm URL found (onnxruntime-web changed?)`);
-      return { code: rewritten, map: null };
-    },
+    transform: rewriteFallbackUrl,
     configResolved(config) {
       base = config.base;
     },
