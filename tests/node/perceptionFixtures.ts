@@ -60,6 +60,8 @@ export interface PoseReference {
   roi: ReferenceRect;
   faces: ReferenceFace[];
   hands: ReferenceHand[];
+  /** MediaPipe's selfie segmentation at image resolution, subsampled as `mask`. */
+  selfieMask: number[][];
   /** MediaPipe's holistic: the face found from the pose, and the hands (each null where none). */
   holistic: {
     faceLandmarks: number[][] | null;

@@ -15,6 +15,7 @@ import { PerceptionError } from '../../src/fit/perception/PerceptionError';
 import { PerceptionService } from '../../src/fit/perception/PerceptionService';
 import { type ModelLoader, PosePipeline } from '../../src/fit/perception/PosePipeline';
 import type { PerceptionRequest, PerceptionResponse } from '../../src/fit/perception/protocol';
+import { SelfieSegmenter } from '../../src/fit/perception/SelfieSegmenter';
 import { fixtureImage, loadModelFile, missingModels } from './perceptionFixtures';
 
 ort.env.wasm.numThreads = 1;
@@ -36,6 +37,7 @@ function connect(load: ModelLoader): { port: PerceptionPort; loads: () => number
       createPosePipeline: () => count(() => PosePipeline.create(ort, load)),
       createHandPipeline: () => count(() => HandPipeline.create(ort, load)),
       createFacePipeline: () => count(() => FacePipeline.create(ort, load)),
+      createSelfieSegmenter: () => count(() => SelfieSegmenter.create(ort, load)),
       readBitmap: () => {
         throw new Error('no bitmaps in Node');
       },
@@ -117,14 +119,20 @@ describe('perception Worker protocol', () => {
     client.dispose();
   });
 
-  it('adds hands and face where asked, loading each pipeline on the first run that needs it', async () => {
+  it('adds hands, face and the selfie mask where asked, loading each on the first run that needs it', async () => {
     const { port, loads } = connect(loadModelFile);
     const client = new PerceptionClient(config, port);
     const stages: string[] = [];
     const image = fixtureImage('body-front.png');
-    const r = await client.perceive(image, { hands: true, face: true, onProgress: (s) => stages.push(s) });
-    expect(stages).toEqual(['load', 'detect', 'landmarks', 'hands', 'face', 'done']);
-    expect(loads()).toBe(3);
+    const r = await client.perceive(image, {
+      hands: true,
+      face: true,
+      selfieMask: true,
+      onProgress: (s) => stages.push(s),
+    });
+    expect(stages).toEqual(['load', 'detect', 'landmarks', 'hands', 'face', 'selfie', 'done']);
+    expect(loads()).toBe(4);
+    expect(r.selfie?.mask.length).toBe(360 * 360);
     expect(r.hands?.hands.length).toBe(2);
     expect(r.hands?.hands[0].landmarks.length).toBe(21 * 5);
     // Found from the pose, holistic's way (the whole-image face detector misses this small face).
@@ -132,7 +140,8 @@ describe('perception Worker protocol', () => {
     expect(r.face?.faces[0].landmarks.length).toBe(468 * 5);
     const again = await client.perceive(image, { hands: true });
     expect(again.hands?.hands.length).toBe(2);
-    expect(loads()).toBe(3);
+    expect(again.selfie).toBeUndefined();
+    expect(loads()).toBe(4);
     client.dispose();
   });
 

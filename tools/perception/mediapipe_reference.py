@@ -32,7 +32,9 @@ Per image the JSON holds, in normalised image coordinates (x right, y down, [0,1
   `[21][3]` landmarks and world landmarks (metres) and handedness (label, score);
 - `holistic`: MediaPipe's holistic (`model_complexity` 1, no face refinement): `faceLandmarks`
   `[468][3]` found from the pose, and `leftHandLandmarks`/`rightHandLandmarks` `[21][3]` (from the
-  pose and hand_recrop.tflite; not implemented in TypeScript yet), each null where not found.
+  pose and hand_recrop.tflite; not implemented in TypeScript yet), each null where not found;
+- `selfieMask`: MediaPipe's selfie segmentation (general model) at image resolution, subsampled as
+  `mask` (from @mediapipe/selfie_segmentation@0.1.1675465747's selfie_segmentation.tflite in DIR).
 """
 
 import argparse
@@ -83,6 +85,7 @@ MODELS = (
     ("face_landmark.tflite", "face_landmark"),
     ("palm_detection_full.tflite", "palm_detection"),
     ("hand_landmark_full.tflite", "hand_landmark"),
+    ("selfie_segmentation.tflite", "selfie_segmentation"),
 )
 # Read by the graphs from the resource folder; the wheel's copies are the ones they expect (holistic's
 # hand_recrop.tflite is byte-identical to the npm holistic package's).
@@ -218,6 +221,20 @@ def holistic(rgb):
     }
 
 
+def selfie(rgb):
+    """Selfie segmentation (general model, model_selection 0) at image resolution, subsampled."""
+    graph = SolutionBase(
+        binary_graph_path="mediapipe/modules/selfie_segmentation/selfie_segmentation_cpu.binarypb",
+        side_inputs={"model_selection": 0},
+        outputs=["segmentation_mask"],
+    )
+    try:
+        r = graph.process({"image": rgb})
+    finally:
+        graph.close()
+    return np.round(np.asarray(r.segmentation_mask)[::MASK_STRIDE, ::MASK_STRIDE], 3).tolist()
+
+
 def reference(path, detector):
     """Runs the Pose graph (model_complexity 1 = pose_landmark_full, static images) on one image."""
     rgb = np.asarray(Image.open(path).convert("RGB"))
@@ -247,6 +264,7 @@ def reference(path, detector):
         "faces": faces(rgb),
         "hands": hands(rgb),
         "holistic": holistic(rgb),
+        "selfieMask": selfie(rgb),
     }
     if r.pose_landmarks is None:
         out["landmarks"] = None
@@ -278,6 +296,7 @@ def main():
         "face_landmark.tflite",
         "palm_detection_full.tflite",
         "hand_landmark_full.tflite",
+        "selfie_segmentation.tflite",
     ):
         meta["modelSha256"][name] = sha256(os.path.join(args.models, name))
     for name in sorted(os.listdir(IMAGES)):

@@ -1,6 +1,6 @@
 import type { FacePipeline } from './FacePipeline';
 import type { HandPipeline } from './HandPipeline';
-import { PerceptionError } from './PerceptionError';
+import { PerceptionError, throwIfCancelled } from './PerceptionError';
 import type { PosePipeline } from './PosePipeline';
 import type {
   PerceiveOptions,
@@ -9,6 +9,7 @@ import type {
   PerceptionResult,
   PerceptionStage,
 } from './protocol';
+import type { SelfieSegmenter } from './SelfieSegmenter';
 import type { RgbaImage } from './types';
 
 /** Posts a response, transferring the listed buffers. */
@@ -22,6 +23,8 @@ export interface PerceptionServiceHooks {
   createHandPipeline(): Promise<HandPipeline>;
   /** Creates the face pipeline; called on the first run that asks for a face. */
   createFacePipeline(): Promise<FacePipeline>;
+  /** Creates the selfie segmenter; called on the first run that asks for its mask. */
+  createSelfieSegmenter(): Promise<SelfieSegmenter>;
   /** Reads an `ImageBitmap` into RGBA bytes (an `OffscreenCanvas` in the Worker). */
   readBitmap(bitmap: ImageBitmap): RgbaImage;
 }
@@ -71,6 +74,7 @@ function buffersOf(result: PerceptionResult): ArrayBuffer[] {
   for (const h of hands?.hands ?? []) arrays.push(h.landmarks, h.worldLandmarks);
   for (const d of face?.detections ?? []) arrays.push(d.keypoints);
   for (const f of face?.faces ?? []) arrays.push(f.landmarks);
+  if (result.selfie) arrays.push(result.selfie.mask);
   // A palm or face detection appears in its list and in its hand or face: transfer each buffer once.
   return [...new Set(arrays.map((a) => a.buffer as ArrayBuffer))];
 }
@@ -87,6 +91,7 @@ export class PerceptionService {
   private readonly pose: Lazy<PosePipeline>;
   private readonly hands: Lazy<HandPipeline>;
   private readonly face: Lazy<FacePipeline>;
+  private readonly selfie: Lazy<SelfieSegmenter>;
   private readonly queue: Job[] = [];
   private current: Job | null = null;
 
@@ -100,6 +105,7 @@ export class PerceptionService {
     this.pose = lazy(() => hooks.createPosePipeline());
     this.hands = lazy(() => hooks.createHandPipeline());
     this.face = lazy(() => hooks.createFacePipeline());
+    this.selfie = lazy(() => hooks.createSelfieSegmenter());
   }
 
   /** Handles one request from the page (`configure` is the Worker entry's). */
@@ -135,14 +141,19 @@ export class PerceptionService {
       const image = isRgba(job.image) ? job.image : this.hooks.readBitmap(job.image);
       if (!isRgba(job.image)) job.image.close();
       const loading =
-        !this.pose.started() || (options.hands && !this.hands.started()) || (options.face && !this.face.started());
+        !this.pose.started() ||
+        (options.hands && !this.hands.started()) ||
+        (options.face && !this.face.started()) ||
+        (options.selfieMask && !this.selfie.started());
       if (loading) progress('load', 0);
-      const [pose, hands, face] = await Promise.all([
+      const [pose, hands, face, selfie] = await Promise.all([
         this.pose.get(),
         options.hands ? this.hands.get() : null,
         options.face ? this.face.get() : null,
+        options.selfieMask ? this.selfie.get() : null,
       ]);
-      const share = 0.9 / (1 + (hands ? 1 : 0) + (face ? 1 : 0));
+      const share = 0.9 / (1 + (hands ? 1 : 0) + (face ? 1 : 0) + (selfie ? 1 : 0));
+      let at = 0.1 + share;
       const result: PerceptionResult = {
         pose: await pose.run(image, {
           person: options.person,
@@ -153,13 +164,20 @@ export class PerceptionService {
         }),
       };
       if (hands) {
-        progress('hands', 0.1 + share);
+        progress('hands', at);
+        at += share;
         result.hands = await hands.run(image, { signal });
       }
       if (face) {
-        progress('face', 1 - share);
+        progress('face', at);
+        at += share;
         // Holistic's way: the chosen person's face, found from their pose (and small faces too).
         result.face = await face.runFromPose(image, result.pose.pose.landmarks, { signal });
+      }
+      if (selfie) {
+        progress('selfie', at);
+        await throwIfCancelled(signal, 'the selfie mask');
+        result.selfie = await selfie.run(image);
       }
       progress('done', 1);
       this.post({ type: 'result', id, result }, buffersOf(result));

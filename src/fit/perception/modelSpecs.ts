@@ -76,3 +76,10 @@ export const FACE_LANDMARK_MODEL: ModelSpec<'landmarks' | 'presence'> = {
   input: [1, 192, 192, 3],
   outputs: { landmarks: [1, 1, 1, 1404], presence: [1, 1, 1, 1] },
 };
+
+/** MediaPipe's selfie segmentation (general, 256², `model_selection: 0`; ConvTranspose fixed for ONNX). */
+export const SELFIE_SEGMENTATION_MODEL: ModelSpec<'mask'> = {
+  file: 'selfie_segmentation.onnx',
+  input: [1, 256, 256, 3],
+  outputs: { mask: [1, 256, 256, 1] },
+};

@@ -1,7 +1,7 @@
 /**
  * The perception Worker: onnxruntime-web's wasm EP (SIMD; threads where the page is
- * cross-origin isolated, as `loadOrt` decides) running {@link PosePipeline}, {@link HandPipeline}
- * and {@link FacePipeline} off the page's main thread. Every file comes from the page's own origin. Start it with {@link PerceptionClient}.
+ * cross-origin isolated, as `loadOrt` decides) running {@link PosePipeline}, {@link HandPipeline},
+ * {@link FacePipeline} and {@link SelfieSegmenter} off the page's main thread. Every file comes from the page's own origin. Start it with {@link PerceptionClient}.
  */
 import { loadOrt, type Ort } from '../../kinematics/loadOrt';
 import { FacePipeline } from './FacePipeline';
@@ -10,6 +10,7 @@ import { PerceptionError } from './PerceptionError';
 import { PerceptionService } from './PerceptionService';
 import { PosePipeline } from './PosePipeline';
 import type { PerceptionConfig, PerceptionRequest, PerceptionResponse } from './protocol';
+import { SelfieSegmenter } from './SelfieSegmenter';
 import type { RgbaImage } from './types';
 
 interface WorkerScope {
@@ -59,6 +60,7 @@ const service = new PerceptionService((message, transfer) => scope.postMessage(m
   createPosePipeline: async () => PosePipeline.create(await runtime(), fetchModel),
   createHandPipeline: async () => HandPipeline.create(await runtime(), fetchModel),
   createFacePipeline: async () => FacePipeline.create(await runtime(), fetchModel),
+  createSelfieSegmenter: async () => SelfieSegmenter.create(await runtime(), fetchModel),
   readBitmap,
 });
 

@@ -2,6 +2,7 @@ import type { FaceResult } from './FacePipeline';
 import type { HandResult } from './HandPipeline';
 import type { PerceptionErrorCode } from './PerceptionError';
 import type { PoseResult, PoseStage } from './PosePipeline';
+import type { SelfieMask } from './SelfieSegmenter';
 import type { RgbaImage } from './types';
 
 /**
@@ -34,6 +35,8 @@ export interface PerceiveOptions {
   hands?: boolean;
   /** Also find the chosen person's face from their pose and run the face mesh (holistic's way). */
   face?: boolean;
+  /** Also run the selfie segmentation: a mask of every person, at the photo's resolution. */
+  selfieMask?: boolean;
 }
 
 /** What a `perceive` request returns. */
@@ -44,10 +47,12 @@ export interface PerceptionResult {
   hands?: HandResult;
   /** The chosen person's face, where asked for ({@link FacePipeline.runFromPose}). */
   face?: FaceResult;
+  /** The selfie segmentation's mask, where asked for. */
+  selfie?: SelfieMask;
 }
 
-/** Stages a run reports: the models' download and load, then {@link PoseStage}s, hands, face. */
-export type PerceptionStage = 'load' | PoseStage | 'hands' | 'face' | 'done';
+/** Stages a run reports: the models' download and load, then {@link PoseStage}s, hands, face, selfie mask. */
+export type PerceptionStage = 'load' | PoseStage | 'hands' | 'face' | 'selfie' | 'done';
 
 /** Worker → page. */
 export type PerceptionResponse =
