@@ -1,4 +1,4 @@
-// Per-stage timings of PosePipeline, HandPipeline and FacePipeline in Node (onnxruntime-web's wasm EP),
+// Per-stage timings of PosePipeline, HandPipeline, FacePipeline and SelfieSegmenter in Node (onnxruntime-web's wasm EP),
 // for docs/perception-runtime.md: each fixture image run `--runs` times after one warm-up run, median
 // milliseconds per stage printed as one table per pipeline.
 //   node tools/perception/time_pose_node.mjs [--runs=5] [--threads=1]
@@ -22,13 +22,14 @@ try {
   const { PosePipeline } = await server.ssrLoadModule('/src/fit/perception/PosePipeline.ts');
   const { HandPipeline } = await server.ssrLoadModule('/src/fit/perception/HandPipeline.ts');
   const { FacePipeline } = await server.ssrLoadModule('/src/fit/perception/FacePipeline.ts');
+  const { SelfieSegmenter } = await server.ssrLoadModule('/src/fit/perception/SelfieSegmenter.ts');
   const fx = await server.ssrLoadModule('/tests/node/perceptionFixtures.ts');
   const images = readdirSync(new URL('../../tests/fixtures/perception/images/', import.meta.url))
     .filter((f) => f.endsWith('.png'))
     .sort();
   const median = (xs) => [...xs].sort((a, b) => a - b)[xs.length >> 1];
   console.log(`${cpus()[0].model}, ${threads} thread(s), median of ${runs} runs after a warm-up, ms`);
-  for (const Pipeline of [PosePipeline, HandPipeline, FacePipeline]) {
+  for (const Pipeline of [PosePipeline, HandPipeline, FacePipeline, SelfieSegmenter]) {
     const pipeline = await Pipeline.create(ort, fx.loadModelFile);
     console.log(`\n${Pipeline.name}`);
     let header = false;
