@@ -38,14 +38,18 @@ ort.env.wasm.numThreads = 1;
  */
 const HAND_BOUNDS = { mean: 2.5, max: 7.5, z: 9e-3, world: 0.03, handedness: 0.056, roi: 5e-3, palm: 0.01 };
 const FACE_BOUNDS = { mean: 0.2, max: 0.6, z: 1e-3, roi: 1e-3, detection: 5e-4 };
-/** Face from the pose, measured maxima over 5 images: mean 0.185 px, max 0.430 px (astronaut), z 6.2e-4. */
+/**
+ * Face from the pose, measured on the shipped models: mean ≤ 0.154 px, max ≤ 0.423 px on five images
+ * (astronaut the largest), z 6.2e-4; the side view, 1.17 / 2.22 px, is a borderline (below).
+ */
 const HOLISTIC_FACE_BOUNDS = { mean: 1.9, max: 4.3, z: 6.2e-3 };
 /**
- * Where MediaPipe's holistic finds the face and we do not: the side view, whose eyes nearly coincide,
- * so that the search box turns by 0.40 rad; our detector's best score there is 0.4975 (measured),
- * MediaPipe's just reaches the 0.5 threshold. A borderline, held to within 0.01 of it.
+ * The side view's eyes nearly coincide, so the face search box turns by 0.40 rad and the detector's best
+ * score sits at MediaPipe's 0.5 threshold (0.5005 with the shipped fp16 models, 0.4975 with an earlier
+ * conversion): either outcome is accepted, and each is checked (found: held to the bounds above; missed:
+ * the best score within 0.01 of the threshold).
  */
-const HOLISTIC_BORDERLINE: Record<string, number> = { 'body-side.png': 0.4975 };
+const HOLISTIC_BORDERLINE = new Set(['body-side.png']);
 
 function maxAbs(a: ArrayLike<number>, b: ArrayLike<number>): number {
   let m = 0;
@@ -163,9 +167,7 @@ describe('HandPipeline and FacePipeline against MediaPipe 0.10.14', () => {
       const image = fixtureImage(ref.image);
       const pose = await poses.run(image);
       const r = await faces.runFromPose(image, pose.pose.landmarks);
-      const borderline = HOLISTIC_BORDERLINE[ref.image];
-      if (borderline !== undefined) {
-        expect(r.faces.length).toBe(0);
+      if (HOLISTIC_BORDERLINE.has(ref.image) && r.faces.length === 0) {
         expect(Math.abs(r.bestScore - 0.5), 'best score near the threshold').toBeLessThan(0.01);
         return;
       }
