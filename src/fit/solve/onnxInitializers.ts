@@ -67,7 +67,7 @@ function readTensor(bytes: Uint8Array, start: number, end: number): { name: stri
   const dims: number[] = [];
   let type = 0;
   let name = '';
-  let raw: [number, number] | null = null;
+  const found: { raw: [number, number] | null } = { raw: null };
   let floats: number[] | null = null;
   let external = false;
   each(bytes, start, end, (tag, r, wire) => {
@@ -80,7 +80,7 @@ function readTensor(bytes: Uint8Array, start: number, end: number): { name: stri
     else if (tag === 8 && wire === 2) {
       const [s, e] = r.field(2) as [number, number];
       name = new TextDecoder().decode(bytes.subarray(s, e));
-    } else if (tag === 9 && wire === 2) raw = r.field(2);
+    } else if (tag === 9 && wire === 2) found.raw = r.field(2);
     else if (tag === 4 && wire === 2) {
       const [s, e] = r.field(2) as [number, number];
       const view = new DataView(bytes.buffer, bytes.byteOffset + s, e - s);
@@ -93,8 +93,8 @@ function readTensor(bytes: Uint8Array, start: number, end: number): { name: stri
   if (external) throw new Error(`ONNX: initialiser ${name} keeps its data in an external file`);
   const count = dims.reduce((a, b) => a * b, 1);
   let values: Float32Array;
-  if (raw) {
-    const [s, e] = raw;
+  if (found.raw) {
+    const [s, e] = found.raw;
     if (e - s !== 4 * count) throw new Error(`ONNX: initialiser ${name} has ${e - s} bytes for ${count} floats`);
     const view = new DataView(bytes.buffer, bytes.byteOffset + s, e - s);
     values = Float32Array.from({ length: count }, (_, i) => view.getFloat32(4 * i, true));

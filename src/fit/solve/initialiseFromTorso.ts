@@ -1,0 +1,84 @@
+import type { BodyKeypointModel, BodyState } from './BodyKeypointModel';
+import type { FitCamera } from './FitCamera';
+import { type KeypointObservations, KeypointFitProblem, type Stage1Weights } from './KeypointFitProblem';
+import { LevenbergMarquardt } from './LevenbergMarquardt';
+import { multiply3, rotationVectorToMatrix } from './rotation';
+
+/** BlazePose indices of the torso: left and right shoulder, left and right hip. */
+export const TORSO = Object.freeze({ leftShoulder: 11, rightShoulder: 12, leftHip: 23, rightHip: 24 });
+
+const mid = (p: ArrayLike<number>, a: number, b: number, dim: number) =>
+  Array.from({ length: dim }, (_, c) => (p[dim * a + c] + p[dim * b + c]) / 2);
+
+/**
+ * The global orientation and translation from the torso keypoints, at the mean skeleton and the
+ * prior's mean pose (z = 0). Closed form first (weak perspective): depth d = f·H₃/h from the torso's
+ * height in metres H₃ and pixels h; roll from the torso's image direction; yaw from the shoulders'
+ * foreshortening, |ψ| = acos(w·d / (f·W₃)), facing the camera when the left shoulder is right of the
+ * right one in the image; then a few Levenberg–Marquardt steps over (ω, τ) alone on the four torso
+ * points, from both signs of the yaw, keeping the lower energy.
+ * @throws Error when a shoulder or hip has zero weight (the torso is needed to start)
+ */
+export async function initialiseFromTorso(
+  model: BodyKeypointModel,
+  camera: FitCamera,
+  observations: KeypointObservations,
+  weights: Stage1Weights,
+  signal?: AbortSignal,
+): Promise<BodyState> {
+  const { leftShoulder: ls, rightShoulder: rs, leftHip: lh, rightHip: rh } = TORSO;
+  const missing = Object.entries(TORSO).filter(([, i]) => !(observations.weights[i] > 0));
+  if (missing.length > 0) {
+    throw new Error(`fit: the torso is needed to start; no visible ${missing.map(([name]) => name).join(', ')}`);
+  }
+  const rest = model.createState();
+  const q = new Float64Array(3 * model.count);
+  model.evaluate(rest, q);
+  const root = Array.from(model.evaluator.rig.jointPositions.subarray(0, 3));
+  const o = observations.points;
+  const shoulders3 = mid(q, ls, rs, 3);
+  const hips3 = mid(q, lh, rh, 3);
+  const height3 = Math.hypot(...shoulders3.map((v, i) => v - hips3[i]));
+  const width3 = Math.hypot(q[3 * ls] - q[3 * rs], q[3 * ls + 1] - q[3 * rs + 1], q[3 * ls + 2] - q[3 * rs + 2]);
+  const shoulders2 = mid(o, ls, rs, 2);
+  const hips2 = mid(o, lh, rh, 2);
+  const up = [shoulders2[0] - hips2[0], shoulders2[1] - hips2[1]];
+  const height2 = Math.max(Math.hypot(up[0], up[1]), 1);
+  const d = (camera.focalPx * height3) / height2;
+  // Image up is −v; the roll turns the body's +Y onto the torso's image direction (about the view axis).
+  const roll = Math.atan2(-up[0], -up[1]);
+  const width2 = Math.hypot(o[2 * ls] - o[2 * rs], o[2 * ls + 1] - o[2 * rs + 1]);
+  const yaw = Math.acos(Math.min(1, (width2 * d) / (camera.focalPx * width3)));
+  // Across the torso's image axis: + when the left shoulder lies to the image right of the right one.
+  const across = (o[2 * ls] - o[2 * rs]) * -up[1] - (o[2 * ls + 1] - o[2 * rs + 1]) * -up[0];
+  const facing = across >= 0;
+  const centre3 = shoulders3.map((v, i) => (v + hips3[i]) / 2);
+  const centre2 = [(shoulders2[0] + hips2[0]) / 2, (shoulders2[1] + hips2[1]) / 2];
+  const target = camera.unproject(centre2[0], centre2[1], d);
+  const torsoOnly: KeypointObservations = {
+    ...observations,
+    weights: observations.weights.map((c, i) => ((Object.values(TORSO) as number[]).includes(i) ? c : 0)),
+  };
+  const problem = new KeypointFitProblem(model, camera, torsoOnly, weights, { correctives: false });
+  let best: { state: BodyState; energy: number } | null = null;
+  for (const sign of [1, -1]) {
+    const psi = facing ? sign * yaw : Math.PI - sign * yaw;
+    const R = multiply3(rotationVectorToMatrix([0, 0, roll]), rotationVectorToMatrix([0, psi, 0]));
+    // q = p_root + R(q_rest − p_root) + τ: put the torso centre at the back-projected target.
+    const rel = centre3.map((v, i) => v - root[i]);
+    const turned = [0, 1, 2].map((r) => R[3 * r] * rel[0] + R[3 * r + 1] * rel[1] + R[3 * r + 2] * rel[2]);
+    const start: BodyState = {
+      ...rest,
+      rootRotation: R,
+      translation: Float64Array.from([0, 1, 2], (i) => target[i] - root[i] - turned[i]),
+    };
+    const fit = await LevenbergMarquardt.minimise(problem, start, {
+      free: [0, 1, 2, 3, 4, 5],
+      maxIterations: 20,
+      energyTolerance: 1e-4,
+      signal,
+    });
+    if (!best || fit.energy < best.energy) best = { state: fit.state, energy: fit.energy };
+  }
+  return (best as { state: BodyState }).state;
+}

@@ -1,0 +1,68 @@
+/** Dense linear algebra of the solver: small symmetric systems (P ≤ ~100), float64, row-major. */
+
+/**
+ * Solves A x = b for a symmetric positive-definite `a` `[n,n]` row-major by Cholesky; `a` and `b`
+ * are left unchanged.
+ * @returns x `[n]`, or null when `a` is not positive definite (a pivot ≤ 0)
+ */
+export function solveCholesky(a: Float64Array, b: Float64Array, n: number): Float64Array | null {
+  const l = new Float64Array(n * n);
+  for (let i = 0; i < n; i++) {
+    for (let j = 0; j <= i; j++) {
+      let s = a[i * n + j];
+      for (let k = 0; k < j; k++) s -= l[i * n + k] * l[j * n + k];
+      if (i === j) {
+        if (!(s > 0)) return null;
+        l[i * n + i] = Math.sqrt(s);
+      } else l[i * n + j] = s / l[j * n + j];
+    }
+  }
+  const y = new Float64Array(n);
+  for (let i = 0; i < n; i++) {
+    let s = b[i];
+    for (let k = 0; k < i; k++) s -= l[i * n + k] * y[k];
+    y[i] = s / l[i * n + i];
+  }
+  const x = new Float64Array(n);
+  for (let i = n - 1; i >= 0; i--) {
+    let s = y[i];
+    for (let k = i + 1; k < n; k++) s -= l[k * n + i] * x[k];
+    x[i] = s / l[i * n + i];
+  }
+  return x;
+}
+
+/**
+ * The Gauss–Newton pieces of residuals `r` `[m]` with Jacobian `jac` `[m,p]` row-major, restricted
+ * to the columns `free` `[q]`: H = JᵀJ `[q,q]` and g = Jᵀr `[q]`.
+ */
+export function normalEquations(
+  r: Float64Array,
+  jac: Float64Array,
+  m: number,
+  p: number,
+  free: readonly number[],
+): { h: Float64Array; g: Float64Array } {
+  const q = free.length;
+  const h = new Float64Array(q * q);
+  const g = new Float64Array(q);
+  const row = new Float64Array(q);
+  for (let i = 0; i < m; i++) {
+    const base = i * p;
+    let any = false;
+    for (let a = 0; a < q; a++) {
+      row[a] = jac[base + free[a]];
+      if (row[a] !== 0) any = true;
+    }
+    if (!any) continue;
+    const ri = r[i];
+    for (let a = 0; a < q; a++) {
+      const va = row[a];
+      if (va === 0) continue;
+      g[a] += va * ri;
+      for (let b = a; b < q; b++) h[a * q + b] += va * row[b];
+    }
+  }
+  for (let a = 0; a < q; a++) for (let b = 0; b < a; b++) h[a * q + b] = h[b * q + a];
+  return { h, g };
+}

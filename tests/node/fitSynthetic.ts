@@ -1,0 +1,232 @@
+/**
+ * Synthetic ground truth for the fitter's tests and `scripts/fitSynthetic.mjs`: bodies with β^k and the
+ * VAE latent z drawn from their priors (N(0, 1)), a known camera, the model's 33 body keypoints
+ * projected with σ = 2 px noise and a few dropped; and the error measures of docs/fitting.md.
+ */
+import type { BodyKeypointModel, BodyState } from '../../src/fit/solve/BodyKeypointModel';
+import { FILM_DIAGONAL_MM, FitCamera } from '../../src/fit/solve/FitCamera';
+import type { BodyFitInput } from '../../src/fit/solve/fitBody';
+import { multiply3, rotationVectorToMatrix } from '../../src/fit/solve/rotation';
+
+/** A seeded uniform generator in [0, 1) (mulberry32). */
+export function random(seed: number): () => number {
+  let s = seed >>> 0;
+  return () => {
+    s = (s + 0x6d2b79f5) >>> 0;
+    let t = s;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
+/** A standard normal sampler from a uniform one (Box–Muller). */
+export function normal(u: () => number): () => number {
+  return () => Math.sqrt(-2 * Math.log(1 - u())) * Math.cos(2 * Math.PI * u());
+}
+
+/** One synthetic case: the truth and what a detector would give. */
+export interface SyntheticBody {
+  /** Seed it came from. */
+  seed: number;
+  /** Ground-truth state. */
+  truth: BodyState;
+  /** The camera (its 35 mm focal length is passed to the fit as EXIF). */
+  camera: FitCamera;
+  /** 35 mm-equivalent focal length, mm. */
+  focal35mm: number;
+  /** `[33,2]` noiseless projections, pixels. */
+  clean: Float64Array;
+  /** The fit's input. */
+  input: BodyFitInput & { depth: Float64Array };
+  /** Indices of the dropped keypoints (visibility 0). */
+  dropped: number[];
+}
+
+/** Keypoints never dropped: shoulders and hips (the initialisation needs the torso). */
+const TORSO = [11, 12, 23, 24];
+
+/**
+ * A body from `seed`: β^k, z ~ N(0, 1); yaw in ±60°, pitch and roll in ±8°; a 1080×1440 photo at a
+ * 35 mm-equivalent focal length in [26, 50] mm, the body filling ~75 % of its height; 2 px noise; three
+ * dropped keypoints (visibility 0), depths = camera depth × 0.7 − 2.1 m + N(0, 2 cm).
+ */
+export function makeBody(model: BodyKeypointModel, seed: number, options: { noisePx?: number; drop?: number } = {}): SyntheticBody {
+  const u = random(seed);
+  const n = normal(u);
+  const truth = model.createState();
+  for (let i = 0; i < truth.skeleton.length; i++) truth.skeleton[i] = n();
+  for (let i = 0; i < truth.latent.length; i++) truth.latent[i] = n();
+  const deg = Math.PI / 180;
+  const yaw = (2 * u() - 1) * 60 * deg;
+  truth.rootRotation = multiply3(
+    rotationVectorToMatrix([(2 * u() - 1) * 8 * deg, 0, (2 * u() - 1) * 8 * deg]),
+    rotationVectorToMatrix([0, yaw, 0]),
+  );
+  const [W, H] = [1080, 1440];
+  const focal35mm = 26 + 24 * u();
+  const camera = new FitCamera(W, H, (focal35mm / FILM_DIAGONAL_MM) * Math.hypot(W, H));
+  const q = new Float64Array(3 * model.count);
+  model.evaluate(truth, q, undefined, { rest: true });
+  // Centre the body on the optical axis at the depth where its keypoints span ~75 % of the height.
+  let [y0, y1] = [Infinity, -Infinity];
+  const c = [0, 0, 0];
+  for (let k = 0; k < model.count; k++) {
+    y0 = Math.min(y0, q[3 * k + 1]);
+    y1 = Math.max(y1, q[3 * k + 1]);
+    for (let a = 0; a < 3; a++) c[a] += q[3 * k + a] / model.count;
+  }
+  const depth = (camera.focalPx * (y1 - y0)) / (0.75 * H) / (0.9 + 0.2 * u());
+  const shift = [(2 * u() - 1) * 0.1, (2 * u() - 1) * 0.1];
+  truth.translation = Float64Array.of(-c[0] + shift[0], -c[1] + shift[1], -c[2] - depth);
+  model.evaluate(truth, q, undefined, { rest: true });
+  const clean = new Float64Array(2 * model.count);
+  camera.project(q, clean);
+  const noise = options.noisePx ?? 2;
+  const keypoints = clean.map((v) => v + noise * n());
+  const visibility = new Float64Array(model.count).fill(0.95);
+  const dropped: number[] = [];
+  while (dropped.length < (options.drop ?? 3)) {
+    const k = Math.floor(u() * model.count);
+    if (!TORSO.includes(k) && !dropped.includes(k)) dropped.push(k);
+  }
+  for (const k of dropped) visibility[k] = 0;
+  const relDepth = Float64Array.from({ length: model.count }, (_, k) => -q[3 * k + 2] * 0.7 - 2.1 + 0.02 * n());
+  return {
+    seed,
+    truth,
+    camera,
+    focal35mm,
+    clean,
+    dropped,
+    input: { keypoints, visibility, depth: relDepth, imageWidth: W, imageHeight: H, focalLength35mm: focal35mm },
+  };
+}
+
+/** The error measures of one fit against its truth. */
+export interface FitErrors {
+  /** Mean 2D distance of the fitted keypoints to the noiseless projections, visible keypoints, px. */
+  reprojectionPx: number;
+  /** The same over the dropped keypoints, px. */
+  droppedPx: number;
+  /** Mean 3D body-joint error after Procrustes (similarity), mm. */
+  paMpjpe: number;
+  /** Mean 3D body-joint error with the root joints aligned, mm. */
+  mpjpe: number;
+  /** |stature − true stature|, mm (the rest-pose mesh's height). */
+  statureMm: number;
+  /** RMS error of the 16 part scales, log2 units. */
+  scaleRms: number;
+  /** RMS error of the 60 bone lengths, mm. */
+  lengthRmsMm: number;
+}
+
+/** Root and the decoder's joints: the body joints the errors are over. */
+function bodyJoints(model: BodyKeypointModel): number[] {
+  return [0, ...model.decoder.joints];
+}
+
+function jointsOf(model: BodyKeypointModel, state: BodyState): Float64Array {
+  model.evaluate(state, new Float64Array(3 * model.count));
+  const all = model.evaluator.rig.jointPositions;
+  return Float64Array.from(bodyJoints(model).flatMap((j) => [all[3 * j], all[3 * j + 1], all[3 * j + 2]]));
+}
+
+/** Height (y extent) of the body's vertices in the rest pose with `state`'s skeleton, metres; and ℓ. */
+function restBody(model: BodyKeypointModel, state: BodyState): { stature: number; attributes: Float32Array } {
+  const ev = model.evaluator;
+  ev.setParams({ skeleton: { coefficients: state.skeleton }, pose: { rotations: [], translation: [0, 0, 0] } });
+  ev.evaluate();
+  const p = ev.positions;
+  let [y0, y1] = [Infinity, -Infinity];
+  for (let i = 0; i < p.length / 3; i++) {
+    y0 = Math.min(y0, p[3 * i + 1]);
+    y1 = Math.max(y1, p[3 * i + 1]);
+  }
+  return { stature: y1 - y0, attributes: ev.rig.attributes.slice() };
+}
+
+/** Mean distance of `a` to `b` (both `[n,3]`) after the similarity transform that best maps a onto b (Umeyama). */
+export function procrustesError(a: Float64Array, b: Float64Array): number {
+  const n = a.length / 3;
+  const ma = [0, 0, 0];
+  const mb = [0, 0, 0];
+  for (let i = 0; i < n; i++) for (let c = 0; c < 3; c++) (ma[c] += a[3 * i + c] / n), (mb[c] += b[3 * i + c] / n);
+  const cov = new Float64Array(9);
+  let va = 0;
+  for (let i = 0; i < n; i++) {
+    for (let r = 0; r < 3; r++) {
+      const br = b[3 * i + r] - mb[r];
+      for (let c = 0; c < 3; c++) cov[3 * r + c] += (br * (a[3 * i + c] - ma[c])) / n;
+      va += (a[3 * i + r] - ma[r]) ** 2 / n;
+    }
+  }
+  // Rotation by polar decomposition of cov (Newton iterations R ← (R + R⁻ᵀ)/2), reflection-free.
+  let R = Array.from(cov);
+  for (let it = 0; it < 100; it++) {
+    const inv = invert3(R);
+    const next = R.map((v, i) => 0.5 * (v + inv[3 * (i % 3) + Math.floor(i / 3)]));
+    const change = next.reduce((s, v, i) => s + Math.abs(v - R[i]), 0);
+    R = next;
+    if (change < 1e-14) break;
+  }
+  // Scale s = tr(Rᵀ cov) / var(a).
+  let tr = 0;
+  for (let i = 0; i < 9; i++) tr += R[i] * cov[i];
+  const s = tr / va;
+  let e = 0;
+  for (let i = 0; i < n; i++) {
+    const x = [0, 1, 2].map((c) => a[3 * i + c] - ma[c]);
+    let d2 = 0;
+    for (let r = 0; r < 3; r++) {
+      const y = s * (R[3 * r] * x[0] + R[3 * r + 1] * x[1] + R[3 * r + 2] * x[2]) + mb[r];
+      d2 += (y - b[3 * i + r]) ** 2;
+    }
+    e += Math.sqrt(d2) / n;
+  }
+  return e;
+}
+
+function invert3(m: number[]): number[] {
+  const [a, b, c, d, e, f, g, h, i] = m;
+  const A = e * i - f * h;
+  const B = -(d * i - f * g);
+  const C = d * h - e * g;
+  const det = a * A + b * B + c * C;
+  return [A, -(b * i - c * h), b * f - c * e, B, a * i - c * g, -(a * f - c * d), C, -(a * h - b * g), a * e - b * d].map(
+    (v) => v / det,
+  );
+}
+
+/** The errors of `fitted` (with its projected keypoints `projected` `[33,2]`) against `body`. */
+export function errorsOf(model: BodyKeypointModel, body: SyntheticBody, fitted: BodyState, projected: ArrayLike<number>): FitErrors {
+  let [vis, nVis, drop] = [0, 0, 0];
+  for (let k = 0; k < model.count; k++) {
+    const d = Math.hypot(projected[2 * k] - body.clean[2 * k], projected[2 * k + 1] - body.clean[2 * k + 1]);
+    if (body.dropped.includes(k)) drop += d / body.dropped.length;
+    else (vis += d), nVis++;
+  }
+  const jf = jointsOf(model, fitted);
+  const jt = jointsOf(model, body.truth);
+  let mpjpe = 0;
+  const n = jf.length / 3;
+  for (let i = 0; i < n; i++) {
+    let d2 = 0;
+    for (let c = 0; c < 3; c++) d2 += (jf[3 * i + c] - jf[c] - (jt[3 * i + c] - jt[c])) ** 2;
+    mpjpe += Math.sqrt(d2) / n;
+  }
+  const rf = restBody(model, fitted);
+  const rt = restBody(model, body.truth);
+  let [ss, ls] = [0, 0];
+  for (let a = 0; a < 16; a++) ss += (rf.attributes[a] - rt.attributes[a]) ** 2 / 16;
+  for (let a = 16; a < rf.attributes.length; a++) ls += (rf.attributes[a] - rt.attributes[a]) ** 2 / (rf.attributes.length - 16);
+  return {
+    reprojectionPx: vis / nVis,
+    droppedPx: drop,
+    paMpjpe: 1000 * procrustesError(jf, jt),
+    mpjpe: 1000 * mpjpe,
+    statureMm: 1000 * Math.abs(rf.stature - rt.stature),
+    scaleRms: Math.sqrt(ss),
+    lengthRmsMm: 1000 * Math.sqrt(ls),
+  };
+}
