@@ -31,7 +31,7 @@ export interface Stage1Weights {
 
 /** Default weights, chosen on the synthetic set (docs/fitting.md). */
 export const DEFAULT_STAGE1_WEIGHTS: Readonly<Stage1Weights> = Object.freeze({
-  keypointNoise: 0.01,
+  keypointNoise: 0.005,
   robustScale: 0.1,
   depthNoise: 0.1,
   latent: 1,

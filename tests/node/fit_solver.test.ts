@@ -1,0 +1,91 @@
+/**
+ * Stage 1 of the fitter on synthetic ground truth (`fitSynthetic.ts`: β^k and z from their priors, a
+ * known camera, σ = 2 px noise, three dropped keypoints), its cancellation and its bad-input errors.
+ * The fits are deterministic (seeded data, wasm and float64 arithmetic), so the bounds sit ~1.5x
+ * above the measured means: 10x would not notice a solver that got twice as bad.
+ */
+import { beforeAll, describe, expect, it } from 'vitest';
+import { BodyKeypointModel, type BodyState } from '../../src/fit/solve/BodyKeypointModel';
+import { type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
+import { eulerToMatrix } from '../../src/fit/solve/rotation';
+import { Kinematics } from '../../src/kinematics/Kinematics';
+import { type FitErrors, errorsOf, makeBody } from './fitSynthetic';
+import { loadDefaultModel } from './kinematicsModel';
+
+/** The fitted state back from a result (root rotation from its Euler angles). */
+function stateOf(r: BodyFitResult): BodyState {
+  const rot = r.parameters.pose.rotations;
+  return {
+    rootRotation: eulerToMatrix(rot[0], rot[1], rot[2]),
+    translation: Float64Array.from(r.parameters.pose.translation),
+    skeleton: Float64Array.from(r.parameters.skeleton.coefficients),
+    latent: Float64Array.from(r.latent),
+  };
+}
+
+describe('fitBody (stage 1) on synthetic bodies', () => {
+  let model: BodyKeypointModel;
+  beforeAll(async () => {
+    model = BodyKeypointModel.create(await Kinematics.load(), await loadDefaultModel());
+  });
+
+  it(
+    'fits 5 bodies: means 2D 2.7 px, PA-MPJPE 18.5 mm, MPJPE 26.8 mm, stature 51 mm, bone lengths 5.5 mm RMS, part scales 0.014 log2 RMS (measured)',
+    async () => {
+      const all: FitErrors[] = [];
+      for (const seed of [1, 2, 3, 4, 5]) {
+        const body = makeBody(model, seed);
+        const r = await fitBody(model, body.input);
+        const e = errorsOf(model, body, stateOf(r), r.projected);
+        all.push(e);
+        console.log(`seed ${seed}: ${JSON.stringify(e, (_, v) => (typeof v === 'number' ? Number(v.toFixed(2)) : v))}`);
+        expect(r.energies.map((s) => s.stage)).toEqual(['initialise', 'body']);
+        expect(r.energies[1].final).toBeLessThan(r.energies[1].initial);
+      }
+      const mean = (k: keyof FitErrors) => all.reduce((s, e) => s + e[k], 0) / all.length;
+      console.log(`means: ${(['reprojectionPx', 'droppedPx', 'paMpjpe', 'mpjpe', 'statureMm', 'scaleRms', 'lengthRmsMm'] as const).map((k) => `${k} ${mean(k).toFixed(3)}`).join(', ')}`);
+      expect(mean('reprojectionPx')).toBeLessThan(4.1);
+      expect(mean('paMpjpe')).toBeLessThan(28);
+      expect(mean('mpjpe')).toBeLessThan(40);
+      expect(mean('statureMm')).toBeLessThan(77);
+      expect(mean('lengthRmsMm')).toBeLessThan(8.2);
+      expect(mean('scaleRms')).toBeLessThan(0.021);
+    },
+    120_000,
+  );
+
+  it('stops within one iteration of a cancel, rejecting with the signal\'s reason', async () => {
+    const body = makeBody(model, 1);
+    const controller = new AbortController();
+    let after = 0;
+    const run = fitBody(model, body.input, {
+      signal: controller.signal,
+      onProgress: (p) => {
+        if (controller.signal.aborted) after++;
+        if (p.stage === 'body' && p.iteration === 2) controller.abort(new Error('user cancelled'));
+      },
+    });
+    await expect(run).rejects.toThrow('user cancelled');
+    expect(after).toBe(0);
+    const early = new AbortController();
+    early.abort(new Error('cancelled before the start'));
+    await expect(fitBody(model, body.input, { signal: early.signal })).rejects.toThrow('cancelled before the start');
+  });
+
+  it('rejects bad input with a clear error', async () => {
+    const body = makeBody(model, 2);
+    const fit = (change: Partial<typeof body.input>) => fitBody(model, { ...body.input, ...change });
+    const nan = Float64Array.from(body.input.keypoints);
+    nan[7] = Number.NaN;
+    await expect(fit({ keypoints: nan })).rejects.toThrow('keypoints[7] is NaN, not a finite number');
+    await expect(fit({ keypoints: body.input.keypoints.slice(0, 64) })).rejects.toThrow('keypoints has 64 values, expected 66');
+    await expect(fit({ visibility: new Float64Array(32) })).rejects.toThrow('visibility has 32 values, expected 33');
+    await expect(fit({ depth: new Float64Array(30) })).rejects.toThrow('depth has 30 values, expected 33');
+    await expect(fit({ visibility: new Float64Array(33).fill(0.1) })).rejects.toThrow('no keypoint is visible');
+    const noHip = Float64Array.from(body.input.visibility);
+    noHip[23] = 0;
+    await expect(fit({ visibility: noHip })).rejects.toThrow('no visible leftHip');
+    await expect(fit({ imageWidth: 0 })).rejects.toThrow('image width must be a positive number');
+    await expect(fit({ focalLength35mm: -5 })).rejects.toThrow('FocalLengthIn35mmFilm must be a positive number');
+  });
+});
