@@ -78,7 +78,7 @@ describe('fitBody (stage 1) on synthetic bodies', () => {
     const nan = Float64Array.from(body.input.keypoints);
     nan[7] = Number.NaN;
     await expect(fit({ keypoints: nan })).rejects.toThrow('keypoints[7] is NaN, not a finite number');
-    await expect(fit({ keypoints: body.input.keypoints.slice(0, 64) })).rejects.toThrow('keypoints has 64 values, expected 66');
+    await expect(fit({ keypoints: Array.from(body.input.keypoints).slice(0, 64) })).rejects.toThrow('keypoints has 64 values, expected 66');
     await expect(fit({ visibility: new Float64Array(32) })).rejects.toThrow('visibility has 32 values, expected 33');
     await expect(fit({ depth: new Float64Array(30) })).rejects.toThrow('depth has 30 values, expected 33');
     await expect(fit({ visibility: new Float64Array(33).fill(0.1) })).rejects.toThrow('no keypoint is visible');

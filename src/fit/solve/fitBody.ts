@@ -70,10 +70,26 @@ export interface StageEnergy {
   milliseconds: number;
 }
 
+/**
+ * Fitted parameters in {@link BodyParams} form: `surface` and `expression` empty (zero), skeleton
+ * `coefficients` `[K]` β^k and `attributeOffsets` `[A]` zeros, pose `rotations` `[J,3]` XYZ Euler
+ * radians, `translation` `[3]` metres.
+ */
+export interface FittedParameters extends BodyParams {
+  /** `[0]` the surface stays at its mean. */
+  surface: number[];
+  /** `[0]` no expression. */
+  expression: number[];
+  /** β^k and zero offsets. */
+  skeleton: { coefficients: number[]; attributeOffsets: number[] };
+  /** Angles and translation. */
+  pose: { rotations: number[]; translation: number[] };
+}
+
 /** What {@link fitBody} returns. */
 export interface BodyFitResult {
   /** The fitted parameters as `BodyParameters.setParams` takes them (surface and expression at zero). */
-  parameters: Required<Pick<BodyParams, 'skeleton' | 'pose'>> & { surface: number[]; expression: number[] };
+  parameters: FittedParameters;
   /** `[L]` the pose prior's latent z. */
   latent: number[];
   /** The camera. */

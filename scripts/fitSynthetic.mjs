@@ -1,0 +1,15 @@
+// The fitter's synthetic evaluation (docs/fitting.md): fits N synthetic bodies (default 20, seeds from
+// 100: held out from the tests' 1-5) with and without the depth term and prints the error tables.
+//   node scripts/fitSynthetic.mjs [bodies] [first seed]
+// Loads the TypeScript through vite's SSR module loader, as vitest does.
+import { createServer } from 'vite';
+
+const count = Number(process.argv[2] ?? 20);
+const first = Number(process.argv[3] ?? 100);
+const server = await createServer({ server: { middlewareMode: true, hmr: false }, appType: 'custom', logLevel: 'error' });
+try {
+  const { runSyntheticSet } = await server.ssrLoadModule('/tests/node/fitSyntheticSet.ts');
+  await runSyntheticSet(count, first, (line) => console.log(line));
+} finally {
+  await server.close();
+}

@@ -1,0 +1,77 @@
+import type { Kinematics } from '../../kinematics/Kinematics';
+import type { AtlasModel } from '../../model/AtlasModel';
+import { BodyKeypointModel } from './BodyKeypointModel';
+import { type BodyFitInput, type BodyFitOptions, type BodyFitResult, type FitProgress, fitBody } from './fitBody';
+
+/** What a page posts to the fit worker. */
+export type FitWorkerRequest =
+  | { type: 'init'; modelUrl: string }
+  | { type: 'fit'; id: number; input: BodyFitInput; options?: Pick<BodyFitOptions, 'weights' | 'minVisibility' | 'maxIterations'> }
+  | { type: 'cancel'; id: number };
+
+/** What the fit worker posts back. */
+export type FitWorkerReply =
+  | { type: 'ready' }
+  | { type: 'progress'; id: number; progress: FitProgress }
+  | { type: 'result'; id: number; result: BodyFitResult }
+  | { type: 'error'; id: number | null; message: string; cancelled: boolean };
+
+/** Loads the kinematics module and a model (with its graphs) from a URL. */
+export type FitModelLoader = (modelUrl: string) => Promise<{ kinematics: Kinematics; model: AtlasModel }>;
+
+/**
+ * The fit worker's message handling, apart from the Worker global so that Node tests drive it: `init`
+ * loads the model once, `fit` runs {@link fitBody} (yielding to the event loop before every
+ * iteration, so that a `cancel` for its id arrives and aborts it within one iteration), every fit
+ * answers with `result` or `error`.
+ */
+export class FitWorkerHost {
+  private model: BodyKeypointModel | null = null;
+  private readonly running = new Map<number, AbortController>();
+
+  /**
+   * @param post sends a reply to the page
+   * @param load how `init` loads the model
+   */
+  constructor(
+    private readonly post: (reply: FitWorkerReply) => void,
+    private readonly load: FitModelLoader,
+  ) {}
+
+  /** Handles one request; resolves when it is answered. */
+  async handle(request: FitWorkerRequest): Promise<void> {
+    if (request.type === 'cancel') {
+      this.running.get(request.id)?.abort(new Error(`fit ${request.id} cancelled`));
+      return;
+    }
+    if (request.type === 'init') {
+      try {
+        const { kinematics, model } = await this.load(request.modelUrl);
+        this.model?.dispose();
+        this.model = BodyKeypointModel.create(kinematics, model);
+        this.post({ type: 'ready' });
+      } catch (e) {
+        this.post({ type: 'error', id: null, message: e instanceof Error ? e.message : String(e), cancelled: false });
+      }
+      return;
+    }
+    const { id } = request;
+    const controller = new AbortController();
+    this.running.set(id, controller);
+    try {
+      if (!this.model) throw new Error('fit worker: send init with the model URL before fit');
+      const result = await fitBody(this.model, request.input, {
+        ...request.options,
+        signal: controller.signal,
+        onProgress: (progress) => this.post({ type: 'progress', id, progress }),
+        yieldControl: () => new Promise((resolve) => setTimeout(resolve, 0)),
+      });
+      this.post({ type: 'result', id, result });
+    } catch (e) {
+      const message = e instanceof Error ? e.message : String(e);
+      this.post({ type: 'error', id, message, cancelled: controller.signal.aborted });
+    } finally {
+      this.running.delete(id);
+    }
+  }
+}

@@ -1,0 +1,59 @@
+/**
+ * The synthetic evaluation set of docs/fitting.md, run by `node scripts/fitSynthetic.mjs [bodies]
+ * [first seed]`: fits each body with and without the depth term and prints per-body errors, the means
+ * and the stage timings.
+ */
+import { readFile } from 'node:fs/promises';
+import { BodyKeypointModel, type BodyState } from '../../src/fit/solve/BodyKeypointModel';
+import { type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
+import { eulerToMatrix } from '../../src/fit/solve/rotation';
+import { Kinematics } from '../../src/kinematics/Kinematics';
+import { loadModel } from '../../src/model/loadModel';
+import { type FitErrors, errorsOf, makeBody } from './fitSynthetic';
+
+const COLUMNS: (keyof FitErrors)[] = ['reprojectionPx', 'droppedPx', 'paMpjpe', 'mpjpe', 'statureMm', 'scaleRms', 'lengthRmsMm'];
+
+function stateOf(r: BodyFitResult): BodyState {
+  const rot = r.parameters.pose.rotations;
+  return {
+    rootRotation: eulerToMatrix(rot[0], rot[1], rot[2]),
+    translation: Float64Array.from(r.parameters.pose.translation),
+    skeleton: Float64Array.from(r.parameters.skeleton.coefficients),
+    latent: Float64Array.from(r.latent),
+  };
+}
+
+/** Fits `count` bodies from seed `first` on, prints a Markdown table per configuration. */
+export async function runSyntheticSet(count: number, first: number, print: (line: string) => void): Promise<void> {
+  const url = new URL('../../public/models/default/model.json', import.meta.url);
+  const atlas = await loadModel(url, {
+    read: async (u) => {
+      const b = await readFile(u);
+      return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
+    },
+  });
+  const model = BodyKeypointModel.create(await Kinematics.load(), atlas);
+  for (const withDepth of [true, false]) {
+    print(`\n${withDepth ? 'E_kps2d + E_depth + priors' : 'E_kps2d + priors (no depth)'}, ${count} bodies, seeds ${first}..${first + count - 1}\n`);
+    print(`| seed | ${COLUMNS.join(' | ')} | initialise ms | body ms | iterations |`);
+    print(`|${' --- |'.repeat(COLUMNS.length + 4)}`);
+    const sums: Record<string, number> = {};
+    for (let seed = first; seed < first + count; seed++) {
+      const body = makeBody(model, seed);
+      const r = await fitBody(model, { ...body.input, depth: withDepth ? body.input.depth : undefined });
+      const e = errorsOf(model, body, stateOf(r), r.projected);
+      const cells = [
+        ...COLUMNS.map((k) => e[k]),
+        r.energies[0].milliseconds,
+        r.energies[1].milliseconds,
+        r.energies[1].iterations,
+      ];
+      cells.forEach((v, i) => {
+        sums[i] = (sums[i] ?? 0) + v / count;
+      });
+      print(`| ${seed} | ${cells.map((v) => v.toFixed(v < 1 ? 3 : 1)).join(' | ')} |`);
+    }
+    print(`| mean | ${Object.values(sums).map((v) => v.toFixed(v < 1 ? 3 : 1)).join(' | ')} |`);
+  }
+  model.dispose();
+}
