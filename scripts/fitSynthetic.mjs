@@ -6,7 +6,11 @@ import { createServer } from 'vite';
 
 const count = Number(process.argv[2] ?? 20);
 const first = Number(process.argv[3] ?? 100);
-const server = await createServer({ server: { middlewareMode: true, hmr: false }, appType: 'custom', logLevel: 'error' });
+const server = await createServer({
+  server: { middlewareMode: true, hmr: false },
+  appType: 'custom',
+  logLevel: 'error',
+});
 try {
   const { runSyntheticSet } = await server.ssrLoadModule('/tests/node/fitSyntheticSet.ts');
   await runSyntheticSet(count, first, (line) => console.log(line));

@@ -51,7 +51,11 @@ const TORSO = [11, 12, 23, 24];
  * 35 mm-equivalent focal length in [26, 50] mm, the body filling ~75 % of its height; 2 px noise; three
  * dropped keypoints (visibility 0), depths = camera depth × 0.7 − 2.1 m + N(0, 2 cm).
  */
-export function makeBody(model: BodyKeypointModel, seed: number, options: { noisePx?: number; drop?: number } = {}): SyntheticBody {
+export function makeBody(
+  model: BodyKeypointModel,
+  seed: number,
+  options: { noisePx?: number; drop?: number } = {},
+): SyntheticBody {
   const u = random(seed);
   const n = normal(u);
   const truth = model.createState();
@@ -151,7 +155,12 @@ export function procrustesError(a: Float64Array, b: Float64Array): number {
   const n = a.length / 3;
   const ma = [0, 0, 0];
   const mb = [0, 0, 0];
-  for (let i = 0; i < n; i++) for (let c = 0; c < 3; c++) (ma[c] += a[3 * i + c] / n), (mb[c] += b[3 * i + c] / n);
+  for (let i = 0; i < n; i++) {
+    for (let c = 0; c < 3; c++) {
+      ma[c] += a[3 * i + c] / n;
+      mb[c] += b[3 * i + c] / n;
+    }
+  }
   const cov = new Float64Array(9);
   let va = 0;
   for (let i = 0; i < n; i++) {
@@ -193,18 +202,34 @@ function invert3(m: number[]): number[] {
   const B = -(d * i - f * g);
   const C = d * h - e * g;
   const det = a * A + b * B + c * C;
-  return [A, -(b * i - c * h), b * f - c * e, B, a * i - c * g, -(a * f - c * d), C, -(a * h - b * g), a * e - b * d].map(
-    (v) => v / det,
-  );
+  return [
+    A,
+    -(b * i - c * h),
+    b * f - c * e,
+    B,
+    a * i - c * g,
+    -(a * f - c * d),
+    C,
+    -(a * h - b * g),
+    a * e - b * d,
+  ].map((v) => v / det);
 }
 
 /** The errors of `fitted` (with its projected keypoints `projected` `[33,2]`) against `body`. */
-export function errorsOf(model: BodyKeypointModel, body: SyntheticBody, fitted: BodyState, projected: ArrayLike<number>): FitErrors {
+export function errorsOf(
+  model: BodyKeypointModel,
+  body: SyntheticBody,
+  fitted: BodyState,
+  projected: ArrayLike<number>,
+): FitErrors {
   let [vis, nVis, drop] = [0, 0, 0];
   for (let k = 0; k < model.count; k++) {
     const d = Math.hypot(projected[2 * k] - body.clean[2 * k], projected[2 * k + 1] - body.clean[2 * k + 1]);
     if (body.dropped.includes(k)) drop += d / body.dropped.length;
-    else (vis += d), nVis++;
+    else {
+      vis += d;
+      nVis++;
+    }
   }
   const jf = jointsOf(model, fitted);
   const jt = jointsOf(model, body.truth);
@@ -219,7 +244,8 @@ export function errorsOf(model: BodyKeypointModel, body: SyntheticBody, fitted: 
   const rt = restBody(model, body.truth);
   let [ss, ls] = [0, 0];
   for (let a = 0; a < 16; a++) ss += (rf.attributes[a] - rt.attributes[a]) ** 2 / 16;
-  for (let a = 16; a < rf.attributes.length; a++) ls += (rf.attributes[a] - rt.attributes[a]) ** 2 / (rf.attributes.length - 16);
+  for (let a = 16; a < rf.attributes.length; a++)
+    ls += (rf.attributes[a] - rt.attributes[a]) ** 2 / (rf.attributes.length - 16);
   return {
     reprojectionPx: vis / nVis,
     droppedPx: drop,

@@ -9,9 +9,17 @@ import { type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
 import { eulerToMatrix } from '../../src/fit/solve/rotation';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import { loadModel } from '../../src/model/loadModel';
-import { type FitErrors, errorsOf, makeBody } from './fitSynthetic';
+import { errorsOf, type FitErrors, makeBody } from './fitSynthetic';
 
-const COLUMNS: (keyof FitErrors)[] = ['reprojectionPx', 'droppedPx', 'paMpjpe', 'mpjpe', 'statureMm', 'scaleRms', 'lengthRmsMm'];
+const COLUMNS: (keyof FitErrors)[] = [
+  'reprojectionPx',
+  'droppedPx',
+  'paMpjpe',
+  'mpjpe',
+  'statureMm',
+  'scaleRms',
+  'lengthRmsMm',
+];
 
 function stateOf(r: BodyFitResult): BodyState {
   const rot = r.parameters.pose.rotations;
@@ -22,6 +30,9 @@ function stateOf(r: BodyFitResult): BodyState {
     latent: Float64Array.from(r.latent),
   };
 }
+
+/** Cells: the part scales' log2 RMS with 3 decimals, the rest with 1. */
+const format = (v: number, i: number) => v.toFixed(COLUMNS[i] === 'scaleRms' ? 3 : 1);
 
 /** Fits `count` bodies from seed `first` on, prints a Markdown table per configuration. */
 export async function runSyntheticSet(count: number, first: number, print: (line: string) => void): Promise<void> {
@@ -34,7 +45,9 @@ export async function runSyntheticSet(count: number, first: number, print: (line
   });
   const model = BodyKeypointModel.create(await Kinematics.load(), atlas);
   for (const withDepth of [true, false]) {
-    print(`\n${withDepth ? 'E_kps2d + E_depth + priors' : 'E_kps2d + priors (no depth)'}, ${count} bodies, seeds ${first}..${first + count - 1}\n`);
+    print(
+      `\n${withDepth ? 'E_kps2d + E_depth + priors' : 'E_kps2d + priors (no depth)'}, ${count} bodies, seeds ${first}..${first + count - 1}\n`,
+    );
     print(`| seed | ${COLUMNS.join(' | ')} | initialise ms | body ms | iterations |`);
     print(`|${' --- |'.repeat(COLUMNS.length + 4)}`);
     const sums: Record<string, number> = {};
@@ -51,9 +64,9 @@ export async function runSyntheticSet(count: number, first: number, print: (line
       cells.forEach((v, i) => {
         sums[i] = (sums[i] ?? 0) + v / count;
       });
-      print(`| ${seed} | ${cells.map((v) => v.toFixed(v < 1 ? 3 : 1)).join(' | ')} |`);
+      print(`| ${seed} | ${cells.map(format).join(' | ')} |`);
     }
-    print(`| mean | ${Object.values(sums).map((v) => v.toFixed(v < 1 ? 3 : 1)).join(' | ')} |`);
+    print(`| mean | ${Object.values(sums).map(format).join(' | ')} |`);
   }
   model.dispose();
 }

@@ -58,7 +58,9 @@ describe('PoseDecoder (the VAE decoder in TypeScript)', () => {
         for (let i = 0; i < 9; i++) worstEuler = Math.max(worstEuler, Math.abs(m[i] - want[9 * j + i]));
       }
     }
-    console.log(`decoder vs onnxruntime: rotations ${worst.toExponential(2)}, via Euler ${worstEuler.toExponential(2)}`);
+    console.log(
+      `decoder vs onnxruntime: rotations ${worst.toExponential(2)}, via Euler ${worstEuler.toExponential(2)}`,
+    );
     expect(worst).toBeLessThan(3e-6);
     expect(worstEuler).toBeLessThan(3e-6);
   });
@@ -82,7 +84,8 @@ describe('PoseDecoder (the VAE decoder in TypeScript)', () => {
         decoder.decode(zp, plus);
         zp[k] -= 2 * h;
         decoder.decode(zp, minus);
-        for (let r = 0; r < 3 * B; r++) worst = Math.max(worst, Math.abs((plus[r] - minus[r]) / (2 * h) - jac[r * L + k]));
+        for (let r = 0; r < 3 * B; r++)
+          worst = Math.max(worst, Math.abs((plus[r] - minus[r]) / (2 * h) - jac[r * L + k]));
       }
     }
     console.log(`decoder Jacobian vs central differences: ${worst.toExponential(2)}`);

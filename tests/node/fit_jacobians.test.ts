@@ -17,9 +17,9 @@ describe('stage 1 Jacobians against central differences', () => {
   let model: BodyKeypointModel;
   let state: BodyState;
   let problem: KeypointFitProblem;
-  const P = () => model.layout.count;
+  const params = () => model.layout.count;
   const unit = (p: number, h: number) => {
-    const d = new Float64Array(P());
+    const d = new Float64Array(params());
     d[p] = h;
     return d;
   };
@@ -34,9 +34,15 @@ describe('stage 1 Jacobians against central differences', () => {
       skeleton: body.truth.skeleton.map((v) => v + 0.3 * n()),
       translation: body.truth.translation.map((v) => v + 0.05 * n()),
     };
-    problem = new KeypointFitProblem(model, body.camera, observationsOf(body.input, model.count), DEFAULT_STAGE1_WEIGHTS, {
-      correctives: false,
-    });
+    problem = new KeypointFitProblem(
+      model,
+      body.camera,
+      observationsOf(body.input, model.count),
+      DEFAULT_STAGE1_WEIGHTS,
+      {
+        correctives: false,
+      },
+    );
   });
 
   it('projects with a Jacobian within 1e-6 px/m of central differences (measured 5.9e-8, f64)', () => {
@@ -67,19 +73,19 @@ describe('stage 1 Jacobians against central differences', () => {
   it('differentiates the keypoints in (ω, τ, β^k, z) within 3e-4 m of central differences (measured 3.1e-5, f32 crate, step 4e-3)', () => {
     const N = model.count;
     const q = new Float64Array(3 * N);
-    const jac = new Float64Array(3 * N * P());
+    const jac = new Float64Array(3 * N * params());
     model.evaluate(state, q, jac);
     const h = 4e-3;
     let worst = 0;
     const worstBy: Record<string, number> = {};
     const block = (p: number) =>
       p < 3 ? 'rotation' : p < 6 ? 'translation' : p < model.layout.latent ? 'skeleton' : 'latent';
-    for (let p = 0; p < P(); p++) {
+    for (let p = 0; p < params(); p++) {
       const [qa, qb] = [new Float64Array(3 * N), new Float64Array(3 * N)];
       model.evaluate(problem.retract(state, unit(p, h)), qa);
       model.evaluate(problem.retract(state, unit(p, -h)), qb);
       for (let r = 0; r < 3 * N; r++) {
-        const e = Math.abs((qa[r] - qb[r]) / (2 * h) - jac[r * P() + p]);
+        const e = Math.abs((qa[r] - qb[r]) / (2 * h) - jac[r * params() + p]);
         worst = Math.max(worst, e);
         worstBy[block(p)] = Math.max(worstBy[block(p)] ?? 0, e);
       }
@@ -95,11 +101,11 @@ describe('stage 1 Jacobians against central differences', () => {
     const h = 4e-3;
     let worst = 0;
     let largest = 0;
-    for (let p = 0; p < P(); p += 2) {
+    for (let p = 0; p < params(); p += 2) {
       const a = problem.linearise(problem.retract(state, unit(p, h))).residuals;
       const b = problem.linearise(problem.retract(state, unit(p, -h))).residuals;
       for (let r = rows[0]; r < rows[1]; r++) {
-        const j = lin.jacobian[r * P() + p];
+        const j = lin.jacobian[r * params() + p];
         largest = Math.max(largest, Math.abs(j));
         worst = Math.max(worst, Math.abs((a[r] - b[r]) / (2 * h) - j));
       }
@@ -121,8 +127,9 @@ describe('stage 1 Jacobians against central differences', () => {
   it('has an IRLS gradient 2·J̃ᵀr̃ of the Geman–McClure term within 1e-3 of directional central differences of E, relative to ‖∇E‖ (measured 9.1e-5)', () => {
     const lin = problem.linearise(state);
     const N = model.count;
-    const g = new Float64Array(P());
-    for (let p = 0; p < P(); p++) for (let r = 0; r < 2 * N; r++) g[p] += 2 * lin.jacobian[r * P() + p] * lin.residuals[r];
+    const g = new Float64Array(params());
+    for (let p = 0; p < params(); p++)
+      for (let r = 0; r < 2 * N; r++) g[p] += 2 * lin.jacobian[r * params() + p] * lin.residuals[r];
     // Directional derivatives along the gradient and along random directions (a whole-vector step
     // keeps the f32 rounding of the keypoints small against the change of E).
     const n = normal(random(9));

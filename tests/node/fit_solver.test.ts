@@ -9,7 +9,7 @@ import { BodyKeypointModel, type BodyState } from '../../src/fit/solve/BodyKeypo
 import { type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
 import { eulerToMatrix } from '../../src/fit/solve/rotation';
 import { Kinematics } from '../../src/kinematics/Kinematics';
-import { type FitErrors, errorsOf, makeBody } from './fitSynthetic';
+import { errorsOf, type FitErrors, makeBody } from './fitSynthetic';
 import { loadDefaultModel } from './kinematicsModel';
 
 /** The fitted state back from a result (root rotation from its Euler angles). */
@@ -29,32 +29,30 @@ describe('fitBody (stage 1) on synthetic bodies', () => {
     model = BodyKeypointModel.create(await Kinematics.load(), await loadDefaultModel());
   });
 
-  it(
-    'fits 5 bodies: means 2D 2.7 px, PA-MPJPE 18.5 mm, MPJPE 26.8 mm, stature 51 mm, bone lengths 5.5 mm RMS, part scales 0.014 log2 RMS (measured)',
-    async () => {
-      const all: FitErrors[] = [];
-      for (const seed of [1, 2, 3, 4, 5]) {
-        const body = makeBody(model, seed);
-        const r = await fitBody(model, body.input);
-        const e = errorsOf(model, body, stateOf(r), r.projected);
-        all.push(e);
-        console.log(`seed ${seed}: ${JSON.stringify(e, (_, v) => (typeof v === 'number' ? Number(v.toFixed(2)) : v))}`);
-        expect(r.energies.map((s) => s.stage)).toEqual(['initialise', 'body']);
-        expect(r.energies[1].final).toBeLessThan(r.energies[1].initial);
-      }
-      const mean = (k: keyof FitErrors) => all.reduce((s, e) => s + e[k], 0) / all.length;
-      console.log(`means: ${(['reprojectionPx', 'droppedPx', 'paMpjpe', 'mpjpe', 'statureMm', 'scaleRms', 'lengthRmsMm'] as const).map((k) => `${k} ${mean(k).toFixed(3)}`).join(', ')}`);
-      expect(mean('reprojectionPx')).toBeLessThan(4.1);
-      expect(mean('paMpjpe')).toBeLessThan(28);
-      expect(mean('mpjpe')).toBeLessThan(40);
-      expect(mean('statureMm')).toBeLessThan(77);
-      expect(mean('lengthRmsMm')).toBeLessThan(8.2);
-      expect(mean('scaleRms')).toBeLessThan(0.021);
-    },
-    120_000,
-  );
+  it('fits 5 bodies: means 2D 2.7 px, PA-MPJPE 18.5 mm, MPJPE 26.8 mm, stature 51 mm, bone lengths 5.5 mm RMS, part scales 0.014 log2 RMS (measured)', async () => {
+    const all: FitErrors[] = [];
+    for (const seed of [1, 2, 3, 4, 5]) {
+      const body = makeBody(model, seed);
+      const r = await fitBody(model, body.input);
+      const e = errorsOf(model, body, stateOf(r), r.projected);
+      all.push(e);
+      console.log(`seed ${seed}: ${JSON.stringify(e, (_, v) => (typeof v === 'number' ? Number(v.toFixed(2)) : v))}`);
+      expect(r.energies.map((s) => s.stage)).toEqual(['initialise', 'body']);
+      expect(r.energies[1].final).toBeLessThan(r.energies[1].initial);
+    }
+    const mean = (k: keyof FitErrors) => all.reduce((s, e) => s + e[k], 0) / all.length;
+    console.log(
+      `means: ${(['reprojectionPx', 'droppedPx', 'paMpjpe', 'mpjpe', 'statureMm', 'scaleRms', 'lengthRmsMm'] as const).map((k) => `${k} ${mean(k).toFixed(3)}`).join(', ')}`,
+    );
+    expect(mean('reprojectionPx')).toBeLessThan(4.1);
+    expect(mean('paMpjpe')).toBeLessThan(28);
+    expect(mean('mpjpe')).toBeLessThan(40);
+    expect(mean('statureMm')).toBeLessThan(77);
+    expect(mean('lengthRmsMm')).toBeLessThan(8.2);
+    expect(mean('scaleRms')).toBeLessThan(0.021);
+  }, 120_000);
 
-  it('stops within one iteration of a cancel, rejecting with the signal\'s reason', async () => {
+  it("stops within one iteration of a cancel, rejecting with the signal's reason", async () => {
     const body = makeBody(model, 1);
     const controller = new AbortController();
     let after = 0;
@@ -74,18 +72,20 @@ describe('fitBody (stage 1) on synthetic bodies', () => {
 
   it('rejects bad input with a clear error', async () => {
     const body = makeBody(model, 2);
-    const fit = (change: Partial<typeof body.input>) => fitBody(model, { ...body.input, ...change });
+    const run = (change: Partial<typeof body.input>) => fitBody(model, { ...body.input, ...change });
     const nan = Float64Array.from(body.input.keypoints);
     nan[7] = Number.NaN;
-    await expect(fit({ keypoints: nan })).rejects.toThrow('keypoints[7] is NaN, not a finite number');
-    await expect(fit({ keypoints: Array.from(body.input.keypoints).slice(0, 64) })).rejects.toThrow('keypoints has 64 values, expected 66');
-    await expect(fit({ visibility: new Float64Array(32) })).rejects.toThrow('visibility has 32 values, expected 33');
-    await expect(fit({ depth: new Float64Array(30) })).rejects.toThrow('depth has 30 values, expected 33');
-    await expect(fit({ visibility: new Float64Array(33).fill(0.1) })).rejects.toThrow('no keypoint is visible');
+    await expect(run({ keypoints: nan })).rejects.toThrow('keypoints[7] is NaN, not a finite number');
+    await expect(run({ keypoints: Array.from(body.input.keypoints).slice(0, 64) })).rejects.toThrow(
+      'keypoints has 64 values, expected 66',
+    );
+    await expect(run({ visibility: new Float64Array(32) })).rejects.toThrow('visibility has 32 values, expected 33');
+    await expect(run({ depth: new Float64Array(30) })).rejects.toThrow('depth has 30 values, expected 33');
+    await expect(run({ visibility: new Float64Array(33).fill(0.1) })).rejects.toThrow('no keypoint is visible');
     const noHip = Float64Array.from(body.input.visibility);
     noHip[23] = 0;
-    await expect(fit({ visibility: noHip })).rejects.toThrow('no visible leftHip');
-    await expect(fit({ imageWidth: 0 })).rejects.toThrow('image width must be a positive number');
-    await expect(fit({ focalLength35mm: -5 })).rejects.toThrow('FocalLengthIn35mmFilm must be a positive number');
+    await expect(run({ visibility: noHip })).rejects.toThrow('no visible leftHip');
+    await expect(run({ imageWidth: 0 })).rejects.toThrow('image width must be a positive number');
+    await expect(run({ focalLength35mm: -5 })).rejects.toThrow('FocalLengthIn35mmFilm must be a positive number');
   });
 });

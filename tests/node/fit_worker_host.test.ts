@@ -1,7 +1,7 @@
 /** The fit worker's message protocol in Node: init, progress, result, a cancel message mid-fit, errors. */
 import { describe, expect, it } from 'vitest';
 import { BodyKeypointModel } from '../../src/fit/solve/BodyKeypointModel';
-import { type FitWorkerReply, FitWorkerHost } from '../../src/fit/solve/FitWorkerHost';
+import { FitWorkerHost, type FitWorkerReply } from '../../src/fit/solve/FitWorkerHost';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import { makeBody } from './fitSynthetic';
 import { loadDefaultModel } from './kinematicsModel';
@@ -16,7 +16,12 @@ describe('FitWorkerHost', () => {
       (reply) => {
         replies.push(reply);
         // Cancel fit 2 from "the page" at its third body iteration, as a message.
-        if (reply.type === 'progress' && reply.id === 2 && reply.progress.stage === 'body' && reply.progress.iteration === 3) {
+        if (
+          reply.type === 'progress' &&
+          reply.id === 2 &&
+          reply.progress.stage === 'body' &&
+          reply.progress.iteration === 3
+        ) {
           setTimeout(() => void host?.handle({ type: 'cancel', id: 2 }), 0);
         }
       },
@@ -36,7 +41,12 @@ describe('FitWorkerHost', () => {
     replies.length = 0;
     await host.handle({ type: 'fit', id: 2, input });
     const bodySteps = replies.filter((r) => r.type === 'progress' && r.progress.stage === 'body').length;
-    expect(replies[replies.length - 1]).toMatchObject({ type: 'error', id: 2, cancelled: true, message: 'fit 2 cancelled' });
+    expect(replies[replies.length - 1]).toMatchObject({
+      type: 'error',
+      id: 2,
+      cancelled: true,
+      message: 'fit 2 cancelled',
+    });
     // The cancel arrives during iteration 4's yield: no iteration after it reports.
     expect(bodySteps).toBe(3);
   });

@@ -1,6 +1,6 @@
+import { CpuEvaluator } from '../../kinematics/CpuEvaluator';
 import type { KeypointEvaluator } from '../../kinematics/KeypointEvaluator';
 import type { Kinematics } from '../../kinematics/Kinematics';
-import { CpuEvaluator } from '../../kinematics/CpuEvaluator';
 import type { AtlasModel } from '../../model/AtlasModel';
 import { toModelSource } from '../../model/toModelSource';
 import { PoseDecoder } from './PoseDecoder';
@@ -99,7 +99,9 @@ export class BodyKeypointModel {
     const out = new Float64Array(3 * J);
     out.set(matrixToEuler(state.rootRotation), 0);
     this.decoder.decode(state.latent, this.angles);
-    this.decoder.joints.forEach((j, b) => out.set(this.angles.subarray(3 * b, 3 * b + 3), 3 * j));
+    this.decoder.joints.forEach((j, b) => {
+      out.set(this.angles.subarray(3 * b, 3 * b + 3), 3 * j);
+    });
     return out;
   }
 
@@ -107,18 +109,27 @@ export class BodyKeypointModel {
    * Evaluates the keypoints at `state`.
    * @param positions out `[N,3]` world = camera-frame positions, metres
    * @param jacobian out (optional) `[N·3, P']` row-major ∂q/∂(δω, δτ, δβ^k, δz)
-   * @param options `rest: true` re-evaluates X̃ (pose correctives) for the vertex keypoints first
+   * @param options `rest: true` re-evaluates X̃ (pose correctives) for the vertex keypoints first;
+   *   `latent: false` leaves the z columns zero (cheaper, for fits that hold the pose)
    * @throws KinematicsError on non-finite parameters
    */
-  evaluate(state: BodyState, positions: Float64Array, jacobian?: Float64Array, options: { rest?: boolean } = {}): void {
+  evaluate(
+    state: BodyState,
+    positions: Float64Array,
+    jacobian?: Float64Array,
+    options: { rest?: boolean; latent?: boolean } = {},
+  ): void {
     const rig = this.evaluator.rig;
     const J = rig.jointCount;
     const K = rig.componentCount;
     const L = this.decoder.latentSize;
     const rotations = new Float64Array(3 * J);
     rotations.set(matrixToEuler(state.rootRotation), 0);
-    this.decoder.decode(state.latent, this.angles, jacobian ? this.dThetaDz : undefined);
-    this.decoder.joints.forEach((j, b) => rotations.set(this.angles.subarray(3 * b, 3 * b + 3), 3 * j));
+    const withLatent = jacobian !== undefined && options.latent !== false;
+    this.decoder.decode(state.latent, this.angles, withLatent ? this.dThetaDz : undefined);
+    this.decoder.joints.forEach((j, b) => {
+      rotations.set(this.angles.subarray(3 * b, 3 * b + 3), 3 * j);
+    });
     rig.rotations.set(rotations);
     rig.translation.set(state.translation);
     rig.skeletonCoefficients.set(state.skeleton);
@@ -154,6 +165,7 @@ export class BodyKeypointModel {
         for (let k = 0; k < 3; k++) jacobian[out + 3 + k] = crate[row + 3 * J + k];
         for (let k = 0; k < K; k++) jacobian[out + 6 + k] = crate[row + 3 * J + 3 + k];
         const lat = out + 6 + K;
+        if (!withLatent) continue;
         this.decoder.joints.forEach((j, b) => {
           for (let a = 0; a < 3; a++) {
             const col = crate[row + 3 * j + a];

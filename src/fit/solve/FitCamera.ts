@@ -62,7 +62,12 @@ export class FitCamera {
       throw new Error(`FitCamera: FocalLengthIn35mmFilm must be a positive number of mm, got ${focal35mm}`);
     }
     const f35 = focal35mm ?? DEFAULT_FOCAL_35MM;
-    return new FitCamera(width, height, (f35 / FILM_DIAGONAL_MM) * Math.hypot(width, height), focal35mm ? 'exif' : 'default');
+    return new FitCamera(
+      width,
+      height,
+      (f35 / FILM_DIAGONAL_MM) * Math.hypot(width, height),
+      focal35mm ? 'exif' : 'default',
+    );
   }
 
   /** Principal point u, pixels. */

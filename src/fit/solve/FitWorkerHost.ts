@@ -6,7 +6,12 @@ import { type BodyFitInput, type BodyFitOptions, type BodyFitResult, type FitPro
 /** What a page posts to the fit worker. */
 export type FitWorkerRequest =
   | { type: 'init'; modelUrl: string }
-  | { type: 'fit'; id: number; input: BodyFitInput; options?: Pick<BodyFitOptions, 'weights' | 'minVisibility' | 'maxIterations'> }
+  | {
+      type: 'fit';
+      id: number;
+      input: BodyFitInput;
+      options?: Pick<BodyFitOptions, 'weights' | 'minVisibility' | 'maxIterations'>;
+    }
   | { type: 'cancel'; id: number };
 
 /** What the fit worker posts back. */

@@ -61,14 +61,15 @@ export class KeypointFitProblem implements LeastSquaresProblem<BodyState> {
    * @param camera the camera
    * @param observations the detections (N = the model's keypoint count)
    * @param weights the energy's weights
-   * @param options `correctives`: re-evaluate the vertex keypoints' X̃ at every evaluation (default true)
+   * @param options `correctives`: re-evaluate the vertex keypoints' X̃ at every evaluation (default
+   *   true); `latent: false`: no z columns (a fit that holds the pose)
    */
   constructor(
     readonly model: BodyKeypointModel,
     readonly camera: FitCamera,
     readonly observations: KeypointObservations,
     readonly weights: Stage1Weights = DEFAULT_STAGE1_WEIGHTS,
-    readonly options: { correctives?: boolean } = {},
+    readonly options: { correctives?: boolean; latent?: boolean } = {},
   ) {
     this.n = model.count;
     this.parameterCount = model.layout.count;
@@ -101,9 +102,7 @@ export class KeypointFitProblem implements LeastSquaresProblem<BodyState> {
       for (let j = 0; j < N; j++) {
         if (c[j] === 0) continue;
         // H_ij = a_iᵀ (AᵀCA)⁻¹ a_j c_j with a = (d, 1).
-        const h = flat
-          ? c[j] / s0
-          : ((d[i] * (s0 * d[j] - s1) + (s2 - s1 * d[j])) / det) * c[j];
+        const h = flat ? c[j] / s0 : ((d[i] * (s0 * d[j] - s1) + (s2 - s1 * d[j])) / det) * c[j];
         p[i * N + j] = (i === j ? 1 : 0) - h;
       }
     }
@@ -112,7 +111,12 @@ export class KeypointFitProblem implements LeastSquaresProblem<BodyState> {
 
   /** Residual count m. */
   get residualCount(): number {
-    return 2 * this.n + (this.depthProjector ? this.n : 0) + this.model.decoder.latentSize + this.model.evaluator.rig.componentCount;
+    return (
+      2 * this.n +
+      (this.depthProjector ? this.n : 0) +
+      this.model.decoder.latentSize +
+      this.model.evaluator.rig.componentCount
+    );
   }
 
   /** E and its terms at `state`. */
@@ -122,7 +126,8 @@ export class KeypointFitProblem implements LeastSquaresProblem<BodyState> {
       return { energy: lin.energy, terms: lin.terms };
     } catch (e) {
       // A trial step that puts a keypoint behind the camera is rejected, not an error.
-      if (e instanceof Error && e.message.includes('not in front of the camera')) return { energy: Infinity, terms: {} };
+      if (e instanceof Error && e.message.includes('not in front of the camera'))
+        return { energy: Infinity, terms: {} };
       throw e;
     }
   }
@@ -153,7 +158,10 @@ export class KeypointFitProblem implements LeastSquaresProblem<BodyState> {
 
   private evaluate(state: BodyState, withJacobian: boolean): Linearisation {
     const { n: N, parameterCount: P, weights: w, observations: o } = this;
-    this.model.evaluate(state, this.q, withJacobian ? this.dq : undefined, { rest: this.options.correctives ?? true });
+    this.model.evaluate(state, this.q, withJacobian ? this.dq : undefined, {
+      rest: this.options.correctives ?? true,
+      latent: this.options.latent,
+    });
     this.camera.project(this.q, this.uv, withJacobian ? this.duv : undefined);
     const M = this.residualCount;
     const r = new Float64Array(M);

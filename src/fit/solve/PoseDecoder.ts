@@ -26,12 +26,15 @@ export class PoseDecoder {
     this.joints = joints;
     this.layers = layers.map(({ w, b }) => ({ w, b, inputs: w.length / b.length, outputs: b.length }));
     for (let l = 1; l < this.layers.length; l++) {
-      if (this.layers[l].inputs !== this.layers[l - 1].outputs) throw new Error(`PoseDecoder: layer ${l} sizes disagree`);
+      if (this.layers[l].inputs !== this.layers[l - 1].outputs)
+        throw new Error(`PoseDecoder: layer ${l} sizes disagree`);
     }
     this.latentSize = this.layers[0].inputs;
     const last = this.layers[this.layers.length - 1].outputs;
     if (last !== 6 * joints.length) {
-      throw new Error(`PoseDecoder: the last layer gives ${last} values, ${joints.length} joints need ${6 * joints.length}`);
+      throw new Error(
+        `PoseDecoder: the last layer gives ${last} values, ${joints.length} joints need ${6 * joints.length}`,
+      );
     }
   }
 

@@ -5,7 +5,7 @@
  */
 import { Kinematics } from '../../kinematics/Kinematics';
 import { loadModel } from '../../model/loadModel';
-import { type FitWorkerReply, FitWorkerHost, type FitWorkerRequest } from './FitWorkerHost';
+import { FitWorkerHost, type FitWorkerReply, type FitWorkerRequest } from './FitWorkerHost';
 
 interface WorkerScope {
   postMessage(message: FitWorkerReply): void;

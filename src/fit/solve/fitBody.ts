@@ -2,8 +2,13 @@ import type { BodyParams } from '../../model/BodyParameters';
 import type { BodyKeypointModel, BodyState } from './BodyKeypointModel';
 import { FitCamera, type FitCameraData } from './FitCamera';
 import { initialiseFromTorso } from './initialiseFromTorso';
-import { DEFAULT_STAGE1_WEIGHTS, KeypointFitProblem, type KeypointObservations, type Stage1Weights } from './KeypointFitProblem';
-import { LevenbergMarquardt, type StopReason } from './LevenbergMarquardt';
+import {
+  DEFAULT_STAGE1_WEIGHTS,
+  KeypointFitProblem,
+  type KeypointObservations,
+  type Stage1Weights,
+} from './KeypointFitProblem';
+import { levenbergMarquardt, type StopReason } from './LevenbergMarquardt';
 
 /** Body keypoints (BlazePose's 33) and the photo they came from, as plain typed data. */
 export interface BodyFitInput {
@@ -126,7 +131,8 @@ export function observationsOf(input: BodyFitInput, count: number, minVisibility
     v1 = Math.max(v1, points[2 * i + 1]);
   }
   const scale = Math.max(u1 - u0, v1 - v0);
-  if (!(scale > 1)) throw new Error(`fitBody: the visible keypoints span ${scale} pixels; the person is too small to fit`);
+  if (!(scale > 1))
+    throw new Error(`fitBody: the visible keypoints span ${scale} pixels; the person is too small to fit`);
   return { points, weights, depth: input.depth ? Float64Array.from(input.depth) : null, scale };
 }
 
@@ -138,7 +144,11 @@ export function observationsOf(input: BodyFitInput, count: number, minVisibility
  * @throws Error naming the bad input (wrong length, NaN, nothing visible, no torso); the signal's
  *   reason when aborted
  */
-export async function fitBody(model: BodyKeypointModel, input: BodyFitInput, options: BodyFitOptions = {}): Promise<BodyFitResult> {
+export async function fitBody(
+  model: BodyKeypointModel,
+  input: BodyFitInput,
+  options: BodyFitOptions = {},
+): Promise<BodyFitResult> {
   const camera = FitCamera.fromFocal35mm(input.imageWidth, input.imageHeight, input.focalLength35mm);
   const observations = observationsOf(input, model.count, options.minVisibility);
   const weights: Stage1Weights = { ...DEFAULT_STAGE1_WEIGHTS, ...options.weights };
@@ -159,11 +169,12 @@ export async function fitBody(model: BodyKeypointModel, input: BodyFitInput, opt
   });
   options.onProgress?.({ stage: 'initialise', iteration: 0, energy: initial.energy, terms: initial.terms });
   t0 = performance.now();
-  const fit = await LevenbergMarquardt.minimise(problem, start, {
+  const fit = await levenbergMarquardt(problem, start, {
     maxIterations: options.maxIterations ?? 60,
     signal,
     yieldControl: options.yieldControl,
-    onIteration: (r) => options.onProgress?.({ stage: 'body', iteration: r.iteration, energy: r.energy, terms: r.terms }),
+    onIteration: (r) =>
+      options.onProgress?.({ stage: 'body', iteration: r.iteration, energy: r.energy, terms: r.terms }),
   });
   energies.push({
     stage: 'body',

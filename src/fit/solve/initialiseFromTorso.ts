@@ -1,7 +1,7 @@
 import type { BodyKeypointModel, BodyState } from './BodyKeypointModel';
 import type { FitCamera } from './FitCamera';
-import { type KeypointObservations, KeypointFitProblem, type Stage1Weights } from './KeypointFitProblem';
-import { LevenbergMarquardt } from './LevenbergMarquardt';
+import { KeypointFitProblem, type KeypointObservations, type Stage1Weights } from './KeypointFitProblem';
+import { levenbergMarquardt } from './LevenbergMarquardt';
 import { multiply3, rotationVectorToMatrix } from './rotation';
 
 /** BlazePose indices of the torso: left and right shoulder, left and right hip. */
@@ -59,7 +59,7 @@ export async function initialiseFromTorso(
     ...observations,
     weights: observations.weights.map((c, i) => ((Object.values(TORSO) as number[]).includes(i) ? c : 0)),
   };
-  const problem = new KeypointFitProblem(model, camera, torsoOnly, weights, { correctives: false });
+  const problem = new KeypointFitProblem(model, camera, torsoOnly, weights, { correctives: false, latent: false });
   let best: { state: BodyState; energy: number } | null = null;
   for (const sign of [1, -1]) {
     const psi = facing ? sign * yaw : Math.PI - sign * yaw;
@@ -72,7 +72,7 @@ export async function initialiseFromTorso(
       rootRotation: R,
       translation: Float64Array.from([0, 1, 2], (i) => target[i] - root[i] - turned[i]),
     };
-    const fit = await LevenbergMarquardt.minimise(problem, start, {
+    const fit = await levenbergMarquardt(problem, start, {
       free: [0, 1, 2, 3, 4, 5],
       maxIterations: 20,
       energyTolerance: 1e-4,

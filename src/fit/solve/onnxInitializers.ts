@@ -53,7 +53,12 @@ class Reader {
   }
 }
 
-function each(bytes: Uint8Array, start: number, end: number, visit: (tag: number, r: Reader, wire: number) => boolean): void {
+function each(
+  bytes: Uint8Array,
+  start: number,
+  end: number,
+  visit: (tag: number, r: Reader, wire: number) => boolean,
+): void {
   const r = new Reader(bytes, start, end);
   while (r.pos < end) {
     const key = r.varint();
