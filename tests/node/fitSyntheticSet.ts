@@ -6,6 +6,7 @@
 import { readFile } from 'node:fs/promises';
 import { BodyKeypointModel, type BodyState } from '../../src/fit/solve/BodyKeypointModel';
 import { type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
+import type { Stage1Weights } from '../../src/fit/solve/KeypointFitProblem';
 import { eulerToMatrix } from '../../src/fit/solve/rotation';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import { loadModel } from '../../src/model/loadModel';
@@ -34,8 +35,13 @@ function stateOf(r: BodyFitResult): BodyState {
 /** Cells: the part scales' log2 RMS with 3 decimals, the rest with 1. */
 const format = (v: number, i: number) => v.toFixed(COLUMNS[i] === 'scaleRms' ? 3 : 1);
 
-/** Fits `count` bodies from seed `first` on, prints a Markdown table per configuration. */
-export async function runSyntheticSet(count: number, first: number, print: (line: string) => void): Promise<void> {
+/** Fits `count` bodies from seed `first` on with `weights` over the defaults, prints a Markdown table per configuration. */
+export async function runSyntheticSet(
+  count: number,
+  first: number,
+  print: (line: string) => void,
+  weights: Partial<Stage1Weights> = {},
+): Promise<void> {
   const url = new URL('../../public/models/default/model.json', import.meta.url);
   const atlas = await loadModel(url, {
     read: async (u) => {
@@ -53,7 +59,7 @@ export async function runSyntheticSet(count: number, first: number, print: (line
     const sums: Record<string, number> = {};
     for (let seed = first; seed < first + count; seed++) {
       const body = makeBody(model, seed);
-      const r = await fitBody(model, { ...body.input, depth: withDepth ? body.input.depth : undefined });
+      const r = await fitBody(model, { ...body.input, depth: withDepth ? body.input.depth : undefined }, { weights });
       const e = errorsOf(model, body, stateOf(r), r.projected);
       const cells = [
         ...COLUMNS.map((k) => e[k]),

@@ -1,6 +1,6 @@
 import type { PosePriorMeta } from '../../model/modelMeta';
 import { readOnnxInitializers } from './onnxInitializers';
-import { eulerRateInverse, matrixToEuler } from './rotation';
+import { sixDToEuler } from './sixD';
 
 const SLOPE = 0.2;
 
@@ -107,58 +107,10 @@ export class PoseDecoder {
       if (hidden) for (let o = 0; o < outputs; o++) if (out[o] < 0) out[o] *= SLOPE;
       h = out;
     });
-    const R = new Float64Array(9);
-    const theta = new Float64Array(3);
-    const da = new Float64Array(3);
-    const db = new Float64Array(3);
+    const R = rotations ? new Float64Array(9) : undefined;
     for (let j = 0; j < this.joints.length; j++) {
-      const f = 6 * j;
-      const a = [h[f] + 1, h[f + 1], h[f + 2]];
-      const b = [h[f + 3], h[f + 4] + 1, h[f + 5]];
-      const an = Math.hypot(a[0], a[1], a[2]);
-      const x = a.map((v) => v / an);
-      const p = x[0] * b[0] + x[1] * b[1] + x[2] * b[2];
-      const yu = b.map((v, i) => v - p * x[i]);
-      const yn = Math.hypot(yu[0], yu[1], yu[2]);
-      const y = yu.map((v) => v / yn);
-      const zc = [x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]];
-      for (let r = 0; r < 3; r++) {
-        R[3 * r] = x[r];
-        R[3 * r + 1] = y[r];
-        R[3 * r + 2] = zc[r];
-      }
-      rotations?.set(R, 9 * j);
-      matrixToEuler(R, theta);
-      angles.set(theta, 3 * j);
-      if (!jacobian || !t) continue;
-      const Einv = eulerRateInverse(theta[0], theta[1]);
-      for (let k = 0; k < L; k++) {
-        for (let c = 0; c < 3; c++) {
-          da[c] = t[(f + c) * L + k];
-          db[c] = t[(f + 3 + c) * L + k];
-        }
-        const xa = x[0] * da[0] + x[1] * da[1] + x[2] * da[2];
-        const dx = [0, 1, 2].map((c) => (da[c] - x[c] * xa) / an);
-        const dp = dx[0] * b[0] + dx[1] * b[1] + dx[2] * b[2] + x[0] * db[0] + x[1] * db[1] + x[2] * db[2];
-        const dyu = [0, 1, 2].map((c) => db[c] - dp * x[c] - p * dx[c]);
-        const yd = y[0] * dyu[0] + y[1] * dyu[1] + y[2] * dyu[2];
-        const dy = [0, 1, 2].map((c) => (dyu[c] - y[c] * yd) / yn);
-        const dz = [
-          dx[1] * y[2] - dx[2] * y[1] + x[1] * dy[2] - x[2] * dy[1],
-          dx[2] * y[0] - dx[0] * y[2] + x[2] * dy[0] - x[0] * dy[2],
-          dx[0] * y[1] - dx[1] * y[0] + x[0] * dy[1] - x[1] * dy[0],
-        ];
-        // dR·Rᵀ = Σ_c dR[:,c] R[:,c]ᵀ is skew; its axial vector is the angular velocity ω (parent frame).
-        const cols = [dx, dy, dz];
-        const cr = [x, y, zc];
-        const S = (r: number, s: number) => cols[0][r] * cr[0][s] + cols[1][r] * cr[1][s] + cols[2][r] * cr[2][s];
-        const w0 = 0.5 * (S(2, 1) - S(1, 2));
-        const w1 = 0.5 * (S(0, 2) - S(2, 0));
-        const w2 = 0.5 * (S(1, 0) - S(0, 1));
-        for (let c = 0; c < 3; c++) {
-          jacobian[(3 * j + c) * L + k] = Einv[3 * c] * w0 + Einv[3 * c + 1] * w1 + Einv[3 * c + 2] * w2;
-        }
-      }
+      sixDToEuler(h, 6 * j, t, L, angles, 3 * j, jacobian ?? null, R);
+      if (R && rotations) rotations.set(R, 9 * j);
     }
   }
 }
