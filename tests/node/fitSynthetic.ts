@@ -6,6 +6,7 @@
 import type { BodyKeypointModel, BodyState } from '../../src/fit/solve/BodyKeypointModel';
 import { FILM_DIAGONAL_MM, FitCamera } from '../../src/fit/solve/FitCamera';
 import type { BodyFitInput } from '../../src/fit/solve/fitBody';
+import type { HandSide } from '../../src/fit/solve/HandPoseSpace';
 import { multiply3, rotationVectorToMatrix } from '../../src/fit/solve/rotation';
 
 /** A seeded uniform generator in [0, 1) (mulberry32). */
@@ -41,20 +42,33 @@ export interface SyntheticBody {
   input: BodyFitInput & { depth: Float64Array };
   /** Indices of the dropped keypoints (visibility 0). */
   dropped: number[];
+  /** With `hands`: the true hand coefficients, `[J,3]` hand angle offsets and `[21,3]` hand keypoints. */
+  hands?: Record<HandSide, TrueHand> & { offsets: Float64Array };
+}
+
+/** One synthetic hand's truth. */
+export interface TrueHand {
+  /** `[K]` coefficients c. */
+  coefficients: Float64Array;
+  /** `[21,3]` keypoints, metres. */
+  keypoints3d: Float64Array;
+  /** `[21,2]` noiseless projections, pixels. */
+  clean: Float64Array;
 }
 
 /** Keypoints never dropped: shoulders and hips (the initialisation needs the torso). */
 const TORSO = [11, 12, 23, 24];
 
 /**
- * A body from `seed`: β^k, z ~ N(0, 1); yaw in ±60°, pitch and roll in ±8°; a 1080×1440 photo at a
+ * A body from `seed`: β^k, z ~ N(0, 1) (with `hands`, each hand's c ~ N(0, 1) and its 21 keypoints
+ * projected with half the body's noise: a hand's landmarks come from a crop at a finer scale); yaw in ±60°, pitch and roll in ±8°; a 1080×1440 photo at a
  * 35 mm-equivalent focal length in [26, 50] mm, the body filling ~75 % of its height; 2 px noise; three
  * dropped keypoints (visibility 0), depths = camera depth × 0.7 − 2.1 m + N(0, 2 cm).
  */
 export function makeBody(
   model: BodyKeypointModel,
   seed: number,
-  options: { noisePx?: number; drop?: number } = {},
+  options: { noisePx?: number; drop?: number; hands?: boolean } = {},
 ): SyntheticBody {
   const u = random(seed);
   const n = normal(u);
@@ -71,7 +85,24 @@ export function makeBody(
   const focal35mm = 26 + 24 * u();
   const camera = new FitCamera(W, H, (focal35mm / FILM_DIAGONAL_MM) * Math.hypot(W, H));
   const q = new Float64Array(3 * model.count);
-  model.evaluate(truth, q, undefined, { rest: true });
+  // With hands: c ~ N(0, 1) per hand (drawn after everything else, so the bodies stay the same).
+  let offsets: Float64Array | undefined;
+  const handCoefficients: Partial<Record<HandSide, Float64Array>> = {};
+  if (options.hands && model.hands) {
+    const hu = normal(random(seed + 7919));
+    const space = model.hands.space;
+    offsets = new Float64Array(3 * model.evaluator.rig.jointCount);
+    for (const side of ['left', 'right'] as const) {
+      const c = Float64Array.from({ length: space.componentCount }, () => hu());
+      handCoefficients[side] = c;
+      const angles = new Float64Array(3 * space.joints(side).length);
+      space.anglesOf(c, side, angles);
+      space.joints(side).forEach((j, i) => {
+        offsets?.set(angles.subarray(3 * i, 3 * i + 3), 3 * j);
+      });
+    }
+  }
+  model.evaluate(truth, q, undefined, { rest: true, offsets });
   // Centre the body on the optical axis at the depth where its keypoints span ~75 % of the height.
   let [y0, y1] = [Infinity, -Infinity];
   const c = [0, 0, 0];
@@ -83,7 +114,7 @@ export function makeBody(
   const depth = (camera.focalPx * (y1 - y0)) / (0.75 * H) / (0.9 + 0.2 * u());
   const shift = [(2 * u() - 1) * 0.1, (2 * u() - 1) * 0.1];
   truth.translation = Float64Array.of(-c[0] + shift[0], -c[1] + shift[1], -c[2] - depth);
-  model.evaluate(truth, q, undefined, { rest: true });
+  model.evaluate(truth, q, undefined, { rest: true, offsets });
   const clean = new Float64Array(2 * model.count);
   camera.project(q, clean);
   const noise = options.noisePx ?? 2;
@@ -96,14 +127,40 @@ export function makeBody(
   }
   for (const k of dropped) visibility[k] = 0;
   const relDepth = Float64Array.from({ length: model.count }, (_, k) => -q[3 * k + 2] * 0.7 - 2.1 + 0.02 * n());
+  let hands: SyntheticBody['hands'];
+  const handInputs: Pick<BodyFitInput, 'leftHand' | 'rightHand'> = {};
+  if (offsets && model.hands) {
+    const hn = normal(random(seed + 104729));
+    const rig = model.evaluator.rig;
+    const perSide: Partial<Record<HandSide, TrueHand>> = {};
+    for (const side of ['left', 'right'] as const) {
+      const set = model.hands.keypoints[side];
+      set.evaluate(rig, false);
+      const k3 = Float64Array.from(set.positions);
+      const uv = new Float64Array(2 * set.count);
+      camera.project(k3, uv);
+      perSide[side] = { coefficients: handCoefficients[side] as Float64Array, keypoints3d: k3, clean: uv };
+      handInputs[side === 'left' ? 'leftHand' : 'rightHand'] = { keypoints: uv.map((v) => v + 0.5 * noise * hn()) };
+    }
+    hands = { ...(perSide as Record<HandSide, TrueHand>), offsets };
+  }
   return {
+    hands,
     seed,
     truth,
     camera,
     focal35mm,
     clean,
     dropped,
-    input: { keypoints, visibility, depth: relDepth, imageWidth: W, imageHeight: H, focalLength35mm: focal35mm },
+    input: {
+      keypoints,
+      visibility,
+      depth: relDepth,
+      imageWidth: W,
+      imageHeight: H,
+      focalLength35mm: focal35mm,
+      ...handInputs,
+    },
   };
 }
 
@@ -255,4 +312,35 @@ export function errorsOf(
     scaleRms: Math.sqrt(ss),
     lengthRmsMm: 1000 * Math.sqrt(ls),
   };
+}
+
+/**
+ * A hand's errors at the fitted body `fitted` with angle `offsets` (null: the mean hands of stage 1):
+ * the 21 keypoints' mean 3D distance with both wrists aligned (mm) and mean 2D distance to the
+ * noiseless projections (px).
+ */
+export function handErrorsOf(
+  model: BodyKeypointModel,
+  body: SyntheticBody,
+  fitted: BodyState,
+  offsets: Float64Array | null,
+  side: HandSide,
+): { alignedMm: number; px: number } {
+  const truth = body.hands?.[side];
+  if (!truth || !model.hands) throw new Error('handErrorsOf: the body has no hands');
+  model.poseRig(fitted, offsets, { rest: true });
+  const set = model.hands.keypoints[side];
+  set.evaluate(model.evaluator.rig, false);
+  const q = set.positions;
+  const uv = new Float64Array(2 * set.count);
+  body.camera.project(q, uv);
+  let [mm, px] = [0, 0];
+  for (let k = 0; k < set.count; k++) {
+    let d2 = 0;
+    for (let c = 0; c < 3; c++)
+      d2 += (q[3 * k + c] - q[c] - (truth.keypoints3d[3 * k + c] - truth.keypoints3d[c])) ** 2;
+    mm += (1000 * Math.sqrt(d2)) / set.count;
+    px += Math.hypot(uv[2 * k] - truth.clean[2 * k], uv[2 * k + 1] - truth.clean[2 * k + 1]) / set.count;
+  }
+  return { alignedMm: mm, px };
 }

@@ -3,6 +3,7 @@ import type { KeypointEvaluator } from '../../kinematics/KeypointEvaluator';
 import type { Kinematics } from '../../kinematics/Kinematics';
 import type { AtlasModel } from '../../model/AtlasModel';
 import { toModelSource } from '../../model/toModelSource';
+import { HandPoseSpace, type HandSide } from './HandPoseSpace';
 import { PoseDecoder } from './PoseDecoder';
 import { matrixToEuler } from './rotation';
 
@@ -55,10 +56,18 @@ export class BodyKeypointModel {
   readonly layout: ParameterLayout;
   /** Keypoint count N. */
   readonly count: number;
+  /** The hands' keypoint sets (21 each) and pose space, where the model has them (stage 2). */
+  readonly hands: { space: HandPoseSpace; keypoints: Record<HandSide, KeypointEvaluator> } | null;
   private readonly angles: Float64Array;
   private readonly dThetaDz: Float64Array;
 
-  private constructor(decoder: PoseDecoder, evaluator: CpuEvaluator, keypoints: KeypointEvaluator) {
+  private constructor(
+    decoder: PoseDecoder,
+    evaluator: CpuEvaluator,
+    keypoints: KeypointEvaluator,
+    hands: BodyKeypointModel['hands'],
+  ) {
+    this.hands = hands;
     this.decoder = decoder;
     this.evaluator = evaluator;
     this.keypoints = keypoints;
@@ -80,7 +89,18 @@ export class BodyKeypointModel {
     const decoder = PoseDecoder.fromOnnx(model.file(prior.decoder), prior);
     const evaluator = CpuEvaluator.create(kinematics, toModelSource(model), 'base');
     const keypoints = kinematics.createKeypoints(evaluator.rig, model.keypointSet('body'), evaluator.top);
-    return new BodyKeypointModel(decoder, evaluator, keypoints);
+    const sets = model.meta.keypoints;
+    const hands =
+      model.meta.learned.handPoseSpace && sets.leftHand && sets.rightHand
+        ? {
+            space: HandPoseSpace.fromModel(model),
+            keypoints: {
+              left: kinematics.createKeypoints(evaluator.rig, model.keypointSet('leftHand'), evaluator.top),
+              right: kinematics.createKeypoints(evaluator.rig, model.keypointSet('rightHand'), evaluator.top),
+            },
+          }
+        : null;
+    return new BodyKeypointModel(decoder, evaluator, keypoints, hands);
   }
 
   /** A state at the template: identity rotation, zero translation, β^k = 0, z = 0. */
@@ -93,16 +113,39 @@ export class BodyKeypointModel {
     };
   }
 
-  /** `[J,3]` the rig's Euler angles of `state` (root from its matrix, decoded joints, zeros elsewhere). */
-  rotationsOf(state: BodyState): Float64Array {
+  /**
+   * `[J,3]` the rig's Euler angles of `state` (root from its matrix, decoded joints, zeros elsewhere),
+   * plus `offsets` `[J,3]` when given (later stages' hand and wrist angles).
+   */
+  rotationsOf(state: BodyState, offsets: Float64Array | null = null, latentJacobian = false): Float64Array {
     const J = this.evaluator.rig.jointCount;
     const out = new Float64Array(3 * J);
     out.set(matrixToEuler(state.rootRotation), 0);
-    this.decoder.decode(state.latent, this.angles);
+    this.decoder.decode(state.latent, this.angles, latentJacobian ? this.dThetaDz : undefined);
     this.decoder.joints.forEach((j, b) => {
       out.set(this.angles.subarray(3 * b, 3 * b + 3), 3 * j);
     });
+    if (offsets) for (let i = 0; i < out.length; i++) out[i] += offsets[i];
     return out;
+  }
+
+  /**
+   * Writes `state` (and angle `offsets` `[J,3]`, added) into the rig and updates it; with `rest` the
+   * whole base mesh too (X̃ with the pose correctives, for vertex keypoints).
+   * @throws KinematicsError on non-finite parameters
+   */
+  poseRig(
+    state: BodyState,
+    offsets: Float64Array | null = null,
+    options: { rest?: boolean; latentJacobian?: boolean } = {},
+  ): void {
+    const rig = this.evaluator.rig;
+    rig.rotations.set(this.rotationsOf(state, offsets, options.latentJacobian));
+    rig.translation.set(state.translation);
+    rig.skeletonCoefficients.set(state.skeleton);
+    rig.attributeOffsets.fill(0);
+    if (options.rest) this.evaluator.evaluate();
+    else rig.update();
   }
 
   /**
@@ -110,36 +153,23 @@ export class BodyKeypointModel {
    * @param positions out `[N,3]` world = camera-frame positions, metres
    * @param jacobian out (optional) `[N·3, P']` row-major ∂q/∂(δω, δτ, δβ^k, δz)
    * @param options `rest: true` re-evaluates X̃ (pose correctives) for the vertex keypoints first;
-   *   `latent: false` leaves the z columns zero (cheaper, for fits that hold the pose)
+   *   `latent: false` leaves the z columns zero (cheaper, for fits that hold the pose); `offsets`
+   *   `[J,3]` angles added to the state's (hands)
    * @throws KinematicsError on non-finite parameters
    */
   evaluate(
     state: BodyState,
     positions: Float64Array,
     jacobian?: Float64Array,
-    options: { rest?: boolean; latent?: boolean } = {},
+    options: { rest?: boolean; latent?: boolean; offsets?: Float64Array } = {},
   ): void {
     const rig = this.evaluator.rig;
     const J = rig.jointCount;
     const K = rig.componentCount;
     const L = this.decoder.latentSize;
-    const rotations = new Float64Array(3 * J);
-    rotations.set(matrixToEuler(state.rootRotation), 0);
     const withLatent = jacobian !== undefined && options.latent !== false;
-    this.decoder.decode(state.latent, this.angles, withLatent ? this.dThetaDz : undefined);
-    this.decoder.joints.forEach((j, b) => {
-      rotations.set(this.angles.subarray(3 * b, 3 * b + 3), 3 * j);
-    });
-    rig.rotations.set(rotations);
-    rig.translation.set(state.translation);
-    rig.skeletonCoefficients.set(state.skeleton);
-    rig.attributeOffsets.fill(0);
-    if (options.rest) {
-      this.evaluator.evaluate();
-      this.keypoints.setRestVertices(rig, this.evaluator.top);
-    } else {
-      rig.update();
-    }
+    this.poseRig(state, options.offsets ?? null, { rest: options.rest, latentJacobian: withLatent });
+    if (options.rest) this.keypoints.setRestVertices(rig, this.evaluator.top);
     this.keypoints.evaluate(rig, jacobian !== undefined);
     const q = this.keypoints.positions;
     positions.set(q);
@@ -180,6 +210,8 @@ export class BodyKeypointModel {
 
   /** Frees the wasm rig, meshes and keypoint set. */
   dispose(): void {
+    this.hands?.keypoints.left.dispose();
+    this.hands?.keypoints.right.dispose();
     this.keypoints.dispose();
     this.evaluator.dispose();
   }

@@ -1,6 +1,9 @@
 import type { BodyParams } from '../../model/BodyParameters';
 import type { BodyKeypointModel, BodyState } from './BodyKeypointModel';
 import { FitCamera, type FitCameraData } from './FitCamera';
+import { fitHands } from './fitHands';
+import type { HandWeights } from './HandFitProblem';
+import type { HandSide } from './HandPoseSpace';
 import { initialiseFromTorso } from './initialiseFromTorso';
 import {
   DEFAULT_STAGE1_WEIGHTS,
@@ -24,10 +27,22 @@ export interface BodyFitInput {
   imageHeight: number;
   /** EXIF `FocalLengthIn35mmFilm`, mm; the default field of view when absent. */
   focalLength35mm?: number;
+  /** The person's left hand (stage 2), optional: MediaPipe's 21 hand landmarks. */
+  leftHand?: HandKeypoints;
+  /** The person's right hand (stage 2), optional. */
+  rightHand?: HandKeypoints;
+}
+
+/** One hand's detections. */
+export interface HandKeypoints {
+  /** `[21,2]` row-major, pixels, MediaPipe hand landmark order. */
+  keypoints: ArrayLike<number>;
+  /** `[21]` in [0, 1]; all 1 when absent. */
+  visibility?: ArrayLike<number>;
 }
 
 /** Fit stages. */
-export type FitStage = 'initialise' | 'body';
+export type FitStage = 'initialise' | 'body' | 'hands';
 
 /** One iteration's progress. */
 export interface FitProgress {
@@ -53,6 +68,8 @@ export interface BodyFitOptions {
   minVisibility?: number;
   /** Stage 1's iteration limit (default 60). */
   maxIterations?: number;
+  /** Stage 2's weights for the hands (default `DEFAULT_HAND_WEIGHTS`). */
+  handWeights?: Partial<HandWeights>;
   /** Awaited before each iteration (see `MinimiseOptions.yieldControl`). */
   yieldControl?: () => Promise<void>;
 }
@@ -61,6 +78,8 @@ export interface BodyFitOptions {
 export interface StageEnergy {
   /** The stage. */
   stage: FitStage;
+  /** The hand, for a `hands` entry (one per fitted hand). */
+  side?: HandSide;
   /** Energy at its start. */
   initial: number;
   /** Energy at its end. */
@@ -97,6 +116,8 @@ export interface BodyFitResult {
   parameters: FittedParameters;
   /** `[L]` the pose prior's latent z. */
   latent: number[];
+  /** Per fitted hand: `[K]` hand pose coefficients c and `[3]` wrist offsets (radians). */
+  hands: { side: HandSide; coefficients: number[]; wrist: number[] }[];
   /** The camera. */
   camera: FitCameraData;
   /** Per stage. */
@@ -113,15 +134,39 @@ function checkArray(what: string, a: ArrayLike<number> | undefined, length: numb
   }
 }
 
-/** Weighted observations from the input: c_n = visibility_n where it is ≥ `minVisibility`, else 0. */
+/** Weighted body observations from the input: c_n = visibility_n where it is ≥ `minVisibility`, else 0. */
 export function observationsOf(input: BodyFitInput, count: number, minVisibility = 0.5): KeypointObservations {
-  checkArray('keypoints', input.keypoints, 2 * count);
-  checkArray('visibility', input.visibility, count);
-  if (input.depth !== undefined) checkArray('depth', input.depth, count);
-  const weights = Float64Array.from(input.visibility, (v) => (v >= minVisibility ? Math.min(v, 1) : 0));
+  return observe('', input.keypoints, input.visibility, input.depth, count, minVisibility);
+}
+
+/** Hand observations (visibility 1 where not given). */
+function handObservations(
+  side: HandSide,
+  hand: HandKeypoints,
+  count: number,
+  minVisibility: number,
+): KeypointObservations {
+  const visibility = hand.visibility ?? new Float64Array(count).fill(1);
+  return observe(`${side}Hand.`, hand.keypoints, visibility, undefined, count, minVisibility);
+}
+
+function observe(
+  prefix: string,
+  keypoints: ArrayLike<number>,
+  visibility: ArrayLike<number>,
+  depth: ArrayLike<number> | undefined,
+  count: number,
+  minVisibility: number,
+): KeypointObservations {
+  checkArray(`${prefix}keypoints`, keypoints, 2 * count);
+  checkArray(`${prefix}visibility`, visibility, count);
+  if (depth !== undefined) checkArray(`${prefix}depth`, depth, count);
+  const weights = Float64Array.from(visibility, (v) => (v >= minVisibility ? Math.min(v, 1) : 0));
   const seen = weights.reduce((n, c) => n + (c > 0 ? 1 : 0), 0);
-  if (seen === 0) throw new Error(`fitBody: no keypoint is visible (every visibility is below ${minVisibility})`);
-  const points = Float64Array.from(input.keypoints);
+  if (seen === 0) {
+    throw new Error(`fitBody: no ${prefix}keypoint is visible (every visibility is below ${minVisibility})`);
+  }
+  const points = Float64Array.from(keypoints);
   let [u0, v0, u1, v1] = [Infinity, Infinity, -Infinity, -Infinity];
   for (let i = 0; i < count; i++) {
     if (weights[i] === 0) continue;
@@ -133,7 +178,7 @@ export function observationsOf(input: BodyFitInput, count: number, minVisibility
   const scale = Math.max(u1 - u0, v1 - v0);
   if (!(scale > 1))
     throw new Error(`fitBody: the visible keypoints span ${scale} pixels; the person is too small to fit`);
-  return { points, weights, depth: input.depth ? Float64Array.from(input.depth) : null, scale };
+  return { points, weights, depth: depth ? Float64Array.from(depth) : null, scale };
 }
 
 /**
@@ -150,7 +195,15 @@ export async function fitBody(
   options: BodyFitOptions = {},
 ): Promise<BodyFitResult> {
   const camera = FitCamera.fromFocal35mm(input.imageWidth, input.imageHeight, input.focalLength35mm);
-  const observations = observationsOf(input, model.count, options.minVisibility);
+  const minVisibility = options.minVisibility ?? 0.5;
+  const observations = observationsOf(input, model.count, minVisibility);
+  const handInputs: Partial<Record<HandSide, KeypointObservations>> = {};
+  for (const side of ['left', 'right'] as const) {
+    const hand = side === 'left' ? input.leftHand : input.rightHand;
+    if (!hand) continue;
+    if (!model.hands) throw new Error('fitBody: hand keypoints given, but the model has no hand pose space');
+    handInputs[side] = handObservations(side, hand, model.hands.keypoints[side].count, minVisibility);
+  }
   const weights: Stage1Weights = { ...DEFAULT_STAGE1_WEIGHTS, ...options.weights };
   const energies: StageEnergy[] = [];
   const signal = options.signal;
@@ -185,22 +238,55 @@ export async function fitBody(
     reason: fit.reason,
     milliseconds: performance.now() - t0,
   });
+  let offsets: Float64Array | null = null;
+  const hands: BodyFitResult['hands'] = [];
+  if (handInputs.left || handInputs.right) {
+    t0 = performance.now();
+    let stageIteration = 0;
+    const result = await fitHands(model, fit.state, camera, handInputs, {
+      signal,
+      yieldControl: options.yieldControl,
+      weights: options.handWeights,
+      onIteration: (r) =>
+        options.onProgress?.({ stage: 'hands', iteration: ++stageIteration, energy: r.energy, terms: r.terms }),
+    });
+    const ms = (performance.now() - t0) / result.fits.length;
+    offsets = result.offsets;
+    for (const h of result.fits) {
+      energies.push({
+        stage: 'hands',
+        side: h.side,
+        initial: h.initial,
+        final: h.final,
+        terms: h.terms,
+        iterations: h.iterations,
+        reason: h.reason,
+        milliseconds: ms,
+      });
+      hands.push({ side: h.side, coefficients: Array.from(h.state.coefficients), wrist: Array.from(h.state.wrist) });
+    }
+  }
   return {
-    parameters: parametersOf(model, fit.state),
+    parameters: parametersOf(model, fit.state, offsets),
     latent: Array.from(fit.state.latent),
+    hands,
     camera: camera.toData(),
     energies,
     projected: Array.from(problem.project(fit.state)),
   };
 }
 
-/** A state as `BodyParameters.setParams` takes it. */
-export function parametersOf(model: BodyKeypointModel, state: BodyState): BodyFitResult['parameters'] {
+/** A state (with later stages' angle `offsets` `[J,3]`) as `BodyParameters.setParams` takes it. */
+export function parametersOf(
+  model: BodyKeypointModel,
+  state: BodyState,
+  offsets: Float64Array | null = null,
+): BodyFitResult['parameters'] {
   const rig = model.evaluator.rig;
   return {
     surface: [],
     expression: [],
     skeleton: { coefficients: Array.from(state.skeleton), attributeOffsets: new Array(rig.attributeCount).fill(0) },
-    pose: { rotations: Array.from(model.rotationsOf(state)), translation: Array.from(state.translation) },
+    pose: { rotations: Array.from(model.rotationsOf(state, offsets)), translation: Array.from(state.translation) },
   };
 }
