@@ -44,6 +44,8 @@ export interface SyntheticBody {
   dropped: number[];
   /** With `hands`: the true hand coefficients, `[J,3]` hand angle offsets and `[21,3]` hand keypoints. */
   hands?: Record<HandSide, TrueHand> & { offsets: Float64Array };
+  /** With `expression`: the true β^f `[E]` and the face keypoints `[22,3]`. */
+  face?: { expression: Float64Array; keypoints3d: Float64Array };
 }
 
 /** One synthetic hand's truth. */
@@ -61,14 +63,15 @@ const TORSO = [11, 12, 23, 24];
 
 /**
  * A body from `seed`: β^k, z ~ N(0, 1) (with `hands`, each hand's c ~ N(0, 1) and its 21 keypoints
- * projected with half the body's noise: a hand's landmarks come from a crop at a finer scale); yaw in ±60°, pitch and roll in ±8°; a 1080×1440 photo at a
+ * projected with half the body's noise: a hand's landmarks come from a crop at a finer scale; with
+ * `expression`, four expressions at U(0.3, 0.9) and the 22 face keypoints with a quarter of it); yaw in ±60°, pitch and roll in ±8°; a 1080×1440 photo at a
  * 35 mm-equivalent focal length in [26, 50] mm, the body filling ~75 % of its height; 2 px noise; three
  * dropped keypoints (visibility 0), depths = camera depth × 0.7 − 2.1 m + N(0, 2 cm).
  */
 export function makeBody(
   model: BodyKeypointModel,
   seed: number,
-  options: { noisePx?: number; drop?: number; hands?: boolean } = {},
+  options: { noisePx?: number; drop?: number; hands?: boolean; expression?: boolean } = {},
 ): SyntheticBody {
   const u = random(seed);
   const n = normal(u);
@@ -102,6 +105,19 @@ export function makeBody(
       });
     }
   }
+  // With expression: four of the expressions at U(0.3, 0.9), the rest 0.
+  const base = model.evaluator.meshes[0];
+  const expression = new Float64Array(base.expressionCoefficients.length);
+  if (options.expression) {
+    const eu = random(seed + 15485863);
+    for (let picked = 0; picked < 4; ) {
+      const i = Math.floor(eu() * expression.length);
+      if (expression[i] !== 0) continue;
+      expression[i] = 0.3 + 0.6 * eu();
+      picked++;
+    }
+  }
+  base.expressionCoefficients.set(expression);
   model.evaluate(truth, q, undefined, { rest: true, offsets });
   // Centre the body on the optical axis at the depth where its keypoints span ~75 % of the height.
   let [y0, y1] = [Infinity, -Infinity];
@@ -127,6 +143,20 @@ export function makeBody(
   }
   for (const k of dropped) visibility[k] = 0;
   const relDepth = Float64Array.from({ length: model.count }, (_, k) => -q[3 * k + 2] * 0.7 - 2.1 + 0.02 * n());
+  let face: SyntheticBody['face'];
+  const faceInput: Pick<BodyFitInput, 'face'> = {};
+  if (options.expression && model.face) {
+    const fn = normal(random(seed + 32452843));
+    const set = model.face.keypoints;
+    set.setRestVertices(model.evaluator.rig, model.evaluator.top);
+    set.evaluate(model.evaluator.rig, false);
+    const k3 = Float64Array.from(set.positions);
+    const uv = new Float64Array(2 * set.count);
+    camera.project(k3, uv);
+    face = { expression, keypoints3d: k3 };
+    faceInput.face = { keypoints: uv.map((v) => v + 0.25 * noise * fn()) };
+  }
+  base.expressionCoefficients.fill(0);
   let hands: SyntheticBody['hands'];
   const handInputs: Pick<BodyFitInput, 'leftHand' | 'rightHand'> = {};
   if (offsets && model.hands) {
@@ -146,6 +176,7 @@ export function makeBody(
   }
   return {
     hands,
+    face,
     seed,
     truth,
     camera,
@@ -160,6 +191,7 @@ export function makeBody(
       imageHeight: H,
       focalLength35mm: focal35mm,
       ...handInputs,
+      ...faceInput,
     },
   };
 }
@@ -343,4 +375,35 @@ export function handErrorsOf(
     px += Math.hypot(uv[2 * k] - truth.clean[2 * k], uv[2 * k + 1] - truth.clean[2 * k + 1]) / set.count;
   }
   return { alignedMm: mm, px };
+}
+
+/**
+ * The face's errors at the fitted body with `expression` (null: none): the 22 face keypoints' mean 3D
+ * distance to the truth after a similarity Procrustes (mm; what the expression changes, with the head
+ * pose and size taken out), and the RMS error of the 52 coefficients.
+ */
+export function faceErrorsOf(
+  model: BodyKeypointModel,
+  body: SyntheticBody,
+  fitted: BodyState,
+  offsets: Float64Array | null,
+  expression: Float64Array | null,
+): { alignedMm: number; coefficientRms: number } {
+  const truth = body.face;
+  const face = model.face;
+  if (!truth || !face) throw new Error('faceErrorsOf: the body has no expression');
+  const base = model.evaluator.meshes[0];
+  base.expressionCoefficients.fill(0);
+  if (expression) base.expressionCoefficients.set(expression);
+  model.poseRig(fitted, offsets, { rest: true });
+  face.keypoints.setRestVertices(model.evaluator.rig, model.evaluator.top);
+  face.keypoints.evaluate(model.evaluator.rig, false);
+  const q = Float64Array.from(face.keypoints.positions);
+  base.expressionCoefficients.fill(0);
+  let se = 0;
+  for (let i = 0; i < truth.expression.length; i++) se += ((expression?.[i] ?? 0) - truth.expression[i]) ** 2;
+  return {
+    alignedMm: 1000 * procrustesError(q, truth.keypoints3d),
+    coefficientRms: Math.sqrt(se / truth.expression.length),
+  };
 }

@@ -3,6 +3,7 @@ import type { KeypointEvaluator } from '../../kinematics/KeypointEvaluator';
 import type { Kinematics } from '../../kinematics/Kinematics';
 import type { AtlasModel } from '../../model/AtlasModel';
 import { toModelSource } from '../../model/toModelSource';
+import { FaceExpressionModel } from './FaceExpressionModel';
 import { HandPoseSpace, type HandSide } from './HandPoseSpace';
 import { PoseDecoder } from './PoseDecoder';
 import { matrixToEuler } from './rotation';
@@ -58,6 +59,8 @@ export class BodyKeypointModel {
   readonly count: number;
   /** The hands' keypoint sets (21 each) and pose space, where the model has them (stage 2). */
   readonly hands: { space: HandPoseSpace; keypoints: Record<HandSide, KeypointEvaluator> } | null;
+  /** The face keypoints' linear model in the expressions, where the model has both (stage 2). */
+  readonly face: FaceExpressionModel | null;
   private readonly angles: Float64Array;
   private readonly dThetaDz: Float64Array;
 
@@ -66,8 +69,10 @@ export class BodyKeypointModel {
     evaluator: CpuEvaluator,
     keypoints: KeypointEvaluator,
     hands: BodyKeypointModel['hands'],
+    face: FaceExpressionModel | null,
   ) {
     this.hands = hands;
+    this.face = face;
     this.decoder = decoder;
     this.evaluator = evaluator;
     this.keypoints = keypoints;
@@ -100,7 +105,9 @@ export class BodyKeypointModel {
             },
           }
         : null;
-    return new BodyKeypointModel(decoder, evaluator, keypoints, hands);
+    const face =
+      sets.face && model.meta.expressions.length > 0 ? FaceExpressionModel.create(kinematics, model, evaluator) : null;
+    return new BodyKeypointModel(decoder, evaluator, keypoints, hands, face);
   }
 
   /** A state at the template: identity rotation, zero translation, β^k = 0, z = 0. */
@@ -210,6 +217,7 @@ export class BodyKeypointModel {
 
   /** Frees the wasm rig, meshes and keypoint set. */
   dispose(): void {
+    this.face?.dispose();
     this.hands?.keypoints.left.dispose();
     this.hands?.keypoints.right.dispose();
     this.keypoints.dispose();

@@ -1,6 +1,8 @@
 import type { BodyParams } from '../../model/BodyParameters';
 import type { BodyKeypointModel, BodyState } from './BodyKeypointModel';
+import type { ExpressionWeights } from './ExpressionFitProblem';
 import { FitCamera, type FitCameraData } from './FitCamera';
+import { fitExpression } from './fitExpression';
 import { fitHands } from './fitHands';
 import type { HandWeights } from './HandFitProblem';
 import type { HandSide } from './HandPoseSpace';
@@ -31,18 +33,20 @@ export interface BodyFitInput {
   leftHand?: HandKeypoints;
   /** The person's right hand (stage 2), optional. */
   rightHand?: HandKeypoints;
+  /** The face (stage 2's expressions), optional: `[22,2]` in the model's `face` keypoint order. */
+  face?: HandKeypoints;
 }
 
-/** One hand's detections. */
+/** One hand's (or the face's) detections. */
 export interface HandKeypoints {
-  /** `[21,2]` row-major, pixels, MediaPipe hand landmark order. */
+  /** `[n,2]` row-major, pixels: a hand's 21 in MediaPipe's hand landmark order, the face's 22 in the model's. */
   keypoints: ArrayLike<number>;
-  /** `[21]` in [0, 1]; all 1 when absent. */
+  /** `[n]` in [0, 1]; all 1 when absent. */
   visibility?: ArrayLike<number>;
 }
 
 /** Fit stages. */
-export type FitStage = 'initialise' | 'body' | 'hands';
+export type FitStage = 'initialise' | 'body' | 'hands' | 'expression';
 
 /** One iteration's progress. */
 export interface FitProgress {
@@ -70,6 +74,8 @@ export interface BodyFitOptions {
   maxIterations?: number;
   /** Stage 2's weights for the hands (default `DEFAULT_HAND_WEIGHTS`). */
   handWeights?: Partial<HandWeights>;
+  /** Stage 2's weights for the expressions (default `DEFAULT_EXPRESSION_WEIGHTS`). */
+  expressionWeights?: Partial<ExpressionWeights>;
   /** Awaited before each iteration (see `MinimiseOptions.yieldControl`). */
   yieldControl?: () => Promise<void>;
 }
@@ -102,7 +108,7 @@ export interface StageEnergy {
 export interface FittedParameters extends BodyParams {
   /** `[0]` the surface stays at its mean. */
   surface: number[];
-  /** `[0]` no expression. */
+  /** `[E]` β^f from the face keypoints, or `[0]` (none) without them. */
   expression: number[];
   /** β^k and zero offsets. */
   skeleton: { coefficients: number[]; attributeOffsets: number[] };
@@ -139,15 +145,15 @@ export function observationsOf(input: BodyFitInput, count: number, minVisibility
   return observe('', input.keypoints, input.visibility, input.depth, count, minVisibility);
 }
 
-/** Hand observations (visibility 1 where not given). */
-function handObservations(
-  side: HandSide,
-  hand: HandKeypoints,
+/** Hand or face observations (visibility 1 where not given); `what` names them in errors. */
+function partObservations(
+  what: string,
+  part: HandKeypoints,
   count: number,
   minVisibility: number,
 ): KeypointObservations {
-  const visibility = hand.visibility ?? new Float64Array(count).fill(1);
-  return observe(`${side}Hand.`, hand.keypoints, visibility, undefined, count, minVisibility);
+  const visibility = part.visibility ?? new Float64Array(count).fill(1);
+  return observe(`${what}.`, part.keypoints, visibility, undefined, count, minVisibility);
 }
 
 function observe(
@@ -202,8 +208,12 @@ export async function fitBody(
     const hand = side === 'left' ? input.leftHand : input.rightHand;
     if (!hand) continue;
     if (!model.hands) throw new Error('fitBody: hand keypoints given, but the model has no hand pose space');
-    handInputs[side] = handObservations(side, hand, model.hands.keypoints[side].count, minVisibility);
+    handInputs[side] = partObservations(`${side}Hand`, hand, model.hands.keypoints[side].count, minVisibility);
   }
+  if (input.face && !model.face)
+    throw new Error('fitBody: face keypoints given, but the model has no face set or expressions');
+  const faceInput =
+    input.face && model.face ? partObservations('face', input.face, model.face.keypoints.count, minVisibility) : null;
   const weights: Stage1Weights = { ...DEFAULT_STAGE1_WEIGHTS, ...options.weights };
   const energies: StageEnergy[] = [];
   const signal = options.signal;
@@ -266,8 +276,31 @@ export async function fitBody(
       hands.push({ side: h.side, coefficients: Array.from(h.state.coefficients), wrist: Array.from(h.state.wrist) });
     }
   }
+  let expression: number[] = [];
+  if (faceInput) {
+    t0 = performance.now();
+    const e = await fitExpression(model, fit.state, offsets, camera, faceInput, {
+      signal,
+      yieldControl: options.yieldControl,
+      weights: options.expressionWeights,
+      onIteration: (r) =>
+        options.onProgress?.({ stage: 'expression', iteration: r.iteration, energy: r.energy, terms: r.terms }),
+    });
+    energies.push({
+      stage: 'expression',
+      initial: e.initialEnergy,
+      final: e.energy,
+      terms: e.terms,
+      iterations: e.iterations,
+      reason: e.reason,
+      milliseconds: performance.now() - t0,
+    });
+    expression = Array.from(e.state);
+  }
+  const parameters = parametersOf(model, fit.state, offsets);
+  parameters.expression = expression;
   return {
-    parameters: parametersOf(model, fit.state, offsets),
+    parameters,
     latent: Array.from(fit.state.latent),
     hands,
     camera: camera.toData(),
