@@ -8,7 +8,7 @@ const count = Number(process.argv[2] ?? 20);
 const first = Number(process.argv[3] ?? 100);
 const weights = JSON.parse(process.argv[4] ?? '{}');
 const server = await createServer({
-  server: { middlewareMode: true, hmr: false },
+  server: { middlewareMode: true, hmr: false, ws: false },
   appType: 'custom',
   logLevel: 'error',
 });

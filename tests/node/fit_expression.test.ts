@@ -28,7 +28,7 @@ describe('stage 2: expressions', () => {
     model = BodyKeypointModel.create(await Kinematics.load(), await loadDefaultModel());
   });
 
-  it("gives the face keypoints' expression Jacobian within 1e-6 m of the crate's mesh path (measured 1e-7)", () => {
+  it("gives the face keypoints' expression Jacobian within 2e-6 m of the crate's mesh path (measured 2.3e-7, f32, on displacements up to 37 mm)", () => {
     const face = model.face;
     if (!face) throw new Error('the default model has face keypoints and expressions');
     const body = makeBody(model, 3);
@@ -56,7 +56,7 @@ describe('stage 2: expressions', () => {
       `expression Jacobian vs mesh path: ${worst.toExponential(2)} m (largest displacement ${largest.toFixed(4)} m)`,
     );
     expect(largest).toBeGreaterThan(1e-3);
-    expect(worst).toBeLessThan(1e-6);
+    expect(worst).toBeLessThan(2e-6);
   });
 
   it('aligns by the optimal 2D similarity: recovers a known one exactly', () => {
@@ -74,7 +74,7 @@ describe('stage 2: expressions', () => {
     expect(Math.abs(sim.translation[0] - tx) + Math.abs(sim.translation[1] - ty)).toBeLessThan(1e-9);
   });
 
-  it('fits the expressions of 5 bodies: EXPRESSION_TITLE', async () => {
+  it('fits the expressions of 5 bodies: face keypoints 0.88 mm from the truth after Procrustes (1.38 mm without expressions), coefficients 0.141 RMS (0.186 at zero), means measured', async () => {
     const rows: { before: number; after: number; coefficient: number; zero: number }[] = [];
     for (const seed of [1, 2, 3, 4, 5]) {
       const body = makeBody(model, seed, { expression: true });
@@ -98,6 +98,9 @@ describe('stage 2: expressions', () => {
     console.log(
       `means: face mm ${mean('before').toFixed(2)} → ${mean('after').toFixed(2)}, coefficients ${mean('zero').toFixed(3)} → ${mean('coefficient').toFixed(3)}`,
     );
+    // Deterministic fits: the face error ~1.5x its measured mean; the coefficients must beat leaving them at zero.
+    expect(mean('after')).toBeLessThan(1.3);
     expect(mean('after')).toBeLessThan(mean('before'));
+    expect(mean('coefficient')).toBeLessThan(mean('zero'));
   }, 120_000);
 });

@@ -16,7 +16,7 @@ export interface ExpressionWeights {
 export const DEFAULT_EXPRESSION_WEIGHTS: Readonly<ExpressionWeights> = Object.freeze({
   keypointNoise: 0.01,
   robustScale: 0.1,
-  expression: 1,
+  expression: 3,
 });
 
 /** A 2D similarity: x ↦ s·R(φ)·x + t. */
