@@ -5,11 +5,12 @@
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { BodyKeypointModel, type BodyState } from '../../src/fit/solve/BodyKeypointModel';
-import { alignSimilarity2 } from '../../src/fit/solve/ExpressionFitProblem';
+import { alignSimilarity2, ExpressionFitProblem } from '../../src/fit/solve/ExpressionFitProblem';
 import { type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
+import type { KeypointObservations } from '../../src/fit/solve/KeypointFitProblem';
 import { eulerToMatrix } from '../../src/fit/solve/rotation';
 import { Kinematics } from '../../src/kinematics/Kinematics';
-import { faceErrorsOf, makeBody, random } from './fitSynthetic';
+import { faceErrorsOf, makeBody, normal, random } from './fitSynthetic';
 import { loadDefaultModel } from './kinematicsModel';
 
 function stateOf(r: BodyFitResult): BodyState {
@@ -20,6 +21,15 @@ function stateOf(r: BodyFitResult): BodyState {
     skeleton: Float64Array.from(r.parameters.skeleton.coefficients),
     latent: Float64Array.from(r.latent),
   };
+}
+
+/** Face observations of weight 1, scaled by their box (as `fitBody` makes them). */
+function partObservationsForTest(points: ArrayLike<number>, count: number): KeypointObservations {
+  const p = Float64Array.from(points);
+  const us = Array.from({ length: count }, (_, k) => p[2 * k]);
+  const vs = Array.from({ length: count }, (_, k) => p[2 * k + 1]);
+  const scale = Math.max(Math.max(...us) - Math.min(...us), Math.max(...vs) - Math.min(...vs));
+  return { points: p, weights: new Float64Array(count).fill(1), depth: null, scale };
 }
 
 describe('stage 2: expressions', () => {
@@ -59,6 +69,36 @@ describe('stage 2: expressions', () => {
     expect(worst).toBeLessThan(2e-6);
   });
 
+  it('has a gradient 2·J̃ᵀr̃ within 3e-6 of directional central differences of E, relative to ‖∇E‖ (measured 2.8e-7: the alignment is optimal for E itself)', () => {
+    const face = model.face;
+    if (!face) throw new Error('the default model has face keypoints and expressions');
+    const body = makeBody(model, 4, { expression: true });
+    model.evaluator.meshes[0].expressionCoefficients.fill(0);
+    model.poseRig(body.truth, null, { rest: true });
+    const { q0, a } = face.linearise();
+    const obs = partObservationsForTest(body.input.face?.keypoints ?? [], face.keypoints.count);
+    const problem = new ExpressionFitProblem(q0, a, body.camera, obs);
+    const state = Float64Array.from({ length: face.expressionCount }, (_, i) => 0.3 + 0.2 * Math.sin(i));
+    const lin = problem.linearise(state);
+    const E = face.expressionCount;
+    const g = new Float64Array(E);
+    for (let i = 0; i < E; i++)
+      for (let r = 0; r < lin.residuals.length; r++) g[i] += 2 * lin.jacobian[r * E + i] * lin.residuals[r];
+    const n = normal(random(6));
+    let worst = 0;
+    for (const dir of [Array.from(g), ...Array.from({ length: 6 }, () => Array.from(g, () => n()))]) {
+      const norm = Math.hypot(...dir);
+      const h = 1e-4;
+      // Unclamped steps: the state is inside (0, 1).
+      const at = (t: number) => state.map((v, i) => v + (t * dir[i]) / norm);
+      const fd = (problem.energy(at(h)).energy - problem.energy(at(-h)).energy) / (2 * h);
+      const an = dir.reduce((sum, v, i) => sum + (v / norm) * g[i], 0);
+      worst = Math.max(worst, Math.abs(fd - an) / Math.hypot(...g));
+    }
+    console.log(`expression gradient: relative ${worst.toExponential(2)}`);
+    expect(worst).toBeLessThan(3e-6);
+  });
+
   it('aligns by the optimal 2D similarity: recovers a known one exactly', () => {
     const u = random(2);
     const p = Float64Array.from({ length: 44 }, () => 100 * u());
@@ -74,7 +114,7 @@ describe('stage 2: expressions', () => {
     expect(Math.abs(sim.translation[0] - tx) + Math.abs(sim.translation[1] - ty)).toBeLessThan(1e-9);
   });
 
-  it('fits the expressions of 5 bodies: face keypoints 0.88 mm from the truth after Procrustes (1.38 mm without expressions), coefficients 0.141 RMS (0.186 at zero), means measured', async () => {
+  it('fits the expressions of 5 bodies: face keypoints 0.87 mm from the truth after Procrustes (1.38 mm without expressions), coefficients 0.140 RMS (0.186 at zero), means measured', async () => {
     const rows: { before: number; after: number; coefficient: number; zero: number }[] = [];
     for (const seed of [1, 2, 3, 4, 5]) {
       const body = makeBody(model, seed, { expression: true });

@@ -6,6 +6,7 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import { BodyKeypointModel, type BodyState } from '../../src/fit/solve/BodyKeypointModel';
 import { type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
+import { HandFitProblem } from '../../src/fit/solve/HandFitProblem';
 import { eulerToMatrix } from '../../src/fit/solve/rotation';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import { handErrorsOf, makeBody, normal, random } from './fitSynthetic';
@@ -55,6 +56,53 @@ describe('stage 2: hands', () => {
     }
     console.log(`hand space Jacobian: ${worst.toExponential(2)}`);
     expect(worst).toBeLessThan(1e-9);
+  });
+
+  it('has a hand-fit gradient 2·J̃ᵀr̃ within 1e-3 of directional central differences of E, relative to ‖∇E‖ (measured 3.0e-5, f32 crate)', () => {
+    const hands = model.hands;
+    if (!hands) throw new Error('the default model has hands');
+    const body = makeBody(model, 2, { hands: true });
+    const k = hands.keypoints.left.count;
+    const points = Float64Array.from(body.input.leftHand?.keypoints ?? []);
+    const us = Array.from({ length: k }, (_, i) => points[2 * i]);
+    const vs = Array.from({ length: k }, (_, i) => points[2 * i + 1]);
+    const scale = Math.max(Math.max(...us) - Math.min(...us), Math.max(...vs) - Math.min(...vs));
+    const obs = { points, weights: new Float64Array(k).fill(1), depth: null, scale };
+    const offsets = new Float64Array(3 * model.evaluator.rig.jointCount);
+    const problem = new HandFitProblem(
+      model,
+      hands.keypoints.left,
+      hands.space,
+      'left',
+      body.truth,
+      offsets,
+      body.camera,
+      obs,
+    );
+    const n = normal(random(8));
+    const state = {
+      wrist: Float64Array.from([0.1, -0.1, 0.05]),
+      coefficients: Float64Array.from({ length: hands.space.componentCount }, () => 0.5 * n()),
+    };
+    const lin = problem.linearise(state);
+    const P = problem.parameterCount;
+    const g = new Float64Array(P);
+    for (let p = 0; p < P; p++)
+      for (let r = 0; r < lin.residuals.length; r++) g[p] += 2 * lin.jacobian[r * P + p] * lin.residuals[r];
+    let worst = 0;
+    for (const dir of [Array.from(g), ...Array.from({ length: 6 }, () => Array.from(g, () => n()))]) {
+      const norm = Math.hypot(...dir);
+      const h = 2e-3;
+      const step = (t: number) => Float64Array.from(dir, (v) => (t * v) / norm);
+      const fd =
+        (problem.energy(problem.retract(state, step(h))).energy -
+          problem.energy(problem.retract(state, step(-h))).energy) /
+        (2 * h);
+      const an = dir.reduce((sum, v, p) => sum + (v / norm) * g[p], 0);
+      worst = Math.max(worst, Math.abs(fd - an) / Math.hypot(...g));
+    }
+    console.log(`hand fit gradient: relative ${worst.toExponential(2)}`);
+    expect(worst).toBeLessThan(1e-3);
   });
 
   it('fits both hands of 5 bodies: 21 keypoints 8.7 mm from the truth with the wrists aligned and 2.2 px (mean hands of stage 1: 34.5 mm, 20.3 px), means measured', async () => {

@@ -85,6 +85,12 @@ describe('fitBody (stage 1) on synthetic bodies', () => {
     const noHip = Float64Array.from(body.input.visibility);
     noHip[23] = 0;
     await expect(run({ visibility: noHip })).rejects.toThrow('no visible leftHip');
+    await expect(run({ leftHand: { keypoints: new Float64Array(40) } })).rejects.toThrow(
+      'leftHand.keypoints has 40 values, expected 42',
+    );
+    await expect(run({ face: { keypoints: new Float64Array(44), visibility: new Float64Array(22) } })).rejects.toThrow(
+      'no face.keypoint is visible',
+    );
     await expect(run({ imageWidth: 0 })).rejects.toThrow('image width must be a positive number');
     await expect(run({ focalLength35mm: -5 })).rejects.toThrow('FocalLengthIn35mmFilm must be a positive number');
   });

@@ -60,7 +60,8 @@ export function alignSimilarity2(p: Float64Array, x: Float64Array, w: Float64Arr
 /**
  * The expressions the paper's way (§3.4): the face keypoints q = q₀ + Aβ^f (`FaceExpressionModel`)
  * projected, aligned to the detections by their optimal 2D similarity (rotation, translation and
- * scale, so that stage 1's head pose and distance errors do not become expression), then
+ * scale, so that stage 1's head pose and distance errors do not become expression; optimal for the
+ * robust term itself, see `align`), then
  * E = Σ_n c_n ρ(‖e_n‖²) + λ_f‖β^f‖², e_n = (sR π(q_n) + t − x_n)/(σ_n S_f), Geman–McClure IRLS as
  * in stage 1. The alignment is solved at every evaluation and held in the Jacobian (at the optimum
  * its own derivative does not change the gradient). β^f is kept in [0, 1] by clamping each step.
@@ -104,8 +105,28 @@ export class ExpressionFitProblem implements LeastSquaresProblem<Float64Array> {
   /** `[N,2]` the projected face keypoints after their alignment, pixels. */
   aligned(state: Float64Array): Float64Array {
     const { uv } = this.project(state, false);
-    const sim = alignSimilarity2(uv, this.observations.points, this.observations.weights);
-    return this.apply(sim, uv);
+    return this.apply(this.align(uv), uv);
+  }
+
+  /**
+   * The similarity minimising E_kps2d itself: weighted Procrustes reweighted by c_n ρ'(s_n) (IRLS, 10
+   * rounds), so that at the optimum the alignment's own derivative drops out of ∇E (envelope theorem).
+   */
+  private align(uv: Float64Array): Similarity2 {
+    const o = this.observations;
+    const unit = this.weights.keypointNoise * o.scale;
+    const tau2 = (this.weights.robustScale / this.weights.keypointNoise) ** 2;
+    let sim = alignSimilarity2(uv, o.points, o.weights);
+    const w = new Float64Array(this.n);
+    for (let round = 0; round < 10; round++) {
+      const p = this.apply(sim, uv);
+      for (let k = 0; k < this.n; k++) {
+        const s = ((p[2 * k] - o.points[2 * k]) ** 2 + (p[2 * k + 1] - o.points[2 * k + 1]) ** 2) / (unit * unit);
+        w[k] = (o.weights[k] * tau2 * tau2) / (tau2 + s) ** 2;
+      }
+      sim = alignSimilarity2(uv, o.points, w);
+    }
+    return sim;
   }
 
   private project(state: Float64Array, withJacobian: boolean): { uv: Float64Array; duv: Float64Array } {
@@ -131,7 +152,7 @@ export class ExpressionFitProblem implements LeastSquaresProblem<Float64Array> {
   private evaluate(state: Float64Array, withJacobian: boolean): Linearisation {
     const { n: N, parameterCount: E, weights: w, observations: o } = this;
     const { uv, duv } = this.project(state, withJacobian);
-    const sim = alignSimilarity2(uv, o.points, o.weights);
+    const sim = this.align(uv);
     const p = this.apply(sim, uv);
     const [cs, sn] = [sim.scale * Math.cos(sim.angle), sim.scale * Math.sin(sim.angle)];
     const M = 2 * N + E;
