@@ -1,7 +1,7 @@
 /**
  * The synthetic evaluation set of docs/fitting.md, run by `node scripts/fitSynthetic.mjs [bodies]
  * [first seed]`: fits each body with and without the depth term and prints per-body errors, the means
- * and the stage timings.
+ * and the stage timings; then the same bodies with hands and faces through stage 2.
  */
 import { readFile } from 'node:fs/promises';
 import { BodyKeypointModel, type BodyState } from '../../src/fit/solve/BodyKeypointModel';
@@ -10,7 +10,7 @@ import type { Stage1Weights } from '../../src/fit/solve/KeypointFitProblem';
 import { eulerToMatrix } from '../../src/fit/solve/rotation';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import { loadModel } from '../../src/model/loadModel';
-import { errorsOf, type FitErrors, makeBody } from './fitSynthetic';
+import { errorsOf, type FitErrors, faceErrorsOf, handErrorsOf, makeBody } from './fitSynthetic';
 
 const COLUMNS: (keyof FitErrors)[] = [
   'reprojectionPx',
@@ -74,5 +74,32 @@ export async function runSyntheticSet(
     }
     print(`| mean | ${Object.values(sums).map(format).join(' | ')} |`);
   }
+  print(`\nStage 2 on the same bodies with hands and faces: means\n`);
+  print(
+    '| hands mm (stage 1 → 2) | face mm (none → fitted) | initialise ms | body ms | hands ms (per hand) | expression ms |',
+  );
+  print('| --- | --- | --- | --- | --- | --- |');
+  const m = { h1: 0, h2: 0, f1: 0, f2: 0, init: 0, body: 0, hands: 0, expression: 0 };
+  for (let seed = first; seed < first + count; seed++) {
+    const body = makeBody(model, seed, { hands: true, expression: true });
+    const r = await fitBody(model, body.input, { weights });
+    const fitted = stateOf(r);
+    const offsets = Float64Array.from(r.parameters.pose.rotations).map((v, i) => v - model.rotationsOf(fitted)[i]);
+    for (const side of ['left', 'right'] as const) {
+      m.h1 += handErrorsOf(model, body, fitted, null, side).alignedMm / (2 * count);
+      m.h2 += handErrorsOf(model, body, fitted, offsets, side).alignedMm / (2 * count);
+    }
+    m.f1 += faceErrorsOf(model, body, fitted, offsets, null).alignedMm / count;
+    m.f2 += faceErrorsOf(model, body, fitted, offsets, Float64Array.from(r.parameters.expression)).alignedMm / count;
+    const ms = (stage: string) =>
+      r.energies.filter((e) => e.stage === stage).reduce((sum, e) => sum + e.milliseconds, 0);
+    m.init += ms('initialise') / count;
+    m.body += ms('body') / count;
+    m.hands += ms('hands') / (2 * count);
+    m.expression += ms('expression') / count;
+  }
+  print(
+    `| ${m.h1.toFixed(1)} → ${m.h2.toFixed(1)} | ${m.f1.toFixed(2)} → ${m.f2.toFixed(2)} | ${m.init.toFixed(0)} | ${m.body.toFixed(0)} | ${m.hands.toFixed(0)} | ${m.expression.toFixed(0)} |`,
+  );
   model.dispose();
 }
