@@ -7,10 +7,11 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import { BodyKeypointModel, type BodyState } from '../../src/fit/solve/BodyKeypointModel';
 import { type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
-import { eulerToMatrix } from '../../src/fit/solve/rotation';
+import { eulerToMatrix, rotationVectorToMatrix } from '../../src/fit/solve/rotation';
 import { Kinematics } from '../../src/kinematics/Kinematics';
-import { errorsOf, type FitErrors, makeBody } from './fitSynthetic';
+import { errorsOf, type FitErrors, makeBody, random } from './fitSynthetic';
 import { loadDefaultModel } from './kinematicsModel';
+import { procrustesError } from './procrustes';
 
 /** The fitted state back from a result (root rotation from its Euler angles). */
 function stateOf(r: BodyFitResult): BodyState {
@@ -51,6 +52,26 @@ describe('fitBody (stage 1) on synthetic bodies', () => {
     expect(mean('lengthRmsMm')).toBeLessThan(8.2);
     expect(mean('scaleRms')).toBeLessThan(0.021);
   }, 120_000);
+
+  it('measures PA-MPJPE by a similarity Procrustes: 0 for a rotated, scaled, moved copy; positive with one point moved', () => {
+    const u = random(12);
+    const a = Float64Array.from({ length: 60 }, () => u() - 0.5);
+    const R = rotationVectorToMatrix([0.3, -1.1, 0.7]);
+    const b = new Float64Array(60);
+    for (let i = 0; i < 20; i++) {
+      for (let r = 0; r < 3; r++) {
+        b[3 * i + r] =
+          1.7 * (R[3 * r] * a[3 * i] + R[3 * r + 1] * a[3 * i + 1] + R[3 * r + 2] * a[3 * i + 2]) + [0.2, -3, 5][r];
+      }
+    }
+    expect(procrustesError(a, b)).toBeLessThan(1e-12);
+    // No similarity undoes one moved point: the mean error is positive, and (the least-squares map
+    // costing at most the original map's squared error, 0.2²) at most √(0.2²/n) by Cauchy–Schwarz.
+    b[0] += 0.2;
+    const e = procrustesError(a, b);
+    expect(e).toBeGreaterThan(0);
+    expect(e).toBeLessThan(Math.sqrt(0.04 / 20) + 1e-12);
+  });
 
   it("stops within one iteration of a cancel, rejecting with the signal's reason", async () => {
     const body = makeBody(model, 1);
