@@ -220,10 +220,11 @@ function bodyJoints(model: BodyKeypointModel): number[] {
   return [0, ...model.decoder.joints];
 }
 
-function jointsOf(model: BodyKeypointModel, state: BodyState): Float64Array {
+/** `[n,3]` world positions of `joints` (default: the root and the decoder's) at `state`, metres. */
+export function jointsOf(model: BodyKeypointModel, state: BodyState, joints = bodyJoints(model)): Float64Array {
   model.evaluate(state, new Float64Array(3 * model.count));
   const all = model.evaluator.rig.jointPositions;
-  return Float64Array.from(bodyJoints(model).flatMap((j) => [all[3 * j], all[3 * j + 1], all[3 * j + 2]]));
+  return Float64Array.from(joints.flatMap((j) => [all[3 * j], all[3 * j + 1], all[3 * j + 2]]));
 }
 
 /** Height (y extent) of the body's vertices in the rest pose with `state`'s skeleton, metres; and ℓ. */

@@ -9,7 +9,7 @@ import { BodyKeypointModel, type BodyState } from '../../src/fit/solve/BodyKeypo
 import { type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
 import { eulerToMatrix, rotationVectorToMatrix } from '../../src/fit/solve/rotation';
 import { Kinematics } from '../../src/kinematics/Kinematics';
-import { errorsOf, type FitErrors, makeBody, random } from './fitSynthetic';
+import { errorsOf, type FitErrors, jointsOf, makeBody, random } from './fitSynthetic';
 import { loadDefaultModel } from './kinematicsModel';
 import { procrustesError } from './procrustes';
 
@@ -51,6 +51,31 @@ describe('fitBody (stage 1) on synthetic bodies', () => {
     expect(mean('statureMm')).toBeLessThan(77);
     expect(mean('lengthRmsMm')).toBeLessThan(8.2);
     expect(mean('scaleRms')).toBeLessThan(0.021);
+  }, 120_000);
+
+  it('fits upper-body views (legs invisible) of 5 bodies: upper-body PA-MPJPE 11.2 mm (8.0 mm with every keypoint), the unseen leg keypoints 73 px off, from the prior (means measured)', async () => {
+    // Root, spine, neck, head, clavicles and arms (model joint indices); knees, ankles, heels, toes dropped.
+    const upper = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 14, 15, 16, 17, 18, 19, 39, 40, 41, 42, 43, 44, 45];
+    const legs = [25, 26, 27, 28, 29, 30, 31, 32];
+    const [partial, full, legErr] = [[], [], []] as number[][];
+    for (const seed of [1, 2, 3, 4, 5]) {
+      const body = makeBody(model, seed, { drop: 0 });
+      const visibility = Float64Array.from(body.input.visibility);
+      for (const k of legs) visibility[k] = 0.05;
+      const cut = await fitBody(model, { ...body.input, visibility });
+      const all = await fitBody(model, body.input);
+      const truth = jointsOf(model, body.truth, upper);
+      partial.push(1000 * procrustesError(jointsOf(model, stateOf(cut), upper), truth));
+      full.push(1000 * procrustesError(jointsOf(model, stateOf(all), upper), truth));
+      legErr.push(errorsOf(model, { ...body, dropped: legs }, stateOf(cut), cut.projected).droppedPx);
+    }
+    const mean = (a: number[]) => a.reduce((s, v) => s + v, 0) / a.length;
+    console.log(
+      `upper-body PA-MPJPE: ${mean(partial).toFixed(2)} mm with the legs invisible, ${mean(full).toFixed(2)} mm with all; ` +
+        `the invisible leg keypoints ${mean(legErr).toFixed(1)} px from their truth`,
+    );
+    expect(mean(partial)).toBeLessThan(17);
+    expect(mean(legErr)).toBeLessThan(110);
   }, 120_000);
 
   it('measures PA-MPJPE by a similarity Procrustes: 0 for a rotated, scaled, moved copy; positive with one point moved', () => {
