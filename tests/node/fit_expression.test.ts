@@ -114,7 +114,7 @@ describe('stage 2: expressions', () => {
     expect(Math.abs(sim.translation[0] - tx) + Math.abs(sim.translation[1] - ty)).toBeLessThan(1e-9);
   });
 
-  it('fits the expressions of 5 bodies: face keypoints 0.87 mm from the truth after Procrustes (1.38 mm without expressions), coefficients 0.140 RMS (0.186 at zero), means measured', async () => {
+  it('fits the expressions of 5 bodies: face keypoints 0.90 mm from the truth after Procrustes (1.38 mm without expressions), coefficients 0.141 RMS (0.186 at zero), means measured', async () => {
     const rows: { before: number; after: number; coefficient: number; zero: number }[] = [];
     for (const seed of [1, 2, 3, 4, 5]) {
       const body = makeBody(model, seed, { expression: true });

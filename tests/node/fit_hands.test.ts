@@ -105,7 +105,7 @@ describe('stage 2: hands', () => {
     expect(worst).toBeLessThan(1e-3);
   });
 
-  it('fits both hands of 5 bodies: 21 keypoints 8.7 mm from the truth with the wrists aligned and 2.2 px (mean hands of stage 1: 34.5 mm, 20.3 px), means measured', async () => {
+  it('fits both hands of 5 bodies: 21 keypoints 8.6 mm from the truth with the wrists aligned and 2.3 px (mean hands of stage 1: 33.9 mm, 20.1 px), means measured', async () => {
     const rows: { stage1: number; stage2: number; px1: number; px2: number }[] = [];
     for (const seed of [1, 2, 3, 4, 5]) {
       const body = makeBody(model, seed, { hands: true });
@@ -133,7 +133,7 @@ describe('stage 2: hands', () => {
     );
     // Deterministic fits: bounds ~1.5x the measured means (see fit_solver.test.ts).
     expect(mean('stage2')).toBeLessThan(13);
-    expect(mean('px2')).toBeLessThan(3.3);
+    expect(mean('px2')).toBeLessThan(3.4);
     expect(mean('stage2')).toBeLessThan(mean('stage1') / 2);
   }, 120_000);
 });

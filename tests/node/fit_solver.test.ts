@@ -30,7 +30,7 @@ describe('fitBody (stage 1) on synthetic bodies', () => {
     model = BodyKeypointModel.create(await Kinematics.load(), await loadDefaultModel());
   });
 
-  it('fits 5 bodies: means 2D 2.7 px, PA-MPJPE 18.5 mm, MPJPE 26.8 mm, stature 51 mm, bone lengths 5.5 mm RMS, part scales 0.014 log2 RMS (measured)', async () => {
+  it('fits 5 bodies: means 2D 2.7 px, PA-MPJPE 16.7 mm, MPJPE 22.8 mm, stature 41 mm, bone lengths 5.4 mm RMS, part scales 0.013 log2 RMS (measured)', async () => {
     const all: FitErrors[] = [];
     for (const seed of [1, 2, 3, 4, 5]) {
       const body = makeBody(model, seed);
@@ -46,14 +46,14 @@ describe('fitBody (stage 1) on synthetic bodies', () => {
       `means: ${(['reprojectionPx', 'droppedPx', 'paMpjpe', 'mpjpe', 'statureMm', 'scaleRms', 'lengthRmsMm'] as const).map((k) => `${k} ${mean(k).toFixed(3)}`).join(', ')}`,
     );
     expect(mean('reprojectionPx')).toBeLessThan(4.1);
-    expect(mean('paMpjpe')).toBeLessThan(28);
-    expect(mean('mpjpe')).toBeLessThan(40);
-    expect(mean('statureMm')).toBeLessThan(77);
-    expect(mean('lengthRmsMm')).toBeLessThan(8.2);
-    expect(mean('scaleRms')).toBeLessThan(0.021);
+    expect(mean('paMpjpe')).toBeLessThan(25);
+    expect(mean('mpjpe')).toBeLessThan(34);
+    expect(mean('statureMm')).toBeLessThan(62);
+    expect(mean('lengthRmsMm')).toBeLessThan(8.1);
+    expect(mean('scaleRms')).toBeLessThan(0.02);
   }, 120_000);
 
-  it('fits upper-body views (legs invisible) of 5 bodies: upper-body PA-MPJPE 11.2 mm (8.0 mm with every keypoint), the unseen leg keypoints 73 px off, from the prior (means measured)', async () => {
+  it('fits upper-body views (legs invisible) of 5 bodies: upper-body PA-MPJPE 10.9 mm (9.2 mm with every keypoint), the unseen leg keypoints 78 px off, from the prior (means measured)', async () => {
     // Root, spine, neck, head, clavicles and arms (model joint indices); knees, ankles, heels, toes dropped.
     const upper = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 14, 15, 16, 17, 18, 19, 39, 40, 41, 42, 43, 44, 45];
     const legs = [25, 26, 27, 28, 29, 30, 31, 32];
@@ -74,8 +74,8 @@ describe('fitBody (stage 1) on synthetic bodies', () => {
       `upper-body PA-MPJPE: ${mean(partial).toFixed(2)} mm with the legs invisible, ${mean(full).toFixed(2)} mm with all; ` +
         `the invisible leg keypoints ${mean(legErr).toFixed(1)} px from their truth`,
     );
-    expect(mean(partial)).toBeLessThan(17);
-    expect(mean(legErr)).toBeLessThan(110);
+    expect(mean(partial)).toBeLessThan(16.5);
+    expect(mean(legErr)).toBeLessThan(117);
   }, 120_000);
 
   it('measures PA-MPJPE by a similarity Procrustes: 0 for a rotated, scaled, moved copy; positive with one point moved', () => {

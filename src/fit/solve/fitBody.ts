@@ -13,7 +13,13 @@ import {
   type KeypointObservations,
   type Stage1Weights,
 } from './KeypointFitProblem';
-import { levenbergMarquardt, type StopReason } from './LevenbergMarquardt';
+import { levenbergMarquardt, type MinimiseResult, type StopReason } from './LevenbergMarquardt';
+
+/** Stage 1's default schedule: priors ×10 for up to 20 iterations, then ×1 for up to 60. */
+export const DEFAULT_SCHEDULE: readonly { prior: number; iterations?: number }[] = Object.freeze([
+  { prior: 10, iterations: 20 },
+  { prior: 1, iterations: 60 },
+]);
 
 /** Body keypoints (BlazePose's 33) and the photo they came from, as plain typed data. */
 export interface BodyFitInput {
@@ -70,8 +76,10 @@ export interface BodyFitOptions {
   weights?: Partial<Stage1Weights>;
   /** Keypoints below this visibility get weight 0 and are left to the prior (default 0.5). */
   minVisibility?: number;
-  /** Stage 1's iteration limit (default 60). */
+  /** Caps the iterations of each phase of stage 1's schedule (a phase without its own limit has 60). */
   maxIterations?: number;
+  /** Stage 1's phases: the priors' weights × `prior`, up to `iterations` each (default {@link DEFAULT_SCHEDULE}). */
+  schedule?: readonly { prior: number; iterations?: number }[];
   /** Stage 2's weights for the hands (default `DEFAULT_HAND_WEIGHTS`). */
   handWeights?: Partial<HandWeights>;
   /** Stage 2's weights for the expressions (default `DEFAULT_EXPRESSION_WEIGHTS`). */
@@ -232,19 +240,34 @@ export async function fitBody(
   });
   options.onProgress?.({ stage: 'initialise', iteration: 0, energy: initial.energy, terms: initial.terms });
   t0 = performance.now();
-  const fit = await levenbergMarquardt(problem, start, {
-    maxIterations: options.maxIterations ?? 60,
-    signal,
-    yieldControl: options.yieldControl,
-    onIteration: (r) =>
-      options.onProgress?.({ stage: 'body', iteration: r.iteration, energy: r.energy, terms: r.terms }),
-  });
+  // Annealing: the priors start `prior`× stronger and relax to their weights (SMPLify's schedule,
+  // shorter), so that the first steps move the body as a whole before single limbs chase keypoints.
+  const schedule = options.schedule ?? DEFAULT_SCHEDULE;
+  let state = start;
+  let iterations = 0;
+  let fit: MinimiseResult<BodyState> | null = null;
+  for (const step of schedule) {
+    const scaled = { ...weights, latent: weights.latent * step.prior, skeleton: weights.skeleton * step.prior };
+    const phase = new KeypointFitProblem(model, camera, observations, scaled);
+    fit = await levenbergMarquardt(phase, state, {
+      maxIterations: Math.min(step.iterations ?? 60, options.maxIterations ?? Number.POSITIVE_INFINITY),
+      signal,
+      yieldControl: options.yieldControl,
+      onIteration: (r) => {
+        options.onProgress?.({ stage: 'body', iteration: iterations + r.iteration, energy: r.energy, terms: r.terms });
+      },
+    });
+    iterations += fit.iterations;
+    state = fit.state;
+  }
+  if (!fit) throw new Error('fitBody: the schedule is empty');
+  const final = problem.energy(state);
   energies.push({
     stage: 'body',
-    initial: fit.initialEnergy,
-    final: fit.energy,
-    terms: fit.terms,
-    iterations: fit.iterations,
+    initial: initial.energy,
+    final: final.energy,
+    terms: final.terms,
+    iterations,
     reason: fit.reason,
     milliseconds: performance.now() - t0,
   });
@@ -253,7 +276,7 @@ export async function fitBody(
   if (handInputs.left || handInputs.right) {
     t0 = performance.now();
     let stageIteration = 0;
-    const result = await fitHands(model, fit.state, camera, handInputs, {
+    const result = await fitHands(model, state, camera, handInputs, {
       signal,
       yieldControl: options.yieldControl,
       weights: options.handWeights,
@@ -279,7 +302,7 @@ export async function fitBody(
   let expression: number[] = [];
   if (faceInput) {
     t0 = performance.now();
-    const e = await fitExpression(model, fit.state, offsets, camera, faceInput, {
+    const e = await fitExpression(model, state, offsets, camera, faceInput, {
       signal,
       yieldControl: options.yieldControl,
       weights: options.expressionWeights,
@@ -297,15 +320,15 @@ export async function fitBody(
     });
     expression = Array.from(e.state);
   }
-  const parameters = parametersOf(model, fit.state, offsets);
+  const parameters = parametersOf(model, state, offsets);
   parameters.expression = expression;
   return {
     parameters,
-    latent: Array.from(fit.state.latent),
+    latent: Array.from(state.latent),
     hands,
     camera: camera.toData(),
     energies,
-    projected: Array.from(problem.project(fit.state)),
+    projected: Array.from(problem.project(state)),
   };
 }
 
