@@ -5,7 +5,7 @@
  */
 import { readFile } from 'node:fs/promises';
 import { BodyKeypointModel, type BodyState } from '../../src/fit/solve/BodyKeypointModel';
-import { type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
+import { type BodyFitOptions, type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
 import type { Stage1Weights } from '../../src/fit/solve/KeypointFitProblem';
 import { eulerToMatrix } from '../../src/fit/solve/rotation';
 import { Kinematics } from '../../src/kinematics/Kinematics';
@@ -35,12 +35,13 @@ function stateOf(r: BodyFitResult): BodyState {
 /** Cells: the part scales' log2 RMS with 3 decimals, the rest with 1. */
 const format = (v: number, i: number) => v.toFixed(COLUMNS[i] === 'scaleRms' ? 3 : 1);
 
-/** Fits `count` bodies from seed `first` on with `weights` over the defaults, prints a Markdown table per configuration. */
+/** Fits `count` bodies from seed `first` on with `weights` over the defaults (and stage 1's `schedule`), prints a Markdown table per configuration. */
 export async function runSyntheticSet(
   count: number,
   first: number,
   print: (line: string) => void,
   weights: Partial<Stage1Weights> = {},
+  schedule?: BodyFitOptions['schedule'],
 ): Promise<void> {
   const url = new URL('../../public/models/default/model.json', import.meta.url);
   const atlas = await loadModel(url, {
@@ -59,7 +60,11 @@ export async function runSyntheticSet(
     const sums: Record<string, number> = {};
     for (let seed = first; seed < first + count; seed++) {
       const body = makeBody(model, seed);
-      const r = await fitBody(model, { ...body.input, depth: withDepth ? body.input.depth : undefined }, { weights });
+      const r = await fitBody(
+        model,
+        { ...body.input, depth: withDepth ? body.input.depth : undefined },
+        { weights, schedule },
+      );
       const e = errorsOf(model, body, stateOf(r), r.projected);
       const cells = [
         ...COLUMNS.map((k) => e[k]),
@@ -82,7 +87,7 @@ export async function runSyntheticSet(
   const m = { h1: 0, h2: 0, f1: 0, f2: 0, init: 0, body: 0, hands: 0, expression: 0 };
   for (let seed = first; seed < first + count; seed++) {
     const body = makeBody(model, seed, { hands: true, expression: true });
-    const r = await fitBody(model, body.input, { weights });
+    const r = await fitBody(model, body.input, { weights, schedule });
     const fitted = stateOf(r);
     const offsets = Float64Array.from(r.parameters.pose.rotations).map((v, i) => v - model.rotationsOf(fitted)[i]);
     for (const side of ['left', 'right'] as const) {
