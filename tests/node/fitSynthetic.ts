@@ -72,7 +72,7 @@ const TORSO = [11, 12, 23, 24];
 export function makeBody(
   model: BodyKeypointModel,
   seed: number,
-  options: { noisePx?: number; drop?: number; hands?: boolean; expression?: boolean } = {},
+  options: { noisePx?: number; drop?: number; hands?: boolean; expression?: boolean; yawCentre?: number } = {},
 ): SyntheticBody {
   const u = random(seed);
   const n = normal(u);
@@ -80,7 +80,7 @@ export function makeBody(
   for (let i = 0; i < truth.skeleton.length; i++) truth.skeleton[i] = n();
   for (let i = 0; i < truth.latent.length; i++) truth.latent[i] = n();
   const deg = Math.PI / 180;
-  const yaw = (2 * u() - 1) * 60 * deg;
+  const yaw = ((options.yawCentre ?? 0) + (2 * u() - 1) * 60) * deg;
   truth.rootRotation = multiply3(
     rotationVectorToMatrix([(2 * u() - 1) * 8 * deg, 0, (2 * u() - 1) * 8 * deg]),
     rotationVectorToMatrix([0, yaw, 0]),

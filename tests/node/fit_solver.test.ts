@@ -78,6 +78,26 @@ describe('fitBody (stage 1) on synthetic bodies', () => {
     expect(mean(legErr)).toBeLessThan(117);
   }, 120_000);
 
+  it('fits side views (yaw 30°–150°) and back views (120°–240°): PA-MPJPE 9.2 mm, 2D 2.5 px (means of 4, measured)', async () => {
+    const pa: number[] = [];
+    const px: number[] = [];
+    for (const yawCentre of [90, 180]) {
+      for (const seed of [1, 2]) {
+        const body = makeBody(model, seed, { yawCentre });
+        const r = await fitBody(model, body.input);
+        const e = errorsOf(model, body, stateOf(r), r.projected);
+        pa.push(e.paMpjpe);
+        px.push(e.reprojectionPx);
+      }
+    }
+    const mean = (a: number[]) => a.reduce((s, v) => s + v, 0) / a.length;
+    console.log(
+      `side and back views: PA-MPJPE ${pa.map((v) => v.toFixed(1)).join(', ')} mm; 2D ${mean(px).toFixed(2)} px`,
+    );
+    expect(mean(pa)).toBeLessThan(14);
+    expect(mean(px)).toBeLessThan(3.8);
+  }, 120_000);
+
   it('measures PA-MPJPE by a similarity Procrustes: 0 for a rotated, scaled, moved copy; positive with one point moved', () => {
     const u = random(12);
     const a = Float64Array.from({ length: 60 }, () => u() - 0.5);
