@@ -104,6 +104,12 @@ export class FitCamera {
     }
   }
 
+  /** Whether every point of `points` `[N,3]` is in front of the camera (depth −z > 0). */
+  seesAll(points: ArrayLike<number>): boolean {
+    for (let n = 2; n < points.length; n += 3) if (!(points[n] < 0)) return false;
+    return true;
+  }
+
   /** The point at depth `d` metres whose projection is pixel (u, v): `[3]`. */
   unproject(u: number, v: number, d: number): [number, number, number] {
     return [((u - this.cu) * d) / this.focalPx, (-(v - this.cv) * d) / this.focalPx, -d];

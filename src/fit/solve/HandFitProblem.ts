@@ -115,11 +115,20 @@ export class HandFitProblem implements LeastSquaresProblem<HandState> {
     this.model.poseRig(this.body, this.offsetsOf(state, withJacobian));
     this.keypoints.evaluate(rig, withJacobian);
     const q = this.keypoints.positions;
+    const K = this.space.componentCount;
+    const M = 2 * N + 3 + K;
+    // A trial step that puts a keypoint behind the camera is rejected (infinite energy), not an error.
+    if (!withJacobian && !this.camera.seesAll(q)) {
+      return {
+        energy: Number.POSITIVE_INFINITY,
+        terms: {},
+        residuals: new Float64Array(M),
+        jacobian: new Float64Array(0),
+      };
+    }
     const uv = new Float64Array(2 * N);
     const duv = new Float64Array(6 * N);
     this.camera.project(q, uv, withJacobian ? duv : undefined);
-    const K = this.space.componentCount;
-    const M = 2 * N + 3 + K;
     const r = new Float64Array(M);
     const jac = new Float64Array(withJacobian ? M * P : 0);
     // ∂q/∂δ `[N·3, P]` from the crate's columns: wrist angles directly, c through ∂θ/∂c.

@@ -121,15 +121,8 @@ export class KeypointFitProblem implements LeastSquaresProblem<BodyState> {
 
   /** E and its terms at `state`. */
   energy(state: BodyState): { energy: number; terms: Record<string, number> } {
-    try {
-      const lin = this.evaluate(state, false);
-      return { energy: lin.energy, terms: lin.terms };
-    } catch (e) {
-      // A trial step that puts a keypoint behind the camera is rejected, not an error.
-      if (e instanceof Error && e.message.includes('not in front of the camera'))
-        return { energy: Infinity, terms: {} };
-      throw e;
-    }
+    const lin = this.evaluate(state, false);
+    return { energy: lin.energy, terms: lin.terms };
   }
 
   /** E, IRLS residuals and their Jacobian at `state`. */
@@ -162,8 +155,17 @@ export class KeypointFitProblem implements LeastSquaresProblem<BodyState> {
       rest: this.options.correctives ?? true,
       latent: this.options.latent,
     });
-    this.camera.project(this.q, this.uv, withJacobian ? this.duv : undefined);
     const M = this.residualCount;
+    // A trial step that puts a keypoint behind the camera is rejected (infinite energy), not an error.
+    if (!withJacobian && !this.camera.seesAll(this.q)) {
+      return {
+        energy: Number.POSITIVE_INFINITY,
+        terms: {},
+        residuals: new Float64Array(M),
+        jacobian: new Float64Array(0),
+      };
+    }
+    this.camera.project(this.q, this.uv, withJacobian ? this.duv : undefined);
     const r = new Float64Array(M);
     const jac = withJacobian ? new Float64Array(M * P) : new Float64Array(0);
     const unit = w.keypointNoise * o.scale;

@@ -226,7 +226,8 @@ export async function fitBody(
   const energies: StageEnergy[] = [];
   const signal = options.signal;
   let t0 = performance.now();
-  const start = await initialiseFromTorso(model, camera, observations, weights, signal);
+  const torso = await initialiseFromTorso(model, camera, observations, weights, signal);
+  const start = torso.state;
   const problem = new KeypointFitProblem(model, camera, observations, weights);
   const initial = problem.energy(start);
   energies.push({
@@ -234,8 +235,8 @@ export async function fitBody(
     initial: initial.energy,
     final: initial.energy,
     terms: initial.terms,
-    iterations: 0,
-    reason: 'energy converged',
+    iterations: torso.iterations,
+    reason: torso.reason,
     milliseconds: performance.now() - t0,
   });
   options.onProgress?.({ stage: 'initialise', iteration: 0, energy: initial.energy, terms: initial.terms });

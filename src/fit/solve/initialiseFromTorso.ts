@@ -1,8 +1,20 @@
 import type { BodyKeypointModel, BodyState } from './BodyKeypointModel';
 import type { FitCamera } from './FitCamera';
 import { KeypointFitProblem, type KeypointObservations, type Stage1Weights } from './KeypointFitProblem';
-import { levenbergMarquardt } from './LevenbergMarquardt';
+import { levenbergMarquardt, type StopReason } from './LevenbergMarquardt';
 import { multiply3, rotationVectorToMatrix } from './rotation';
+
+/** What {@link initialiseFromTorso} returns. */
+export interface TorsoInitialisation {
+  /** The starting state. */
+  state: BodyState;
+  /** Its energy on the four torso keypoints. */
+  energy: number;
+  /** Iterations of both yaw signs' runs together. */
+  iterations: number;
+  /** Why the kept run stopped. */
+  reason: StopReason;
+}
 
 /** BlazePose indices of the torso: left and right shoulder, left and right hip. */
 export const TORSO = Object.freeze({ leftShoulder: 11, rightShoulder: 12, leftHip: 23, rightHip: 24 });
@@ -17,6 +29,7 @@ const mid = (p: ArrayLike<number>, a: number, b: number, dim: number) =>
  * foreshortening, |ψ| = acos(w·d / (f·W₃)), facing the camera when the left shoulder is right of the
  * right one in the image; then a few Levenberg–Marquardt steps over (ω, τ) alone on the four torso
  * points, from both signs of the yaw, keeping the lower energy.
+ * @returns the state, its torso-only energy, the iterations of both runs and the kept run's stop reason
  * @throws Error when a shoulder or hip has zero weight (the torso is needed to start)
  */
 export async function initialiseFromTorso(
@@ -25,7 +38,7 @@ export async function initialiseFromTorso(
   observations: KeypointObservations,
   weights: Stage1Weights,
   signal?: AbortSignal,
-): Promise<BodyState> {
+): Promise<TorsoInitialisation> {
   const { leftShoulder: ls, rightShoulder: rs, leftHip: lh, rightHip: rh } = TORSO;
   const missing = Object.entries(TORSO).filter(([, i]) => !(observations.weights[i] > 0));
   if (missing.length > 0) {
@@ -60,7 +73,8 @@ export async function initialiseFromTorso(
     weights: observations.weights.map((c, i) => ((Object.values(TORSO) as number[]).includes(i) ? c : 0)),
   };
   const problem = new KeypointFitProblem(model, camera, torsoOnly, weights, { correctives: false, latent: false });
-  let best: { state: BodyState; energy: number } | null = null;
+  let best: TorsoInitialisation | null = null;
+  let iterations = 0;
   for (const sign of [1, -1]) {
     const psi = facing ? sign * yaw : Math.PI - sign * yaw;
     const R = multiply3(rotationVectorToMatrix([0, 0, roll]), rotationVectorToMatrix([0, psi, 0]));
@@ -78,7 +92,9 @@ export async function initialiseFromTorso(
       energyTolerance: 1e-4,
       signal,
     });
-    if (!best || fit.energy < best.energy) best = { state: fit.state, energy: fit.energy };
+    iterations += fit.iterations;
+    if (!best || fit.energy < best.energy)
+      best = { state: fit.state, energy: fit.energy, iterations: 0, reason: fit.reason };
   }
-  return (best as { state: BodyState }).state;
+  return { ...(best as TorsoInitialisation), iterations };
 }
