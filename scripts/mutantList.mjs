@@ -125,8 +125,8 @@ export const MUTANTS = [
     name: 'fit-decoder-tangent-slope',
     bug: "the pose decoder's Jacobian ignores LeakyReLU's slope",
     file: 'src/fit/solve/PoseDecoder.ts',
-    find: 'if (out[o] < 0) for (let k = 0; k < L; k++) nt[o * L + k] *= SLOPE;',
-    replace: 'if (out[o] < 0) for (let k = 0; k < L; k++) nt[o * L + k] *= 1;',
+    find: 'nt[k * outputs + o] = hidden && out[o] < 0 ? SLOPE * acc : acc;',
+    replace: 'nt[k * outputs + o] = acc;',
     command: vitest('node', 'tests/node/fit_decoder.test.ts'),
   },
   {

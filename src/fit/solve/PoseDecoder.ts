@@ -16,7 +16,7 @@ export class PoseDecoder {
   readonly latentSize: number;
   /** `[B]` the model joints the decoder poses, in output order. */
   readonly joints: readonly number[];
-  private readonly layers: { w: Float32Array; b: Float32Array; inputs: number; outputs: number }[];
+  private readonly layers: { w: Float32Array; wt: Float64Array; b: Float32Array; inputs: number; outputs: number }[];
 
   /**
    * @param layers per layer `w` `[in,out]` row-major and `b` `[out]` (the graph's `dN.W`, `dN.b`)
@@ -24,7 +24,13 @@ export class PoseDecoder {
    */
   constructor(layers: { w: Float32Array; b: Float32Array }[], joints: readonly number[]) {
     this.joints = joints;
-    this.layers = layers.map(({ w, b }) => ({ w, b, inputs: w.length / b.length, outputs: b.length }));
+    this.layers = layers.map(({ w, b }) => {
+      const [inputs, outputs] = [w.length / b.length, b.length];
+      // Wᵀ `[out,in]` in float64: the tangents' products become contiguous dot products.
+      const wt = new Float64Array(w.length);
+      for (let i = 0; i < inputs; i++) for (let o = 0; o < outputs; o++) wt[o * inputs + i] = w[i * outputs + o];
+      return { w, wt, b, inputs, outputs };
+    });
     for (let l = 1; l < this.layers.length; l++) {
       if (this.layers[l].inputs !== this.layers[l - 1].outputs)
         throw new Error(`PoseDecoder: layer ${l} sizes disagree`);
@@ -71,13 +77,13 @@ export class PoseDecoder {
     const L = this.latentSize;
     if (z.length !== L) throw new Error(`PoseDecoder.decode: z has ${z.length} values, expected ${L}`);
     let h = Float64Array.from(z);
-    // Tangents [units, L]: ∂h/∂z, forward mode.
+    // Tangents ∂h/∂z, forward mode, direction-major `[L, units]`.
     let t: Float64Array | null = null;
     if (jacobian) {
       t = new Float64Array(L * L);
       for (let i = 0; i < L; i++) t[i * L + i] = 1;
     }
-    this.layers.forEach(({ w, b, inputs, outputs }, l) => {
+    this.layers.forEach(({ w, wt, b, inputs, outputs }, l) => {
       const hidden = l < this.layers.length - 1;
       const out = Float64Array.from(b);
       for (let i = 0; i < inputs; i++) {
@@ -86,20 +92,14 @@ export class PoseDecoder {
         for (let o = 0; o < outputs; o++) out[o] += hi * w[row + o];
       }
       if (t) {
-        const nt = new Float64Array(outputs * L);
-        for (let i = 0; i < inputs; i++) {
-          const ti = t.subarray(i * L, i * L + L);
-          const row = i * outputs;
+        const nt = new Float64Array(L * outputs);
+        for (let k = 0; k < L; k++) {
+          const tk = k * inputs;
           for (let o = 0; o < outputs; o++) {
-            const wio = w[row + o];
-            if (wio === 0) continue;
-            const base = o * L;
-            for (let k = 0; k < L; k++) nt[base + k] += wio * ti[k];
-          }
-        }
-        if (hidden) {
-          for (let o = 0; o < outputs; o++) {
-            if (out[o] < 0) for (let k = 0; k < L; k++) nt[o * L + k] *= SLOPE;
+            const wo = o * inputs;
+            let acc = 0;
+            for (let i = 0; i < inputs; i++) acc += wt[wo + i] * t[tk + i];
+            nt[k * outputs + o] = hidden && out[o] < 0 ? SLOPE * acc : acc;
           }
         }
         t = nt;
@@ -107,9 +107,16 @@ export class PoseDecoder {
       if (hidden) for (let o = 0; o < outputs; o++) if (out[o] < 0) out[o] *= SLOPE;
       h = out;
     });
+    // sixDToEuler reads unit-major tangents `[units, L]`.
+    let tangents: Float64Array | null = null;
+    if (t) {
+      const units = h.length;
+      tangents = new Float64Array(units * L);
+      for (let k = 0; k < L; k++) for (let u = 0; u < units; u++) tangents[u * L + k] = t[k * units + u];
+    }
     const R = rotations ? new Float64Array(9) : undefined;
     for (let j = 0; j < this.joints.length; j++) {
-      sixDToEuler(h, 6 * j, t, L, angles, 3 * j, jacobian ?? null, R);
+      sixDToEuler(h, 6 * j, tangents, L, angles, 3 * j, jacobian ?? null, R);
       if (R && rotations) rotations.set(R, 9 * j);
     }
   }
