@@ -4,11 +4,13 @@
  * and the stage timings; then the same bodies with hands and faces through stage 2.
  */
 import { readFile } from 'node:fs/promises';
+import * as ort from 'onnxruntime-web';
 import { BodyKeypointModel, type BodyState } from '../../src/fit/solve/BodyKeypointModel';
 import { type BodyFitOptions, type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
 import type { Stage1Weights } from '../../src/fit/solve/KeypointFitProblem';
 import { eulerToMatrix } from '../../src/fit/solve/rotation';
 import { Kinematics } from '../../src/kinematics/Kinematics';
+import type { AtlasModel } from '../../src/model/AtlasModel';
 import { loadModel } from '../../src/model/loadModel';
 import { errorsOf, type FitErrors, faceErrorsOf, handErrorsOf, makeBody } from './fitSynthetic';
 
@@ -32,6 +34,37 @@ function stateOf(r: BodyFitResult): BodyState {
   };
 }
 
+/**
+ * The decoder's cost: one decode with and without its Jacobian in TypeScript, and one run of the same
+ * graph in onnxruntime-web (wasm, one thread), which finite differences would need L + 1 times.
+ */
+async function timeDecoder(model: BodyKeypointModel, atlas: AtlasModel, print: (line: string) => void): Promise<void> {
+  const dec = model.decoder;
+  const L = dec.latentSize;
+  const z = new Float64Array(L).fill(0.3);
+  const angles = new Float64Array(3 * dec.joints.length);
+  const jac = new Float64Array(angles.length * L);
+  const time = async (f: () => unknown, n = 100) => {
+    for (let i = 0; i < 10; i++) await f();
+    const t = performance.now();
+    for (let i = 0; i < n; i++) await f();
+    return (performance.now() - t) / n;
+  };
+  const withJacobian = await time(() => dec.decode(z, angles, jac));
+  const without = await time(() => dec.decode(z, angles));
+  ort.env.wasm.numThreads = 1;
+  const prior = atlas.meta.learned.posePrior;
+  if (!prior) throw new Error('the model has no pose prior');
+  const session = await ort.InferenceSession.create(new Uint8Array(atlas.file(prior.decoder)));
+  const feed = { latent: new ort.Tensor('float32', new Float32Array(L).fill(0.3), [1, L]) };
+  const run = await time(() => session.run(feed));
+  await session.release();
+  print(
+    `decoder: ${withJacobian.toFixed(2)} ms with its Jacobian, ${without.toFixed(2)} ms without; onnxruntime-web ` +
+      `${run.toFixed(2)} ms a run, ${((L + 1) * run).toFixed(0)} ms for a forward-difference Jacobian`,
+  );
+}
+
 /** Cells: the part scales' log2 RMS with 3 decimals, the rest with 1. */
 const format = (v: number, i: number) => v.toFixed(COLUMNS[i] === 'scaleRms' ? 3 : 1);
 
@@ -51,6 +84,7 @@ export async function runSyntheticSet(
     },
   });
   const model = BodyKeypointModel.create(await Kinematics.load(), atlas);
+  await timeDecoder(model, atlas, print);
   for (const withDepth of [true, false]) {
     print(
       `\n${withDepth ? 'E_kps2d + E_depth + priors' : 'E_kps2d + priors (no depth)'}, ${count} bodies, seeds ${first}..${first + count - 1}\n`,
