@@ -13,8 +13,9 @@ export const LAYERS = [
   ['kinematics'],
   ['gpu'],
   ['scene'],
+  ['fit', 'export'],
   ['ui'],
-  ['fit', 'export', 'widget'],
+  ['widget'],
   ['main.tsx'],
 ];
 

@@ -104,6 +104,18 @@ export class Viewer {
     this.controls.update();
   }
 
+  /**
+   * Looks from `position` at `target` (metres, world) with a vertical field of view of `fovYDegrees`
+   * (the orbit controls then turn about `target`); the photo fitter's camera, for one.
+   */
+  viewFrom(position: Vector3, target: Vector3, fovYDegrees: number): void {
+    this.camera.fov = fovYDegrees;
+    this.camera.updateProjectionMatrix();
+    this.camera.position.copy(position);
+    this.controls.target.copy(target);
+    this.controls.update();
+  }
+
   /** Matches the drawing buffer to the canvas's CSS size. */
   resize(): void {
     const canvas = this.renderer.domElement;

@@ -1,6 +1,9 @@
-import { useEffect, useRef, useState } from 'react';
+import { useCallback, useEffect, useRef, useState } from 'react';
+import { Vector3 } from 'three/webgpu';
+import type { PhotoFitResult } from '../fit/PhotoFitter';
 import { Customizer } from './Customizer';
-import type { ShownBody } from './showDefaultModel';
+import { FitPanel } from './FitPanel';
+import { DEFAULT_MODEL_URL, type ShownBody } from './showDefaultModel';
 import { Viewer } from './Viewer';
 
 /** Props of {@link ViewerPanel}. */
@@ -27,6 +30,24 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
   const [status, setStatus] = useState({ text: 'Starting the renderer…', failed: false });
   // The mean body is shown while the bases load: no customizer yet, a notice in its place.
   const [waiting, setWaiting] = useState<string | null>(null);
+  // Remounts the customizer after a fit set the body's parameters, so that its sliders show them.
+  const [fitted, setFitted] = useState(0);
+  const viewerRef = useRef<Viewer | null>(null);
+  const onFitApplied = useCallback(() => setFitted((n) => n + 1), []);
+  const onViewFromPhoto = useCallback(
+    (result: PhotoFitResult) => {
+      const viewer = viewerRef.current;
+      if (!viewer || !shown) return;
+      // The fit places the body in the photo's camera frame (camera at the origin, looking down −Z);
+      // the viewer keeps the body where it stands, so the camera goes to the body's place minus that offset.
+      const t = result.fit.parameters.pose.translation;
+      const here = shown.body.params.getParams().pose.translation ?? [0, 0, 0];
+      const position = new Vector3(here[0] - t[0], here[1] - t[1], here[2] - t[2]);
+      const target = position.clone().add(new Vector3(0, 0, t[2]));
+      viewer.viewFrom(position, target, result.fit.camera.fovYDegrees);
+    },
+    [shown],
+  );
   useEffect(() => {
     const canvas = canvasRef.current;
     if (!canvas) return;
@@ -46,6 +67,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
     const start = async () => {
       try {
         viewer = await Viewer.create(canvas, device);
+        viewerRef.current = viewer;
       } catch (error) {
         setStatus({ text: `The renderer failed to start: ${message(error)}`, failed: true });
         return;
@@ -96,6 +118,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
     start();
     return () => {
       cancelled = true;
+      viewerRef.current = null;
       (current as ShownBody | null)?.dispose();
       viewer?.dispose();
     };
@@ -114,11 +137,20 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
         </aside>
       )}
       {shown && (
-        <Customizer
-          body={shown.body}
-          attributes={shown.body.model.meta.skeletalAttributes}
-          onLevelChange={() => setStatus({ text: shown.describe(), failed: false })}
-        />
+        <div className="side-panel">
+          <FitPanel
+            body={shown.body}
+            modelUrl={new URL(DEFAULT_MODEL_URL, globalThis.location.href).href}
+            onApplied={onFitApplied}
+            onViewFromPhoto={onViewFromPhoto}
+          />
+          <Customizer
+            key={fitted}
+            body={shown.body}
+            attributes={shown.body.model.meta.skeletalAttributes}
+            onLevelChange={() => setStatus({ text: shown.describe(), failed: false })}
+          />
+        </div>
       )}
     </div>
   );

@@ -3,7 +3,7 @@ of ``src/fit/photo/exif.ts`` that reads them back:
 
     tools/.venv/bin/python -m tools.perception.photo_fixtures
 
-Each image is 64×48 pixels: the left half red, the right half blue, so that a reader can tell which
+and ``tests/fixtures/fit/no-person.png``. Each image of ``photo/`` is 64×48 pixels: the left half red, the right half blue, so that a reader can tell which
 way an orientation turned it. ``expected.json`` lists, per file, the format, the EXIF tags written
 (Orientation 0x0112, FocalLengthIn35mmFilm 0xA405 in the Exif IFD) and the size after orientation.
 The pixels are synthetic (CC0, made here).
@@ -14,6 +14,7 @@ from pathlib import Path
 from PIL import Image
 
 OUT = Path(__file__).resolve().parents[2] / "tests" / "fixtures" / "photo"
+FIT_OUT = OUT.parent / "fit"
 WIDTH, HEIGHT = 64, 48
 
 
@@ -50,7 +51,20 @@ CASES = [
 ]
 
 
+def no_person():
+    """A 320×240 picture with no one in it (a grey gradient and three boxes): the fitter must say so."""
+    image = Image.linear_gradient("L").resize((320, 240)).convert("RGB")
+    for i, colour in enumerate([(180, 120, 90), (90, 140, 180), (200, 200, 160)]):
+        image.paste(colour, (30 + 95 * i, 60 + 20 * i, 100 + 95 * i, 180))
+    return image
+
+
 def main():
+    FIT_OUT.mkdir(parents=True, exist_ok=True)
+    no_person().save(FIT_OUT / "no-person.png", "PNG")
+    (FIT_OUT / "SOURCE.md").write_text(
+        "# Fit fixtures\n\n`no-person.png`: a grey gradient with three boxes and no person, written by\n"
+        "`tools/.venv/bin/python -m tools.perception.photo_fixtures` (Pillow). Made here; CC0.\n")
     OUT.mkdir(parents=True, exist_ok=True)
     expected = {}
     for name, fmt, orientation, focal, big in CASES:
