@@ -1,4 +1,4 @@
-import type { FitWorkerReply, FitWorkerRequest } from './solve/FitWorkerHost';
+import type { FittedMesh, FitWorkerReply, FitWorkerRequest } from './solve/FitWorkerHost';
 import type { BodyFitInput, BodyFitOptions, BodyFitResult, FitProgress } from './solve/fitBody';
 
 /** The part of a `Worker` the client uses (a real one, or a stand-in in tests). */
@@ -16,8 +16,16 @@ export interface FitRunOptions extends Pick<BodyFitOptions, 'weights' | 'minVisi
   onProgress?: (progress: FitProgress) => void;
 }
 
+/** What {@link FitWorkerClient.fit} resolves with. */
+export interface FitWorkerResult {
+  /** The solver's result. */
+  result: BodyFitResult;
+  /** The fitted base mesh through the fitted camera. */
+  mesh: FittedMesh;
+}
+
 interface Pending {
-  resolve: (r: BodyFitResult) => void;
+  resolve: (r: FitWorkerResult) => void;
   reject: (e: Error) => void;
   onProgress?: FitRunOptions['onProgress'];
 }
@@ -53,12 +61,12 @@ export class FitWorkerClient {
   }
 
   /** Fits skeleton, pose, hands and expressions to `input` in the Worker. */
-  async fit(input: BodyFitInput, options: FitRunOptions = {}): Promise<BodyFitResult> {
+  async fit(input: BodyFitInput, options: FitRunOptions = {}): Promise<FitWorkerResult> {
     const { signal, onProgress, ...rest } = options;
     await this.ready;
     if (signal?.aborted) throw abortError();
     const id = this.nextId++;
-    return new Promise<BodyFitResult>((resolve, reject) => {
+    return new Promise<FitWorkerResult>((resolve, reject) => {
       this.pending.set(id, { resolve, reject, onProgress });
       signal?.addEventListener('abort', () => this.port.postMessage({ type: 'cancel', id }), { once: true });
       this.port.postMessage({ type: 'fit', id, input, options: rest });
@@ -81,7 +89,7 @@ export class FitWorkerClient {
       return;
     }
     this.pending.delete(reply.id);
-    if (reply.type === 'result') p.resolve(reply.result);
+    if (reply.type === 'result') p.resolve({ result: reply.result, mesh: reply.mesh });
     else p.reject(reply.cancelled ? abortError() : new Error(`the fit failed: ${reply.message}`));
   }
 }

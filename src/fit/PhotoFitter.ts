@@ -5,6 +5,7 @@ import type { PerceptionResult, PerceptionStage } from './perception/protocol';
 import type { Detection } from './perception/types';
 import type { Photo } from './photo/loadPhoto';
 import type { BodyFitInput, BodyFitResult, FitStage, HandKeypoints } from './solve/fitBody';
+import type { FittedMesh } from './solve/FitWorkerHost';
 
 /** Why a photo could not be fitted, for the UI to pick its help text. */
 export type PhotoFitErrorCode = 'no-person' | 'person-too-small' | 'models' | 'fit';
@@ -49,6 +50,8 @@ export interface PhotoFitResult {
   input: BodyFitInput;
   /** The solver's result: parameters, camera, energies, the fitted keypoints projected. */
   fit: BodyFitResult;
+  /** The fitted body's base mesh through the fitted camera (pixels and depth per vertex). */
+  mesh: FittedMesh;
   /** Milliseconds in perception and in the solver. */
   milliseconds: { perception: number; solve: number };
 }
@@ -116,7 +119,7 @@ export class PhotoFitter {
     }
     const perceived = performance.now();
     const input = fitInput(photo, perception);
-    const fit = await this.solver
+    const { result: fit, mesh } = await this.solver
       .fit(input, {
         signal,
         onProgress: (p) =>
@@ -137,6 +140,7 @@ export class PhotoFitter {
       perception,
       input,
       fit,
+      mesh,
       milliseconds: { perception: perceived - started, solve: performance.now() - perceived },
     };
   }

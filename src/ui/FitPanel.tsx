@@ -2,8 +2,10 @@ import { useCallback, useEffect, useRef, useState } from 'react';
 import { PhotoFitError, type PhotoFitResult, PhotoFitter } from '../fit/PhotoFitter';
 import { loadPhoto, type Photo } from '../fit/photo/loadPhoto';
 import { PhotoError } from '../fit/photo/PhotoError';
+import type { BodyParams } from '../model/BodyParameters';
 import type { Body } from '../scene/Body';
-import { drawFitOverlay } from './drawFitOverlay';
+import { drawFitOverlay, type OverlayMode } from './drawFitOverlay';
+import { fitResultJson } from './fitResultJson';
 
 /** Props of {@link FitPanel}. */
 export interface FitPanelProps {
@@ -21,7 +23,7 @@ type FitState =
   | { kind: 'idle' }
   | { kind: 'running'; text: string; fraction: number }
   | { kind: 'failed'; text: string }
-  | { kind: 'done'; result: PhotoFitResult };
+  | { kind: 'done'; result: PhotoFitResult; before: BodyParams };
 
 const STAGE_TEXT: Record<string, string> = {
   load: 'Loading the person detector (about 22 MB, once)…',
@@ -45,6 +47,7 @@ const OVERLAY_SIDE = 320;
 export function FitPanel({ body, modelUrl, onApplied, onViewFromPhoto }: FitPanelProps) {
   const [state, setState] = useState<FitState>({ kind: 'idle' });
   const [photo, setPhoto] = useState<Photo | null>(null);
+  const [mode, setMode] = useState<OverlayMode>('fitted');
   const fitter = useRef<PhotoFitter | null>(null);
   const running = useRef<AbortController | null>(null);
   const canvas = useRef<HTMLCanvasElement>(null);
@@ -78,10 +81,10 @@ export function FitPanel({ body, modelUrl, onApplied, onViewFromPhoto }: FitPane
         if (controller.signal.aborted) return;
         // The fitted translation is the body's place in the photo's camera frame; in the viewer the body
         // stays where it stands (onViewFromPhoto moves the camera instead).
+        const before = body.params.getParams();
         const { rotations } = result.fit.parameters.pose;
-        const { translation } = body.params.getParams().pose;
-        body.params.setParams({ ...result.fit.parameters, pose: { rotations, translation } });
-        setState({ kind: 'done', result });
+        body.params.setParams({ ...result.fit.parameters, pose: { rotations, translation: before.pose.translation } });
+        setState({ kind: 'done', result, before });
         onApplied(result);
       } catch (error) {
         if (controller.signal.aborted || (error instanceof Error && error.name === 'AbortError')) {
@@ -132,8 +135,8 @@ export function FitPanel({ body, modelUrl, onApplied, onViewFromPhoto }: FitPane
   useEffect(() => {
     if (!canvas.current || !photo) return;
     const done = state.kind === 'done' ? state.result : null;
-    drawFitOverlay(canvas.current, photo.bitmap, OVERLAY_SIDE, done);
-  }, [photo, state]);
+    drawFitOverlay(canvas.current, photo.bitmap, OVERLAY_SIDE, done, { mode, faces: body.model.faces });
+  }, [photo, state, mode, body]);
 
   const result = state.kind === 'done' ? state.result : null;
   return (
@@ -208,13 +211,55 @@ export function FitPanel({ body, modelUrl, onApplied, onViewFromPhoto }: FitPane
               ))}
             </p>
           )}
-          <button type="button" onClick={() => onViewFromPhoto(result)}>
-            View from the photo’s camera
-          </button>
+          <fieldset className="fit-mode">
+            <legend>Over the photo</legend>
+            <label>
+              <input type="radio" name="fit-mode" checked={mode === 'fitted'} onChange={() => setMode('fitted')} />
+              fitted body
+            </label>
+            <label>
+              <input
+                type="radio"
+                name="fit-mode"
+                checked={mode === 'detections'}
+                onChange={() => setMode('detections')}
+              />
+              detections and mask
+            </label>
+          </fieldset>
+          <div className="fit-actions">
+            <button type="button" onClick={() => onViewFromPhoto(result)}>
+              View from the photo’s camera
+            </button>
+            <button
+              type="button"
+              onClick={() => {
+                if (state.kind !== 'done') return;
+                body.params.setParams(state.before);
+                setState({ kind: 'idle' });
+                onApplied(result);
+              }}
+            >
+              Undo the fit
+            </button>
+            <button type="button" onClick={() => download(fitResultJson(result), 'atlas-fit.json')}>
+              Save the result (JSON)
+            </button>
+          </div>
         </div>
       )}
     </details>
   );
+}
+
+/** Offers `text` as a file download; nothing leaves the page. */
+function download(text: string, name: string): void {
+  const url = URL.createObjectURL(new Blob([text], { type: 'application/json' }));
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = name;
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(url), 0);
 }
 
 /** Mean distance between the fitted body's projected keypoints and the visible detections, pixels. */

@@ -78,6 +78,24 @@ describe('fitBody (stage 1) on synthetic bodies', () => {
     expect(mean(legErr)).toBeLessThan(117);
   }, 120_000);
 
+  it('fits half-length views (hips and legs invisible, as in a portrait) of 5 bodies: upper-body PA-MPJPE 15.3 mm (mean measured; 10.9 with the hips seen)', async () => {
+    const upper = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 14, 15, 16, 17, 18, 19, 39, 40, 41, 42, 43, 44, 45];
+    const hidden = [23, 24, 25, 26, 27, 28, 29, 30, 31, 32];
+    const errors: number[] = [];
+    for (const seed of [1, 2, 3, 4, 5]) {
+      const body = makeBody(model, seed, { drop: 0 });
+      const visibility = Float64Array.from(body.input.visibility);
+      for (const k of hidden) visibility[k] = 0.05;
+      const r = await fitBody(model, { ...body.input, visibility });
+      errors.push(1000 * procrustesError(jointsOf(model, stateOf(r), upper), jointsOf(model, body.truth, upper)));
+    }
+    const mean = errors.reduce((s, v) => s + v, 0) / errors.length;
+    console.log(
+      `half-length views: upper-body PA-MPJPE ${errors.map((v) => v.toFixed(1)).join(', ')} mm, mean ${mean.toFixed(2)}`,
+    );
+    expect(mean).toBeLessThan(23);
+  }, 120_000);
+
   it('fits side views (yaw 30°–150°) and back views (120°–240°): PA-MPJPE 9.2 mm, 2D 2.5 px (means of 4, measured)', async () => {
     const pa: number[] = [];
     const px: number[] = [];

@@ -37,6 +37,23 @@ describe('FitWorkerHost', () => {
     await host.handle({ type: 'fit', id: 1, input, options: { maxIterations: 4 } });
     const last = replies[replies.length - 1];
     expect(last.type).toBe('result');
+    if (last.type !== 'result') return;
+    // The fitted base mesh through the fitted camera: every vertex in front of it, and the body keypoints,
+    // projected by the solver itself, inside the mesh's projected extent (the keypoints are joints and
+    // vertices of that mesh).
+    const { pixels, depth } = last.mesh;
+    expect(pixels.length).toBe(2 * depth.length);
+    expect(depth.length).toBeGreaterThan(1000);
+    expect(Math.min(...depth)).toBeGreaterThan(0);
+    const xs = Array.from(pixels.filter((_, i) => i % 2 === 0));
+    const ys = Array.from(pixels.filter((_, i) => i % 2 === 1));
+    const projected = last.result.projected;
+    for (let k = 0; k < projected.length / 2; k++) {
+      expect(projected[2 * k]).toBeGreaterThan(Math.min(...xs) - 1);
+      expect(projected[2 * k]).toBeLessThan(Math.max(...xs) + 1);
+      expect(projected[2 * k + 1]).toBeGreaterThan(Math.min(...ys) - 1);
+      expect(projected[2 * k + 1]).toBeLessThan(Math.max(...ys) + 1);
+    }
     expect(replies.filter((r) => r.type === 'progress' && r.id === 1).length).toBeGreaterThanOrEqual(5);
     replies.length = 0;
     await host.handle({ type: 'fit', id: 2, input });

@@ -18,8 +18,39 @@ export type FitWorkerRequest =
 export type FitWorkerReply =
   | { type: 'ready' }
   | { type: 'progress'; id: number; progress: FitProgress }
-  | { type: 'result'; id: number; result: BodyFitResult }
+  | { type: 'result'; id: number; result: BodyFitResult; mesh: FittedMesh }
   | { type: 'error'; id: number | null; message: string; cancelled: boolean };
+
+/**
+ * The fitted body's base mesh seen through the fitted camera, for drawing it over the photo: vertex `v`
+ * of the model's base mesh (`mesh.faces` indexes it) at pixel `(pixels[2v], pixels[2v+1])` and depth
+ * `depth[v]` metres in front of the camera.
+ */
+export interface FittedMesh {
+  /** `[V,2]` row-major, pixels of the photo (origin top-left, v down). */
+  pixels: Float32Array;
+  /** `[V]` metres along the camera's view direction. */
+  depth: Float32Array;
+}
+
+/** The fitted parameters' base mesh through the fitted camera (the evaluator is left at those parameters). */
+export function projectFittedMesh(model: BodyKeypointModel, result: BodyFitResult): FittedMesh {
+  const evaluator = model.evaluator;
+  evaluator.setParams(result.parameters);
+  evaluator.evaluate();
+  const x = evaluator.positions;
+  const count = x.length / 3;
+  const { focalPx, principalPoint } = result.camera;
+  const pixels = new Float32Array(2 * count);
+  const depth = new Float32Array(count);
+  for (let v = 0; v < count; v++) {
+    const d = -x[3 * v + 2];
+    depth[v] = d;
+    pixels[2 * v] = principalPoint[0] + (focalPx * x[3 * v]) / d;
+    pixels[2 * v + 1] = principalPoint[1] - (focalPx * x[3 * v + 1]) / d;
+  }
+  return { pixels, depth };
+}
 
 /** Loads the kinematics module and a model (with its graphs) from a URL. */
 export type FitModelLoader = (modelUrl: string) => Promise<{ kinematics: Kinematics; model: AtlasModel }>;
@@ -71,7 +102,7 @@ export class FitWorkerHost {
         onProgress: (progress) => this.post({ type: 'progress', id, progress }),
         yieldControl: () => new Promise((resolve) => setTimeout(resolve, 0)),
       });
-      this.post({ type: 'result', id, result });
+      this.post({ type: 'result', id, result, mesh: projectFittedMesh(this.model, result) });
     } catch (e) {
       const message = e instanceof Error ? e.message : String(e);
       this.post({ type: 'error', id, message, cancelled: controller.signal.aborted });
