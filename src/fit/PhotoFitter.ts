@@ -4,8 +4,8 @@ import { PerceptionError } from './perception/PerceptionError';
 import type { PerceptionResult, PerceptionStage } from './perception/protocol';
 import type { Detection } from './perception/types';
 import type { Photo } from './photo/loadPhoto';
-import type { BodyFitInput, BodyFitResult, FitStage, HandKeypoints } from './solve/fitBody';
 import type { FittedMesh } from './solve/FitWorkerHost';
+import type { BodyFitInput, BodyFitResult, FitStage, HandKeypoints } from './solve/fitBody';
 
 /** Why a photo could not be fitted, for the UI to pick its help text. */
 export type PhotoFitErrorCode = 'no-person' | 'person-too-small' | 'models' | 'fit';
