@@ -14,6 +14,8 @@ export interface FitRunOptions extends Pick<BodyFitOptions, 'weights' | 'minVisi
   signal?: AbortSignal;
   /** Every iteration's progress. */
   onProgress?: (progress: FitProgress) => void;
+  /** `[468,2]` MediaPipe face mesh landmarks, pixels, for the expressions (mapped in the Worker). */
+  faceMesh?: number[];
 }
 
 /** What {@link FitWorkerClient.fit} resolves with. */
@@ -62,14 +64,14 @@ export class FitWorkerClient {
 
   /** Fits skeleton, pose, hands and expressions to `input` in the Worker. */
   async fit(input: BodyFitInput, options: FitRunOptions = {}): Promise<FitWorkerResult> {
-    const { signal, onProgress, ...rest } = options;
+    const { signal, onProgress, faceMesh, ...rest } = options;
     await this.ready;
     if (signal?.aborted) throw abortError();
     const id = this.nextId++;
     return new Promise<FitWorkerResult>((resolve, reject) => {
       this.pending.set(id, { resolve, reject, onProgress });
       signal?.addEventListener('abort', () => this.port.postMessage({ type: 'cancel', id }), { once: true });
-      this.port.postMessage({ type: 'fit', id, input, options: rest });
+      this.port.postMessage({ type: 'fit', id, input, options: rest, faceMesh });
     });
   }
 

@@ -110,6 +110,7 @@ export class PhotoFitter {
       perception = await this.perception.perceive(copy, {
         person: options.person,
         hands: true,
+        face: true,
         signal,
         onProgress: (stage, fraction) =>
           onProgress?.({ phase: 'perception', stage, iteration: 0, fraction: 0.5 * fraction }),
@@ -122,6 +123,7 @@ export class PhotoFitter {
     const { result: fit, mesh } = await this.solver
       .fit(input, {
         signal,
+        faceMesh: faceMeshPixels(perception, photo.width, photo.height),
         onProgress: (p) =>
           onProgress?.({
             phase: 'solve',
@@ -152,6 +154,18 @@ export class PhotoFitter {
     this.perception = null;
     this.solver = null;
   }
+}
+
+/** `[468,2]` pixels of the chosen person's face mesh, or `undefined` when no face was found. */
+function faceMeshPixels(perception: PerceptionResult, width: number, height: number): number[] | undefined {
+  const face = perception.face?.faces[0];
+  if (!face) return undefined;
+  const out = new Array<number>(936);
+  for (let i = 0; i < 468; i++) {
+    out[2 * i] = face.landmarks[5 * i] * width;
+    out[2 * i + 1] = face.landmarks[5 * i + 1] * height;
+  }
+  return out;
 }
 
 function translatePerceptionError(error: unknown): Error {

@@ -137,6 +137,8 @@ export interface ModelMeta {
   }[];
   /** Keypoint sets, names in tensor row order. */
   keypoints: Record<string, { names: string[]; count: number }>;
+  /** For the `face` keypoints that have one, the MediaPipe Face Mesh (468-point) index of the same point. */
+  faceMeshIndices: Record<string, number>;
   /** Learned parts; `null` where absent. */
   learned: LearnedMeta;
   /** Where every tensor is: file, dtype, shape. */
@@ -359,6 +361,18 @@ export function parseModelMeta(file: string, raw: unknown): ModelMeta {
       throw new ModelFormatError(file, `keypoints.${set}.count`, `${String(o.count)} but ${names.length} names`);
     }
   }
+  const faceNames = new Set(
+    keypoints.face ? (obj(file, 'keypoints.face', keypoints.face).names as string[]) : ([] as string[]),
+  );
+  const faceMeshIndices: Record<string, number> = {};
+  for (const [name, index] of Object.entries(
+    m.faceMeshIndices === undefined ? {} : obj(file, 'faceMeshIndices', m.faceMeshIndices),
+  )) {
+    if (!faceNames.has(name)) throw new ModelFormatError(file, `faceMeshIndices.${name}`, 'is not a face keypoint');
+    const i = int(file, `faceMeshIndices.${name}`, index);
+    if (i >= 468) throw new ModelFormatError(file, `faceMeshIndices.${name}`, `${i} is not a face mesh index (< 468)`);
+    faceMeshIndices[name] = i;
+  }
   return {
     format: 'atlas-web-model',
     version,
@@ -372,6 +386,7 @@ export function parseModelMeta(file: string, raw: unknown): ModelMeta {
     maxInfluences: int(file, 'maxInfluences', m.maxInfluences, 1),
     lods: arr(file, 'lods', m.lods) as ModelMeta['lods'],
     keypoints: keypoints as ModelMeta['keypoints'],
+    faceMeshIndices,
     learned: parseLearned(file, m.learned, J, files),
     tensors: tensors as ModelMeta['tensors'],
     files: files as ModelMeta['files'],

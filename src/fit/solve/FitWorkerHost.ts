@@ -11,6 +11,11 @@ export type FitWorkerRequest =
       id: number;
       input: BodyFitInput;
       options?: Pick<BodyFitOptions, 'weights' | 'minVisibility' | 'maxIterations'>;
+      /**
+       * `[468,2]` row-major MediaPipe Face Mesh landmarks, pixels: mapped onto the model's `face` keypoints
+       * by its `faceMeshIndices` (the others get weight 0) when `input.face` is absent.
+       */
+      faceMesh?: number[];
     }
   | { type: 'cancel'; id: number };
 
@@ -63,6 +68,7 @@ export type FitModelLoader = (modelUrl: string) => Promise<{ kinematics: Kinemat
  */
 export class FitWorkerHost {
   private model: BodyKeypointModel | null = null;
+  private faceMap: { names: string[]; indices: Record<string, number> } | null = null;
   private readonly running = new Map<number, AbortController>();
 
   /**
@@ -85,6 +91,8 @@ export class FitWorkerHost {
         const { kinematics, model } = await this.load(request.modelUrl);
         this.model?.dispose();
         this.model = BodyKeypointModel.create(kinematics, model);
+        const face = model.meta.keypoints.face;
+        this.faceMap = face ? { names: face.names, indices: model.meta.faceMeshIndices } : null;
         this.post({ type: 'ready' });
       } catch (e) {
         this.post({ type: 'error', id: null, message: e instanceof Error ? e.message : String(e), cancelled: false });
@@ -96,7 +104,11 @@ export class FitWorkerHost {
     this.running.set(id, controller);
     try {
       if (!this.model) throw new Error('fit worker: send init with the model URL before fit');
-      const result = await fitBody(this.model, request.input, {
+      const input =
+        request.faceMesh && !request.input.face && this.faceMap
+          ? { ...request.input, face: faceKeypoints(request.faceMesh, this.faceMap) }
+          : request.input;
+      const result = await fitBody(this.model, input, {
         ...request.options,
         signal: controller.signal,
         onProgress: (progress) => this.post({ type: 'progress', id, progress }),
@@ -110,4 +122,24 @@ export class FitWorkerHost {
       this.running.delete(id);
     }
   }
+}
+
+/**
+ * The model's `face` keypoints `[N,2]` (pixels) from MediaPipe's 468 face mesh landmarks `mesh` `[468,2]`:
+ * a keypoint with a face mesh index takes that landmark with visibility 1, the others (brows, ears,
+ * pupils: no landmark of the mesh is the same point) visibility 0.
+ */
+export function faceKeypoints(
+  mesh: ArrayLike<number>,
+  map: { names: string[]; indices: Record<string, number> },
+): { keypoints: number[]; visibility: number[] } {
+  if (mesh.length !== 936) throw new Error(`fit worker: faceMesh has ${mesh.length} values, expected 468×2`);
+  const keypoints: number[] = [];
+  const visibility: number[] = [];
+  for (const name of map.names) {
+    const i = map.indices[name];
+    keypoints.push(i === undefined ? 0 : mesh[2 * i], i === undefined ? 0 : mesh[2 * i + 1]);
+    visibility.push(i === undefined ? 0 : 1);
+  }
+  return { keypoints, visibility };
 }
