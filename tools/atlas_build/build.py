@@ -37,6 +37,7 @@ class BuildConfig:
     surface_components: int = 128
     skeleton_components: int = 16
     surface_off_skeleton: bool = True
+    combined_fold_caps: bool = False
 
 
 def mesh_layout(base, groups):
@@ -165,6 +166,12 @@ def run(config, log=print):
     lo, hi, bound_lo, bound_hi = ranges.fold_free_ranges(rig, template.reshape(-1, 3), faces, skin_idx, skin_w, lo, hi)
     capped = [table[a][0] for a in np.flatnonzero((lo > wide_lo) | (hi < wide_hi))]
     log(f"  ranges capped where an attribute alone would fold (base and ultra): {len(capped)} of {len(lo)}")
+    combined_caps = []
+    if config.combined_fold_caps:
+        meshes = ranges.level_meshes(template.reshape(-1, 3), faces, skin_idx, skin_w, rig.joint_count)
+        lo, hi, combined_caps = ranges.combined_fold_free_ranges(
+            decouple.transform_derivatives(rig), rig.attr_is_scale, [row[0] for row in table], meshes, lo, hi)
+        log(f"  ranges capped where attributes edited together would fold (families, pairs): {len(combined_caps)} caps")
 
     log("stage 5/5: expressions and keypoints")
     expr_idx, expr_basis = expression_basis(root, model_to_full)
@@ -185,6 +192,7 @@ def run(config, log=print):
         skel_mean=skel_mean, skel_basis=skel_basis, skel_ratio=skel_ratio,
         skin_idx=skin_idx, skin_w=skin_w, skin_lost=lost, skin_dense=skin_source,
         attribute_ranges=(lo, hi), uncapped_ranges=(wide_lo, wide_hi), fold_bounds=(bound_lo, bound_hi),
+        combined_fold_caps=combined_caps,
         expr_idx=expr_idx, expr_basis=expr_basis, keypoints=kp.keypoint_sets(geometry),
         train_fit=train_fit, test_fit=test_fit, posed=posed, heads=heads, phen=phen,
         rest_train=rest_train, rest_test=rest_test, vertex_mirror=vertex_mirror, attr_mirror=attr_mirror,

@@ -19,7 +19,8 @@ range at ``MARGIN`` times the bound, at the base level and at ``ultra`` (the vie
 whose weights are the subdivided ones), keeping the smaller. Both act only where a range reaches a
 fold; the other ranges stay as the writer sets them (±max(4σ, floor)). The bound is per attribute:
 several attributes edited together (all at their minimum, the skeleton prior's bodies) can still fold
-(tools/atlas_check measures them).
+(tools/atlas_check measures them); ``combined_fold_free_ranges`` (the build's ``--combined-fold-caps``)
+also caps families and pairs of attributes edited together.
 """
 import numpy as np
 import scipy.sparse as sp
@@ -167,3 +168,133 @@ def smooth_where_folding(rig, template, quads, dense, vertex_mirror, body_vertic
                 used[a] += 1
     return weights, used
 
+
+
+# A quad is in an attribute's transition zone where the blended transform derivative Σ_k w_k ∂G_k/∂ℓ_a
+# (a [3,4] matrix per vertex) differs between its corners by more than this: elsewhere the attribute moves
+# the quad by one affine map, a translation or a scale of the subtree, which cannot fold it, so two
+# attributes can only fold a quad together where both zones meet.
+TRANSITION = 1e-3
+COMBINED_PASSES = 2
+
+
+def attribute_family(name):
+    """The family of an attribute name: its first two dot-separated parts (``length.neck.lower`` →
+    ``length.neck``, ``length.hip.width.L`` → ``length.hip``): the attributes of one body segment and its twin."""
+    return ".".join(name.split(".")[:2])
+
+
+def transition_quads(dg, skin_idx, skin_w, quads):
+    """[A,F] bool: the quads [F,4] whose corners' blended transform derivatives differ, per attribute
+    (``dg`` [A,J,4,4], skin [V,8])."""
+    idx = skin_idx.astype(np.int64)
+    out = np.empty((len(dg), len(quads)), dtype=bool)
+    for a, d in enumerate(dg):
+        blended = np.einsum("vk,vkij->vij", skin_w, d[idx][:, :, :3, :]).reshape(len(idx), 12)
+        out[a] = np.ptp(blended[quads], axis=1).max(axis=-1) > TRANSITION
+    return out
+
+
+class CombinedFolds:
+    """Fold-free factors of edits of several attributes at once, on the levels of ``level_meshes``.
+
+    An edit u [A] (attribute units) moves the rest surface along F(u) = Σ_a g_a(u_a) D_a, exactly for
+    lengths (translations of subtrees add) and to first order for scales (a scale's g multiplies its
+    children's lengths); ``factor(u)`` is the smallest positive t at which t·F(u) turns a corner (module
+    docstring), +inf when none does. The build's result is checked exactly by tools/atlas_check."""
+
+    def __init__(self, dg, is_scale, meshes):
+        self.is_scale = np.asarray(is_scale, dtype=bool)
+        self.levels = [(rest, faces, attribute_fields(dg, indices, weights, rest), transition_quads(dg, indices, weights, faces))
+                       for rest, faces, indices, weights in meshes]
+        self.support = self.levels[0][3]
+
+    def field_coefficients(self, u):
+        """[A] g_a(u_a): the field coefficients of the edit ``u`` [A]."""
+        return np.where(self.is_scale, (2.0 ** u - 1.0) / np.log(2.0), u)
+
+    def corner_factors(self, u):
+        """[(quads, [Q·4] factors)] per level: for the quads in the transition zones of ``u``'s attributes
+        (elsewhere t·F(u) moves a quad by a translation or a positive scale and cannot turn it), per corner
+        the smallest positive t at which t·F(u) turns it."""
+        g = self.field_coefficients(u)
+        active = np.flatnonzero(g)
+        out = []
+        for rest, faces, fields, support in self.levels:
+            quads = np.flatnonzero(support[active].any(axis=0))
+            field = np.tensordot(g[active], fields[active], axes=1)
+            out.append((quads, first_roots(*corner_polynomials(rest, faces[quads], field))[1]))
+        return out
+
+    def factor(self, u):
+        """The smallest positive t at which t·u folds a corner at any level (+inf when none)."""
+        return min((f.min() if len(f) else np.inf) for _, f in self.corner_factors(u))
+
+
+def overlapping_pairs(support, families):
+    """[(a, b)]: attribute pairs of different families whose transition zones share a quad (support [A,F])."""
+    s = support.astype(np.float64)
+    shared = (s @ s.T) > 0
+    return [(a, b) for a in range(len(families)) for b in range(a + 1, len(families))
+            if shared[a, b] and families[a] != families[b]]
+
+
+def combined_fold_free_ranges(dg, is_scale, names, meshes, lo, hi, margin=MARGIN, passes=COMBINED_PASSES):
+    """(lo', hi', caps): the ranges ``lo``, ``hi`` [A] further capped where attributes edited together fold
+    a quad, and the list of caps made [(label, attribute names, factor t*)].
+
+    Edits tried, in this order and repeated up to ``passes`` times until none caps: each family
+    (``attribute_family``) all at its minimum and all at its maximum (a neck's four lengths at their minimum
+    add up to a neck shorter than it is), then each pair of attributes of different families whose
+    transition zones meet, at the four corners of their ranges (a short upper arm with a narrow shoulder).
+    An edit u that folds at t* < 1/``margin`` caps the extremes it uses to ``margin``·t*·u (in field
+    coefficients, as ``fold_free_ranges`` caps one attribute).
+
+    Measured on the committed model (format 2; tools/atlas_check's counts): every clamped skeleton-prior
+    body fold-free (1,000 at base, the first 200 at ultra), all at min 298 → 12 quads at base, 3,782 → 98 at ultra. Not tried
+    here: every attribute at its minimum at once. Shrinking the attributes that meet where that body folds
+    until it folds nothing was tried and dropped: it took scale.head's minimum from −0.5 to −0.22 and the
+    thigh's from −11.4 to −5.9 cm; a fold-free "all at min" needs limits on sums along a chain (the rig
+    clamps each attribute alone)."""
+    lo, hi = np.array(lo, dtype=np.float64), np.array(hi, dtype=np.float64)
+    folds = CombinedFolds(dg, is_scale, meshes)
+    families = [attribute_family(n) for n in names]
+    pairs = overlapping_pairs(folds.support, families)
+    caps = []
+
+    def cap(label, u, members):
+        t = folds.factor(u)
+        if not t < 1.0 / margin:
+            return False
+        g = margin * t * folds.field_coefficients(u)
+        for a in np.flatnonzero(members):
+            value = float(rounded_inwards(to_attribute(g[a], is_scale[a])))
+            if u[a] < 0:
+                lo[a] = max(lo[a], value)
+            else:
+                hi[a] = min(hi[a], value)
+        caps.append((label, [names[a] for a in np.flatnonzero(members)], float(t)))
+        return True
+
+    def edit(members, sides):
+        u = np.zeros(len(lo))
+        u[members] = np.where(sides, hi[members], lo[members])
+        return u
+
+    for _ in range(passes):
+        changed = False
+        for family in dict.fromkeys(families):
+            members = np.array([f == family for f in families])
+            for side in (False, True):
+                u = edit(members, np.full(members.sum(), side))
+                changed |= cap(f"{family} all {'max' if side else 'min'}", u, members)
+        for a, b in pairs:
+            for sides in ((False, False), (False, True), (True, False), (True, True)):
+                members = np.zeros(len(lo), dtype=bool)
+                members[[a, b]] = True
+                u = edit(members, np.array(sides))
+                changed |= cap(f"{names[a]} {'max' if sides[0] else 'min'}, {names[b]} {'max' if sides[1] else 'min'}",
+                               u, members)
+        if not changed:
+            break
+    return lo, hi, caps

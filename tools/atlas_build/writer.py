@@ -143,6 +143,9 @@ def model_json(b, tensors, files, provenance, lods):
             "skeletonMeanMaxAbs": float(np.abs(b["skel_mean"]).max()),
             "float16": float16_errors(b),
             "foldFree": fold_free_statistics(b),
+            **({"combinedFoldCaps": [{"edit": label, "attributes": names, "factor": round(float(t), 4)}
+                                     for label, names, t in b["combined_fold_caps"]]}
+               if b.get("combined_fold_caps") else {}),
         },
         "tensors": {name: {"file": f, "dtype": _CODES[a.dtype], "shape": list(a.shape)} for name, (a, f) in tensors.items()},
         "files": files,

@@ -79,3 +79,51 @@ def test_all_attributes_at_their_minimum_fold_nothing(model):
     sets = {"extremes": folds.body_sets(model, 0)["extremes"]}
     counts = folds.count_sets(model, folds.levels(model, ("base",))["base"], sets)["extremes"][:, 0]
     assert counts.tolist() == [0, 0]
+
+
+def two_part_strip(boundaries):
+    """The strip of ``strip()`` skinned rigidly to joints 0..len(boundaries): a vertex with x ≥ boundaries[k]
+    (and below the next) follows joint k + 1. Returns one level for ``combined_fold_free_ranges``."""
+    vertices, quads = strip()
+    joint = np.searchsorted(np.asarray(boundaries, dtype=np.float64), vertices[:, 0], side="right")
+    return [(vertices, quads, joint[:, None].astype(np.int64), np.ones((len(vertices), 1)))]
+
+
+def translation_derivatives(subtrees, joint_count):
+    """[A,J,4,4]: attribute a translates the joints of subtrees[a] (a bone length moves its subtree) along
+    +x (∂G/∂ℓ = e_x in the last column)."""
+    dg = np.zeros((len(subtrees), joint_count, 4, 4))
+    for a, joints in enumerate(subtrees):
+        dg[a, joints, 0, 3] = 1.0
+    return dg
+
+
+@pytest.mark.parametrize("names", [["length.arm.upper", "length.arm.lower"], ["length.arm", "length.shoulder"]],
+                         ids=["one family", "a pair of families"])
+def test_two_lengths_that_close_one_edge_together_are_capped_together(names):
+    # Both attributes move the part right of x = 3: alone each closes the unit edge 2–3 at −1 (inside their
+    # ranges of ±0.7 with the margin), together at −0.5 each.
+    meshes = two_part_strip([3.0])
+    dg = translation_derivatives([[1], [1]], 2)
+    lo, hi, caps = ranges.combined_fold_free_ranges(dg, np.zeros(2, dtype=bool), names, meshes,
+                                                    np.array([-0.7, -0.7]), np.array([0.7, 0.7]))
+    # t* = 1/1.4 for both at −0.7; capped to 0.8·t*·(−0.7) = −0.4 each; the maxima only stretch the edge.
+    assert lo == pytest.approx([-0.4, -0.4], abs=1e-4)
+    assert list(hi) == [0.7, 0.7]
+    assert len(caps) == 1 and caps[0][1] == names
+    vertices, quads, _, _ = meshes[0]
+    field = np.zeros_like(vertices)
+    field[vertices[:, 0] >= 3, 0] = 1.0
+    assert brute_force_bounds(vertices, quads, field)[0] < lo.sum() / 0.8 + 1e-3  # fold-free with the margin
+
+
+def test_lengths_acting_on_different_edges_are_left_alone():
+    # A chain of three parts: one length moves everything right of x = 2 (joints 1 and 2), the other the
+    # part right of x = 4 (joint 2): they close different edges and share no transition quad, so neither a
+    # pair nor (different families) a family edit caps them.
+    meshes = two_part_strip([2.0, 4.0])
+    dg = translation_derivatives([[1, 2], [2]], 3)
+    lo, hi, caps = ranges.combined_fold_free_ranges(dg, np.zeros(2, dtype=bool), ["length.arm", "length.leg"],
+                                                    meshes, np.array([-0.7, -0.7]), np.array([0.7, 0.7]))
+    assert caps == []
+    assert list(lo) == [-0.7, -0.7] and list(hi) == [0.7, 0.7]
