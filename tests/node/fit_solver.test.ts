@@ -166,9 +166,12 @@ describe('fitBody (stage 1) on synthetic bodies', () => {
     await expect(run({ visibility: new Float64Array(32) })).rejects.toThrow('visibility has 32 values, expected 33');
     await expect(run({ depth: new Float64Array(30) })).rejects.toThrow('depth has 30 values, expected 33');
     await expect(run({ visibility: new Float64Array(33).fill(0.1) })).rejects.toThrow('no keypoint is visible');
-    const noHip = Float64Array.from(body.input.visibility);
-    noHip[23] = 0;
-    await expect(run({ visibility: noHip })).rejects.toThrow('no visible leftHip');
+    // A hidden hip is a half-length photo (fitted from the shoulders: above); a hidden shoulder is refused.
+    const noShoulder = Float64Array.from(body.input.visibility);
+    noShoulder[11] = 0;
+    await expect(run({ visibility: noShoulder })).rejects.toThrow(
+      'fit: both shoulders must be visible to start; not seen: leftShoulder',
+    );
     await expect(run({ leftHand: { keypoints: new Float64Array(40) } })).rejects.toThrow(
       'leftHand.keypoints has 40 values, expected 42',
     );
