@@ -134,7 +134,11 @@ export class PhotoFitter {
       })
       .catch((error: unknown) => {
         if (error instanceof Error && error.name === 'AbortError') throw error;
-        throw new PhotoFitError('fit', error instanceof Error ? error.message : String(error));
+        const reason = (error instanceof Error ? error.message : String(error)).replace(
+          /^the fit failed: (fit: )?/,
+          '',
+        );
+        throw new PhotoFitError('fit', `The body could not be fitted to this photo: ${reason}.`);
       });
     return {
       people: perception.pose.detections,
