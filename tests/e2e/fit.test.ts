@@ -10,7 +10,7 @@ const PERSON = join(fixtures, 'perception/images/body-front.png');
 describe('fitting a photo in the app', () => {
   const app = serveApp();
 
-  it('refuses a text file, a tiny picture and a picture with no one, keeping the body; then fits a photo and sets the sliders, asking nothing of other origins', async () => {
+  it('refuses a text file, a tiny picture and a picture with no one, keeping the body; then fits a photo and sets the sliders, asking nothing of other origins; with two people, fits the one picked', async () => {
     const requests: string[] = [];
     await app.withPage(
       webgpuArgs,
