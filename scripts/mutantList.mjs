@@ -139,10 +139,10 @@ export const MUTANTS = [
   },
   {
     name: 'fit-geman-mcclure-unweighted',
-    bug: 'stage 1 drops the Geman–McClure reweighting (plain least squares in the Jacobian)',
-    file: 'src/fit/solve/KeypointFitProblem.ts',
-    find: 'const root = (Math.sqrt(c) * tau2) / (tau2 + s);',
-    replace: 'const root = Math.sqrt(c);',
+    bug: 'the keypoint terms drop the Geman–McClure reweighting (plain least squares in the Jacobian)',
+    file: 'src/fit/solve/gemanMcClure.ts',
+    find: 'return (Math.sqrt(c) * tau2) / (tau2 + s);',
+    replace: 'return Math.sqrt(c);',
     command: vitest('node', 'tests/node/fit_jacobians.test.ts'),
   },
   {

@@ -1,4 +1,5 @@
 import type { FitCamera } from './FitCamera';
+import { gemanMcClure, gemanMcClureFactor } from './gemanMcClure';
 import type { KeypointObservations } from './KeypointFitProblem';
 import type { LeastSquaresProblem, Linearisation } from './LevenbergMarquardt';
 
@@ -167,8 +168,8 @@ export class ExpressionFitProblem implements LeastSquaresProblem<Float64Array> {
       const ex = (p[2 * k] - o.points[2 * k]) / unit;
       const ey = (p[2 * k + 1] - o.points[2 * k + 1]) / unit;
       const s = ex * ex + ey * ey;
-      kps2d += (c * tau2 * s) / (tau2 + s);
-      const root = (Math.sqrt(c) * tau2) / (tau2 + s);
+      kps2d += gemanMcClure(s, c, tau2);
+      const root = gemanMcClureFactor(s, c, tau2);
       r[2 * k] = root * ex;
       r[2 * k + 1] = root * ey;
       if (!withJacobian) continue;

@@ -1,6 +1,7 @@
 import type { KeypointEvaluator } from '../../kinematics/KeypointEvaluator';
 import type { BodyKeypointModel, BodyState } from './BodyKeypointModel';
 import type { FitCamera } from './FitCamera';
+import { gemanMcClure, gemanMcClureFactor } from './gemanMcClure';
 import type { HandPoseSpace, HandSide } from './HandPoseSpace';
 import type { KeypointObservations } from './KeypointFitProblem';
 import type { LeastSquaresProblem, Linearisation } from './LevenbergMarquardt';
@@ -158,8 +159,8 @@ export class HandFitProblem implements LeastSquaresProblem<HandState> {
       const ex = (uv[2 * k] - o.points[2 * k]) / unit;
       const ey = (uv[2 * k + 1] - o.points[2 * k + 1]) / unit;
       const s = ex * ex + ey * ey;
-      kps2d += (c * tau2 * s) / (tau2 + s);
-      const root = (Math.sqrt(c) * tau2) / (tau2 + s);
+      kps2d += gemanMcClure(s, c, tau2);
+      const root = gemanMcClureFactor(s, c, tau2);
       r[2 * k] = root * ex;
       r[2 * k + 1] = root * ey;
       if (!withJacobian) continue;
