@@ -1,0 +1,247 @@
+/**
+ * The rendered evaluation in Node (docs/fitting.md, "Evaluation"; `node scripts/fitRenders.mjs
+ * evaluate`): each render through the real pipeline, perception (`PosePipeline`, onnxruntime-web's
+ * wasm EP, the shipped ONNX files) then the solver (`fitBody`) with the input `fitInput` makes of
+ * perception's landmarks, as `PhotoFitter` does; once per configuration of the ablation; errors against
+ * the render's truth (bench/fit/truth.ts).
+ */
+import { readdirSync, readFileSync } from 'node:fs';
+import { readFile } from 'node:fs/promises';
+import { join } from 'node:path';
+import * as ort from 'onnxruntime-web';
+import { PerceptionError } from '../../src/fit/perception/PerceptionError';
+import { PosePipeline, type PoseResult } from '../../src/fit/perception/PosePipeline';
+import type { RgbaImage } from '../../src/fit/perception/types';
+import { fitInput, PhotoFitError } from '../../src/fit/PhotoFitter';
+import { BodyKeypointModel } from '../../src/fit/solve/BodyKeypointModel';
+import { type BodyFitInput, type BodyFitOptions, fitBody } from '../../src/fit/solve/fitBody';
+import { Kinematics } from '../../src/kinematics/Kinematics';
+import { loadModel } from '../../src/model/loadModel';
+import { decodePng } from '../../tests/e2e/png';
+import type { RenderScene } from './renderScene';
+import { evaluateBody, errorsOf, type RenderErrors } from './truth';
+
+const MODELS = new URL('../../public/models/perception/', import.meta.url);
+
+/** The default model with its graphs, and the solver's keypoint model of it (read from `public/`). */
+export async function loadFitModel(): Promise<BodyKeypointModel> {
+  const url = new URL('../../public/models/default/model.json', import.meta.url);
+  const atlas = await loadModel(url, {
+    read: async (u) => {
+      const b = await readFile(u);
+      return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
+    },
+  });
+  return BodyKeypointModel.create(await Kinematics.load(), atlas);
+}
+
+/** Perception's pose pipeline in Node (one wasm thread). */
+export async function loadPosePipeline(): Promise<PosePipeline> {
+  ort.env.wasm.numThreads = 1;
+  return PosePipeline.create(ort, async (file) => new Uint8Array(readFileSync(new URL(file, MODELS))));
+}
+
+/**
+ * One row of the ablation: which data terms the solver gets. `depth` keeps perception's relative
+ * depths (E_depth); `mask` hands perception's person mask to the solver as `input.mask`
+ * (`{ width, height, data: [H,W] row-major probabilities }`) for the silhouette term once stage 3 reads
+ * it; `options` are merged into `fitBody`'s (a term's switch, weights).
+ */
+export interface FitConfiguration {
+  /** The row's name. */
+  label: string;
+  /** Keep E_depth. */
+  depth: boolean;
+  /** Pass the person mask. */
+  mask?: boolean;
+  /** Extra solver options. */
+  options?: Partial<BodyFitOptions> & Record<string, unknown>;
+}
+
+/** The ablation measured today: keypoints only, then with the depth term (the mask term is to come). */
+export const CONFIGURATIONS: readonly FitConfiguration[] = [
+  { label: 'E_kps2d + priors', depth: false },
+  { label: 'E_kps2d + E_depth + priors', depth: true },
+];
+
+/** Settings for `npm test`: stage 1's two phases cut to 10 + 25 iterations. */
+export const FAST_SCHEDULE = [
+  { prior: 10, iterations: 10 },
+  { prior: 1, iterations: 25 },
+] as const;
+
+/** One render's outcome under one configuration. */
+export type RenderOutcome =
+  | { ok: true; errors: RenderErrors; detectionPx: number; perceptionMs: number; solveMs: number; iterations: number }
+  | { ok: false; failure: string };
+
+/** A render: its scene and ground truth, and its pixels. */
+export interface LoadedRender {
+  scene: RenderScene;
+  image: RgbaImage;
+}
+
+/** Reads `render-<seed>.json` and its PNG from `dir`. */
+export function readRender(dir: string, name: string): LoadedRender {
+  const scene = JSON.parse(readFileSync(join(dir, `${name}.json`), 'utf8')) as RenderScene;
+  const png = decodePng(new Uint8Array(readFileSync(join(dir, `${name}.png`))));
+  if (png.width !== scene.width || png.height !== scene.height) {
+    throw new Error(`${name}.png is ${png.width}×${png.height}, its JSON says ${scene.width}×${scene.height}`);
+  }
+  return { scene, image: { width: png.width, height: png.height, data: png.data } };
+}
+
+/**
+ * Perceives `render` once, then fits it under each configuration and measures the fit. The camera's
+ * focal length is given to the solver as EXIF would give it (a PNG has none).
+ */
+export async function evaluateRender(
+  model: BodyKeypointModel,
+  pipeline: PosePipeline,
+  render: LoadedRender,
+  configurations: readonly FitConfiguration[] = CONFIGURATIONS,
+  options: Partial<BodyFitOptions> = {},
+): Promise<RenderOutcome[]> {
+  const { scene, image } = render;
+  const t0 = performance.now();
+  let pose: PoseResult;
+  let input: BodyFitInput;
+  try {
+    pose = await pipeline.run(image);
+    input = fitInput(
+      { width: scene.width, height: scene.height, exif: { focalLength35mm: scene.camera.focal35mm } },
+      { pose },
+    );
+  } catch (error) {
+    const known = error instanceof PerceptionError || error instanceof PhotoFitError;
+    if (!known) throw error;
+    const failure = `${error instanceof PerceptionError ? error.code : error.code}: ${error.message}`;
+    return configurations.map(() => ({ ok: false, failure }));
+  }
+  const perceptionMs = performance.now() - t0;
+  const truth = evaluateBody(model, scene.parameters);
+  const t2d = (scene as RenderScene & { truth?: { keypoints2d: number[] } }).truth?.keypoints2d;
+  let detectionPx = Number.NaN;
+  if (t2d) {
+    let [sum, n] = [0, 0];
+    for (let k = 0; k < 33; k++) {
+      if (input.visibility[k] < 0.5) continue;
+      sum += Math.hypot(input.keypoints[2 * k] - t2d[2 * k], input.keypoints[2 * k + 1] - t2d[2 * k + 1]);
+      n++;
+    }
+    detectionPx = sum / n;
+  }
+  const out: RenderOutcome[] = [];
+  for (const c of configurations) {
+    const given: BodyFitInput & { mask?: unknown } = { ...input, depth: c.depth ? input.depth : undefined };
+    if (c.mask) given.mask = { width: image.width, height: image.height, data: pose.pose.mask };
+    const t1 = performance.now();
+    try {
+      const r = await fitBody(model, given, { ...options, ...c.options });
+      const body = r.energies.find((e) => e.stage === 'body');
+      out.push({
+        ok: true,
+        errors: errorsOf(model, scene, truth, r.parameters),
+        detectionPx,
+        perceptionMs,
+        solveMs: performance.now() - t1,
+        iterations: r.energies.filter((e) => e.stage === 'body').reduce((s, e) => s + e.iterations, 0) || (body?.iterations ?? 0),
+      });
+    } catch (error) {
+      out.push({ ok: false, failure: `fit: ${error instanceof Error ? error.message : String(error)}` });
+    }
+  }
+  return out;
+}
+
+/** Means of the successful outcomes' figures. */
+export interface OutcomeSummary {
+  fitted: number;
+  failed: number;
+  means: RenderErrors & { detectionPx: number; perceptionMs: number; solveMs: number; iterations: number };
+  /** Median PA-MPJPE and PA-PVE, mm. */
+  medians: { paMpjpe: number; paPve: number };
+}
+
+/** Summarises one configuration's outcomes. */
+export function summarise(outcomes: RenderOutcome[]): OutcomeSummary {
+  const ok = outcomes.filter((o) => o.ok);
+  const mean = (f: (o: (typeof ok)[number]) => number) => ok.reduce((s, o) => s + f(o), 0) / ok.length;
+  const median = (f: (o: (typeof ok)[number]) => number) => {
+    const v = ok.map(f).sort((a, b) => a - b);
+    return v.length % 2 ? v[v.length >> 1] : 0.5 * (v[v.length / 2 - 1] + v[v.length / 2]);
+  };
+  return {
+    fitted: ok.length,
+    failed: outcomes.length - ok.length,
+    means: {
+      paMpjpe: mean((o) => o.errors.paMpjpe),
+      paPve: mean((o) => o.errors.paPve),
+      mpjpe: mean((o) => o.errors.mpjpe),
+      keypointPx: mean((o) => o.errors.keypointPx),
+      boneMm: mean((o) => o.errors.boneMm),
+      detectionPx: mean((o) => o.detectionPx),
+      perceptionMs: mean((o) => o.perceptionMs),
+      solveMs: mean((o) => o.solveMs),
+      iterations: mean((o) => o.iterations),
+    },
+    medians: { paMpjpe: median((o) => o.errors.paMpjpe), paPve: median((o) => o.errors.paPve) },
+  };
+}
+
+/**
+ * Fits every render of `dir` (or the first `count`) under {@link CONFIGURATIONS} and prints a row per
+ * render and the Markdown table of the means.
+ */
+export async function evaluateRenderFolder(
+  dir: string,
+  options: {
+    count?: number;
+    fast?: boolean;
+    configurations?: readonly FitConfiguration[];
+    print: (line: string) => void;
+  },
+): Promise<OutcomeSummary[]> {
+  const { print } = options;
+  const configurations = options.configurations ?? CONFIGURATIONS;
+  const names = readdirSync(dir)
+    .filter((f) => /^render-\d+\.json$/.test(f))
+    .map((f) => f.slice(0, -5))
+    .sort((a, b) => Number(a.slice(7)) - Number(b.slice(7)))
+    .slice(0, options.count);
+  if (names.length === 0) throw new Error(`no render-<seed>.json in ${dir}: run node scripts/fitRenders.mjs render`);
+  const model = await loadFitModel();
+  const pipeline = await loadPosePipeline();
+  const all: RenderOutcome[][] = configurations.map(() => []);
+  const fit = options.fast ? { schedule: FAST_SCHEDULE } : {};
+  try {
+    for (const name of names) {
+      const outcomes = await evaluateRender(model, pipeline, readRender(dir, name), configurations, fit);
+      outcomes.forEach((o, i) => all[i].push(o));
+      const cells = outcomes.map((o) =>
+        o.ok ? `${o.errors.paMpjpe.toFixed(1)}/${o.errors.paPve.toFixed(1)} mm` : `failed (${o.failure})`,
+      );
+      print(`${name}: ${cells.join(', ')}`);
+    }
+  } finally {
+    await pipeline.dispose();
+    model.dispose();
+  }
+  const summaries = all.map(summarise);
+  print(`\n${names.length} renders (${names[0]} … ${names[names.length - 1]}) in ${dir}${options.fast ? ', fast schedule' : ''}; means\n`);
+  print(
+    '| energy | fitted | failed | PA-MPJPE mm (median) | PA-PVE mm (median) | MPJPE mm | 2D px | detections px | bones mm | perception ms | solve ms | iterations |',
+  );
+  print('| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |');
+  summaries.forEach((s, i) => {
+    const m = s.means;
+    print(
+      `| ${configurations[i].label} | ${s.fitted} | ${s.failed} | ${m.paMpjpe.toFixed(1)} (${s.medians.paMpjpe.toFixed(1)}) | ` +
+        `${m.paPve.toFixed(1)} (${s.medians.paPve.toFixed(1)}) | ${m.mpjpe.toFixed(1)} | ${m.keypointPx.toFixed(1)} | ` +
+        `${m.detectionPx.toFixed(1)} | ${m.boneMm.toFixed(1)} | ${m.perceptionMs.toFixed(0)} | ${m.solveMs.toFixed(0)} | ${m.iterations.toFixed(1)} |`,
+    );
+  });
+  const failures = all[0].filter((o) => !o.ok);
+  if (failures.length) print(`\nfailures: ${failures.map((o) => (o.ok ? '' : o.failure)).join('; ')}`);
+  return summaries;
+}
