@@ -3,6 +3,7 @@ import { benchBody } from './body';
 import { benchBodyEdits } from './bodyEdits';
 import { benchBodyStages } from './bodyStages';
 import { benchCorrectiveMlp } from './correctiveMlp';
+import { benchFit } from './fitSuite';
 import { benchKinematics } from './kinematics';
 import { benchLoad } from './load';
 import { benchSkinning } from './skinning';
@@ -36,6 +37,7 @@ async function run(): Promise<BenchPageResult> {
     'body-edits': () => benchBodyEdits(got.device, frames),
     'correctives-mlp': () => benchCorrectiveMlp(got.device),
     load: () => benchLoad(got.device),
+    fit: () => benchFit(),
   };
   const suites = [];
   for (const [name, run] of Object.entries(all)) if (!wanted || wanted.includes(name)) suites.push(await run());

@@ -9,17 +9,17 @@ import { readdirSync, readFileSync } from 'node:fs';
 import { readFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import * as ort from 'onnxruntime-web';
+import { fitInput, PhotoFitError } from '../../src/fit/PhotoFitter';
 import { PerceptionError } from '../../src/fit/perception/PerceptionError';
 import { PosePipeline, type PoseResult } from '../../src/fit/perception/PosePipeline';
 import type { RgbaImage } from '../../src/fit/perception/types';
-import { fitInput, PhotoFitError } from '../../src/fit/PhotoFitter';
 import { BodyKeypointModel } from '../../src/fit/solve/BodyKeypointModel';
 import { type BodyFitInput, type BodyFitOptions, fitBody } from '../../src/fit/solve/fitBody';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import { loadModel } from '../../src/model/loadModel';
 import { decodePng } from '../../tests/e2e/png';
 import type { RenderScene } from './renderScene';
-import { evaluateBody, errorsOf, type RenderErrors } from './truth';
+import { errorsOf, evaluateBody, type RenderErrors } from './truth';
 
 const MODELS = new URL('../../public/models/perception/', import.meta.url);
 
@@ -145,7 +145,8 @@ export async function evaluateRender(
         detectionPx,
         perceptionMs,
         solveMs: performance.now() - t1,
-        iterations: r.energies.filter((e) => e.stage === 'body').reduce((s, e) => s + e.iterations, 0) || (body?.iterations ?? 0),
+        iterations:
+          r.energies.filter((e) => e.stage === 'body').reduce((s, e) => s + e.iterations, 0) || (body?.iterations ?? 0),
       });
     } catch (error) {
       out.push({ ok: false, failure: `fit: ${error instanceof Error ? error.message : String(error)}` });
@@ -217,7 +218,9 @@ export async function evaluateRenderFolder(
   try {
     for (const name of names) {
       const outcomes = await evaluateRender(model, pipeline, readRender(dir, name), configurations, fit);
-      outcomes.forEach((o, i) => all[i].push(o));
+      outcomes.forEach((o, i) => {
+        all[i].push(o);
+      });
       const cells = outcomes.map((o) =>
         o.ok ? `${o.errors.paMpjpe.toFixed(1)}/${o.errors.paPve.toFixed(1)} mm` : `failed (${o.failure})`,
       );
@@ -228,7 +231,9 @@ export async function evaluateRenderFolder(
     model.dispose();
   }
   const summaries = all.map(summarise);
-  print(`\n${names.length} renders (${names[0]} … ${names[names.length - 1]}) in ${dir}${options.fast ? ', fast schedule' : ''}; means\n`);
+  print(
+    `\n${names.length} renders (${names[0]} … ${names[names.length - 1]}) in ${dir}${options.fast ? ', fast schedule' : ''}; means\n`,
+  );
   print(
     '| energy | fitted | failed | PA-MPJPE mm (median) | PA-PVE mm (median) | MPJPE mm | 2D px | detections px | bones mm | perception ms | solve ms | iterations |',
   );
