@@ -4,16 +4,9 @@
  * {@link RenderScene} through the solver's camera, a pinhole at the origin looking down −Z. The driver
  * takes the canvas's pixels as the PNG.
  */
-import {
-  CanvasTexture,
-  Color,
-  DirectionalLight,
-  HemisphereLight,
-  SRGBColorSpace,
-  Vector3,
-} from 'three/webgpu';
-import { requestGpuDevice } from '../../src/gpu/requestGpuDevice';
+import { CanvasTexture, Color, DirectionalLight, HemisphereLight, SRGBColorSpace, Vector3 } from 'three/webgpu';
 import { BodyModelGpu } from '../../src/gpu/BodyModelGpu';
+import { requestGpuDevice } from '../../src/gpu/requestGpuDevice';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import { loadModel } from '../../src/model/loadModel';
 import { toModelSource } from '../../src/model/toModelSource';

@@ -159,13 +159,21 @@ export function makeRenderScene(model: BodyKeypointModel, seed: number, options:
   const shiftY = (2 * u() - 1) * 0.5 * spare * ((height * depth) / focalPx);
   state.translation = Float64Array.of(-c[0] + shiftX, -c[1] + shiftY, -c[2] - depth);
   const light: RenderLight = {
-    hemisphere: { sky: mix(0xf4f0ea, randomColor(u), 0.25), ground: mix(0x3a3430, randomColor(u), 0.3), intensity: 0.5 + 1.3 * u() },
+    hemisphere: {
+      sky: mix(0xf4f0ea, randomColor(u), 0.25),
+      ground: mix(0x3a3430, randomColor(u), 0.3),
+      intensity: 0.5 + 1.3 * u(),
+    },
     key: {
       direction: direction((2 * u() - 1) * 70 * DEG, (10 + 60 * u()) * DEG),
       color: mix(0xffe2c0, 0xdfe8ff, u()),
       intensity: 1 + 2.5 * u(),
     },
-    rim: { direction: direction(Math.PI + (2 * u() - 1) * 60 * DEG, (10 + 40 * u()) * DEG), color: mix(0xffffff, randomColor(u), 0.3), intensity: 1.2 * u() },
+    rim: {
+      direction: direction(Math.PI + (2 * u() - 1) * 60 * DEG, (10 + 40 * u()) * DEG),
+      color: mix(0xffffff, randomColor(u), 0.3),
+      intensity: 1.2 * u(),
+    },
   };
   const kinds = ['plain', 'gradient', 'noise'] as const;
   const background: RenderBackground = {

@@ -121,12 +121,14 @@ export function errorsOf(
   camera.project(f.keypoints, uf);
   camera.project(truth.keypoints, ut);
   let px = 0;
-  for (let k = 0; k < model.count; k++) px += Math.hypot(uf[2 * k] - ut[2 * k], uf[2 * k + 1] - ut[2 * k + 1]) / model.count;
+  for (let k = 0; k < model.count; k++)
+    px += Math.hypot(uf[2 * k] - ut[2 * k], uf[2 * k + 1] - ut[2 * k + 1]) / model.count;
   let mpjpe = 0;
   const n = f.joints.length / 3;
   for (let i = 0; i < n; i++) {
     let d2 = 0;
-    for (let c = 0; c < 3; c++) d2 += (f.joints[3 * i + c] - f.joints[c] - (truth.joints[3 * i + c] - truth.joints[c])) ** 2;
+    for (let c = 0; c < 3; c++)
+      d2 += (f.joints[3 * i + c] - f.joints[c] - (truth.joints[3 * i + c] - truth.joints[c])) ** 2;
     mpjpe += Math.sqrt(d2) / n;
   }
   // The attributes: 16 part scales, then the bone lengths (metres).
