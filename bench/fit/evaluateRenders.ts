@@ -214,10 +214,12 @@ export async function evaluateRenderFolder(
   const model = await loadFitModel();
   const pipeline = await loadPosePipeline();
   const all: RenderOutcome[][] = configurations.map(() => []);
+  const ceiling: RenderErrors[] = [];
   const fit = options.fast ? { schedule: FAST_SCHEDULE } : {};
   try {
     for (const name of names) {
-      const outcomes = await evaluateRender(model, pipeline, readRender(dir, name), configurations, fit);
+      const render = readRender(dir, name);
+      const outcomes = await evaluateRender(model, pipeline, render, configurations, fit);
       outcomes.forEach((o, i) => {
         all[i].push(o);
       });
@@ -225,6 +227,10 @@ export async function evaluateRenderFolder(
         o.ok ? `${o.errors.paMpjpe.toFixed(1)}/${o.errors.paPve.toFixed(1)} mm` : `failed (${o.failure})`,
       );
       print(`${name}: ${cells.join(', ')}`);
+      const scene = render.scene;
+      // The true skeleton and pose with the mean surface and no expressions: the best stage 1 can do.
+      const p = scene.parameters;
+      ceiling.push(errorsOf(model, scene, evaluateBody(model, p), { ...p, surface: [], expression: [] }));
     }
   } finally {
     await pipeline.dispose();
@@ -246,7 +252,14 @@ export async function evaluateRenderFolder(
         `${m.detectionPx.toFixed(1)} | ${m.boneMm.toFixed(1)} | ${m.perceptionMs.toFixed(0)} | ${m.solveMs.toFixed(0)} | ${m.iterations.toFixed(1)} |`,
     );
   });
-  const failures = all[0].filter((o) => !o.ok);
+  const c = summarise(
+    ceiling.map((errors) => ({ ok: true, errors, detectionPx: 0, perceptionMs: 0, solveMs: 0, iterations: 0 })),
+  );
+  print(
+    `| the truth with the mean surface | ${ceiling.length} | 0 | ${c.means.paMpjpe.toFixed(1)} (${c.medians.paMpjpe.toFixed(1)}) | ` +
+      `${c.means.paPve.toFixed(1)} (${c.medians.paPve.toFixed(1)}) | ${c.means.mpjpe.toFixed(1)} | ${c.means.keypointPx.toFixed(1)} | — | ${c.means.boneMm.toFixed(1)} | — | — | — |`,
+  );
+  const failures = (all[0] ?? []).filter((o) => !o.ok);
   if (failures.length) print(`\nfailures: ${failures.map((o) => (o.ok ? '' : o.failure)).join('; ')}`);
   return summaries;
 }
