@@ -3,11 +3,12 @@
 //     draws `count` random bodies (seeds first, first + 1, …; held out from the tests' 1–119) with the
 //     app's renderer in headless Chromium (WebGPU on SwiftShader) and writes render-<seed>.png with its
 //     ground truth render-<seed>.json (bench/fit/renderScene.ts, bench/fit/truth.ts).
-//   node scripts/fitRenders.mjs evaluate [--dir=.cache/fit-renders] [--count=N] [--fast] [--configurations=JSON]
+//   node scripts/fitRenders.mjs evaluate [--dir=.cache/fit-renders] [--count=N] [--fast] [--configurations=JSON] [--json=FILE]
 //     fits every render of the folder with perception then the solver, in Node, keypoints only and
 //     with the depth term, and prints the tables (bench/fit/evaluateRenders.ts). --configurations
 //     replaces the ablation's rows, e.g. '[{"label":"+ mask","depth":true,"mask":true}]'
-//     (`FitConfiguration`: `mask` hands perception's person mask to the solver, `options` go to fitBody).
+//     (`FitConfiguration`: `mask` hands perception's person mask to the solver, `options` go to fitBody);
+//     --json writes every render's outcomes.
 // The TypeScript loads through vite's SSR module loader, as vitest does.
 import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -39,6 +40,7 @@ try {
     await evaluateRenderFolder(resolve(option('dir', join(root, '.cache/fit-renders'))), {
       count: option('count') ? Number(option('count')) : undefined,
       fast: option('fast', false) === true,
+      json: option('json') ? resolve(option('json')) : undefined,
       configurations: option('configurations') ? JSON.parse(option('configurations')) : undefined,
       print: (line) => console.log(line),
     });

@@ -5,7 +5,7 @@
  * perception's landmarks, as `PhotoFitter` does; once per configuration of the ablation; errors against
  * the render's truth (bench/fit/truth.ts).
  */
-import { readdirSync, readFileSync } from 'node:fs';
+import { readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { readFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import * as ort from 'onnxruntime-web';
@@ -200,6 +200,8 @@ export async function evaluateRenderFolder(
     count?: number;
     fast?: boolean;
     configurations?: readonly FitConfiguration[];
+    /** Where to write every render's outcomes as JSON (optional). */
+    json?: string;
     print: (line: string) => void;
   },
 ): Promise<OutcomeSummary[]> {
@@ -215,6 +217,7 @@ export async function evaluateRenderFolder(
   const pipeline = await loadPosePipeline();
   const all: RenderOutcome[][] = configurations.map(() => []);
   const ceiling: RenderErrors[] = [];
+  const records: unknown[] = [];
   const fit = options.fast ? { schedule: FAST_SCHEDULE } : {};
   try {
     for (const name of names) {
@@ -226,7 +229,10 @@ export async function evaluateRenderFolder(
       const cells = outcomes.map((o) =>
         o.ok ? `${o.errors.paMpjpe.toFixed(1)}/${o.errors.paPve.toFixed(1)} mm` : `failed (${o.failure})`,
       );
-      print(`${name}: ${cells.join(', ')}`);
+      const first = outcomes.find((o) => o.ok);
+      const detected = first?.ok ? `detections ${first.detectionPx.toFixed(1)} px; ` : '';
+      print(`${name}: ${detected}PA-MPJPE/PA-PVE ${cells.join(', ')}`);
+      records.push({ name, background: render.scene.background.kind, camera: render.scene.camera, outcomes });
       const scene = render.scene;
       // The true skeleton and pose with the mean surface and no expressions: the best stage 1 can do.
       const p = scene.parameters;
@@ -236,6 +242,7 @@ export async function evaluateRenderFolder(
     await pipeline.dispose();
     model.dispose();
   }
+  if (options.json) writeFileSync(options.json, `${JSON.stringify({ configurations, records }, null, 1)}\n`);
   const summaries = all.map(summarise);
   print(
     `\n${names.length} renders (${names[0]} … ${names[names.length - 1]}) in ${dir}${options.fast ? ', fast schedule' : ''}; means\n`,
