@@ -1,7 +1,7 @@
 import { PhotoFitter } from '../src/fit/PhotoFitter';
 import { loadPhoto } from '../src/fit/photo/loadPhoto';
 import { BodyKeypointModel } from '../src/fit/solve/BodyKeypointModel';
-import { fitBody } from '../src/fit/solve/fitBody';
+import { type BodyFitInput, type BodyFitOptions, fitBody } from '../src/fit/solve/fitBody';
 import { Kinematics } from '../src/kinematics/Kinematics';
 import { loadModel } from '../src/model/loadModel';
 import { FIT_RENDER_FIXTURES } from './fit/fixtures';
@@ -36,6 +36,8 @@ export async function benchFit(): Promise<BenchSuite> {
   const withDepth: RenderErrors[] = [];
   const keypointsOnly: RenderErrors[] = [];
   const failures: string[] = [];
+  // Whether the app's fit ran stage 3 (the surface from the mask): its row's label then says so.
+  let withMask = false;
   try {
     // The first fit of the page fetches and compiles the models: timed alone, then every render again.
     for (const name of [FIT_RENDER_FIXTURES[0], ...FIT_RENDER_FIXTURES]) {
@@ -65,7 +67,11 @@ export async function benchFit(): Promise<BenchSuite> {
       times.solve.push(result.milliseconds.solve);
       const truth = evaluateBody(model, scene.parameters);
       withDepth.push(errorsOf(model, scene, truth, result.fit.parameters));
-      const plain = await fitBody(model, { ...result.input, depth: undefined });
+      if (result.fit.energies.some((e) => (e.stage as string) === 'surface')) withMask = true;
+      // Keypoints only: the same input without its depths (nor the mask, where the app passes one).
+      const plainInput: BodyFitInput & { mask?: unknown } = { ...result.input, depth: undefined };
+      delete plainInput.mask;
+      const plain = await fitBody(model, plainInput, { terms: { depth: false, mask: false } } as BodyFitOptions);
       keypointsOnly.push(errorsOf(model, scene, truth, plain.parameters));
     }
   } finally {
@@ -75,7 +81,7 @@ export async function benchFit(): Promise<BenchSuite> {
   const size = '360×480';
   const facts: BenchFact[] = [];
   for (const [label, list] of [
-    ['E_kps2d + E_depth', withDepth],
+    [withMask ? 'E_kps2d + E_depth + E_mask (the app)' : 'E_kps2d + E_depth (the app)', withDepth],
     ['E_kps2d only', keypointsOnly],
   ] as const) {
     if (list.length === 0) continue;

@@ -4,9 +4,9 @@
 //     app's renderer in headless Chromium (WebGPU on SwiftShader) and writes render-<seed>.png with its
 //     ground truth render-<seed>.json (bench/fit/renderScene.ts, bench/fit/truth.ts).
 //   node scripts/fitRenders.mjs evaluate [--dir=.cache/fit-renders] [--count=N] [--fast] [--configurations=JSON] [--json=FILE]
-//     fits every render of the folder with perception then the solver, in Node, keypoints only and
-//     with the depth term, and prints the tables (bench/fit/evaluateRenders.ts). --configurations
-//     replaces the ablation's rows, e.g. '[{"label":"+ mask","depth":true,"mask":true}]'
+//     fits every render of the folder with perception then the solver, in Node: keypoints only, + depth,
+//     + mask (where the solver has stage 3), and prints the tables (bench/fit/evaluateRenders.ts).
+//     --configurations replaces the ablation's rows, e.g. '[{"label":"+ mask","depth":true,"mask":true}]'
 //     (`FitConfiguration`: `mask` hands perception's person mask to the solver, `options` go to fitBody);
 //     --json writes every render's outcomes.
 // The TypeScript loads through vite's SSR module loader, as vitest does.

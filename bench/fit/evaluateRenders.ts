@@ -58,10 +58,14 @@ export interface FitConfiguration {
   options?: Partial<BodyFitOptions> & Record<string, unknown>;
 }
 
-/** The ablation measured today: keypoints only, then with the depth term (the mask term is to come). */
+/**
+ * The paper's ablation: keypoints only, + depth, + mask. The mask row runs where the solver has stage 3
+ * (`fitBody` reports a `surface` stage); {@link evaluateRenderFolder} drops it elsewhere.
+ */
 export const CONFIGURATIONS: readonly FitConfiguration[] = [
   { label: 'E_kps2d + priors', depth: false },
   { label: 'E_kps2d + E_depth + priors', depth: true },
+  { label: 'E_kps2d + E_depth + E_mask + priors', depth: true, mask: true },
 ];
 
 /** Settings for `npm test`: stage 1's two phases cut to 10 + 25 iterations. */
@@ -72,7 +76,16 @@ export const FAST_SCHEDULE = [
 
 /** One render's outcome under one configuration. */
 export type RenderOutcome =
-  | { ok: true; errors: RenderErrors; detectionPx: number; perceptionMs: number; solveMs: number; iterations: number }
+  | {
+      ok: true;
+      errors: RenderErrors;
+      detectionPx: number;
+      perceptionMs: number;
+      solveMs: number;
+      iterations: number;
+      /** The solver's stages that ran (`surface` where stage 3 fitted the mask). */
+      stages: string[];
+    }
   | { ok: false; failure: string };
 
 /** A render: its scene and ground truth, and its pixels. */
@@ -133,20 +146,23 @@ export async function evaluateRender(
   }
   const out: RenderOutcome[] = [];
   for (const c of configurations) {
+    // Each term is switched both ways, by the input and by stage 3's `terms` option, so that the rows
+    // mean the same before and after `fitInput` starts handing the solver the mask itself.
     const given: BodyFitInput & { mask?: unknown } = { ...input, depth: c.depth ? input.depth : undefined };
-    if (c.mask) given.mask = { width: image.width, height: image.height, data: pose.pose.mask };
+    if (!c.mask) delete given.mask;
+    else given.mask ??= { width: image.width, height: image.height, data: pose.pose.mask };
+    const terms = { depth: c.depth, mask: c.mask === true };
     const t1 = performance.now();
     try {
-      const r = await fitBody(model, given, { ...options, ...c.options });
-      const body = r.energies.find((e) => e.stage === 'body');
+      const r = await fitBody(model, given, { terms, ...options, ...c.options } as BodyFitOptions);
       out.push({
         ok: true,
         errors: errorsOf(model, scene, truth, r.parameters),
         detectionPx,
         perceptionMs,
         solveMs: performance.now() - t1,
-        iterations:
-          r.energies.filter((e) => e.stage === 'body').reduce((s, e) => s + e.iterations, 0) || (body?.iterations ?? 0),
+        iterations: r.energies.filter((e) => e.stage === 'body').reduce((sum, e) => sum + e.iterations, 0),
+        stages: r.energies.map((e) => e.stage as string),
       });
     } catch (error) {
       out.push({ ok: false, failure: `fit: ${error instanceof Error ? error.message : String(error)}` });
@@ -206,7 +222,7 @@ export async function evaluateRenderFolder(
   },
 ): Promise<OutcomeSummary[]> {
   const { print } = options;
-  const configurations = options.configurations ?? CONFIGURATIONS;
+  let configurations = options.configurations ?? CONFIGURATIONS;
   const names = readdirSync(dir)
     .filter((f) => /^render-\d+\.json$/.test(f))
     .map((f) => f.slice(0, -5))
@@ -233,6 +249,18 @@ export async function evaluateRenderFolder(
       const detected = first?.ok ? `detections ${first.detectionPx.toFixed(1)} px; ` : '';
       print(`${name}: ${detected}PA-MPJPE/PA-PVE ${cells.join(', ')}`);
       records.push({ name, background: render.scene.background.kind, camera: render.scene.camera, outcomes });
+      // A mask row on a solver without stage 3 would repeat the depth row: dropped after the first render.
+      if (all[0].length === 1) {
+        const kept = configurations.filter((c, i) => {
+          const o = outcomes[i];
+          return !(c.mask && o.ok && !o.stages.includes('surface'));
+        });
+        if (kept.length < configurations.length) {
+          print('(the mask rows are dropped: this solver ran no surface stage with the mask)');
+          all.splice(0, all.length, ...configurations.flatMap((c, i) => (kept.includes(c) ? [all[i]] : [])));
+          configurations = kept;
+        }
+      }
       const scene = render.scene;
       // The true skeleton and pose with the mean surface and no expressions: the best stage 1 can do.
       const p = scene.parameters;
@@ -260,7 +288,15 @@ export async function evaluateRenderFolder(
     );
   });
   const c = summarise(
-    ceiling.map((errors) => ({ ok: true, errors, detectionPx: 0, perceptionMs: 0, solveMs: 0, iterations: 0 })),
+    ceiling.map((errors) => ({
+      ok: true,
+      errors,
+      detectionPx: 0,
+      perceptionMs: 0,
+      solveMs: 0,
+      iterations: 0,
+      stages: [],
+    })),
   );
   print(
     `| the truth with the mean surface | ${ceiling.length} | 0 | ${c.means.paMpjpe.toFixed(1)} (${c.medians.paMpjpe.toFixed(1)}) | ` +

@@ -24,6 +24,11 @@ import type { PosePipeline } from '../../src/fit/perception/PosePipeline';
 import type { BodyKeypointModel } from '../../src/fit/solve/BodyKeypointModel';
 import { missingModels } from './perceptionFixtures';
 
+/**
+ * Keypoints only and + depth; the mask row (stage 3, `CONFIGURATIONS`' third) gets its bounds here once
+ * the solver fits the surface from the mask.
+ */
+const ROWS = CONFIGURATIONS.filter((c) => !c.mask);
 const DIR = join(new URL('.', import.meta.url).pathname, '../fixtures/fit-renders');
 const { missing, message } = missingModels(['pose_detection.onnx', 'pose_landmark_full.onnx']);
 
@@ -68,9 +73,9 @@ describe('the photo fitter on rendered bodies (perception + solver, fast schedul
   });
 
   it('fits every render within its bounds', { timeout: 240_000 }, async () => {
-    const all: RenderOutcome[][] = CONFIGURATIONS.map(() => []);
+    const all: RenderOutcome[][] = ROWS.map(() => []);
     for (const name of FIT_RENDER_FIXTURES) {
-      const outcomes = await evaluateRender(model, pipeline, readRender(DIR, name), CONFIGURATIONS, {
+      const outcomes = await evaluateRender(model, pipeline, readRender(DIR, name), ROWS, {
         schedule: FAST_SCHEDULE,
       });
       outcomes.forEach((o, i) => {
@@ -78,7 +83,7 @@ describe('the photo fitter on rendered bodies (perception + solver, fast schedul
       });
       console.log(`${name}: ${JSON.stringify(outcomes, (_, v) => (typeof v === 'number' ? Number(v.toFixed(2)) : v))}`);
     }
-    CONFIGURATIONS.forEach((c, i) => {
+    ROWS.forEach((c, i) => {
       const s = summarise(all[i]);
       console.log(`${c.label}: ${JSON.stringify(s.means)}`);
       expect(s.failed, `${c.label}: renders not fitted`).toBe(0);
