@@ -19,7 +19,7 @@ import { Kinematics } from '../../src/kinematics/Kinematics';
 import { loadModel } from '../../src/model/loadModel';
 import { decodePng } from '../../tests/e2e/png';
 import type { RenderScene } from './renderScene';
-import { errorsOf, evaluateBody, type RenderErrors } from './truth';
+import { cameraOf, errorsOf, evaluateBody, type RenderErrors } from './truth';
 
 const MODELS = new URL('../../public/models/perception/', import.meta.url);
 
@@ -128,22 +128,20 @@ export async function evaluateRender(
   } catch (error) {
     const known = error instanceof PerceptionError || error instanceof PhotoFitError;
     if (!known) throw error;
-    const failure = `${error instanceof PerceptionError ? error.code : error.code}: ${error.message}`;
+    const failure = `${error.code}: ${error.message}`;
     return configurations.map(() => ({ ok: false, failure }));
   }
   const perceptionMs = performance.now() - t0;
   const truth = evaluateBody(model, scene.parameters);
-  const t2d = (scene as RenderScene & { truth?: { keypoints2d: number[] } }).truth?.keypoints2d;
-  let detectionPx = Number.NaN;
-  if (t2d) {
-    let [sum, n] = [0, 0];
-    for (let k = 0; k < 33; k++) {
-      if (input.visibility[k] < 0.5) continue;
-      sum += Math.hypot(input.keypoints[2 * k] - t2d[2 * k], input.keypoints[2 * k + 1] - t2d[2 * k + 1]);
-      n++;
-    }
-    detectionPx = sum / n;
+  const t2d = new Float64Array(2 * model.count);
+  cameraOf(scene).project(truth.keypoints, t2d);
+  let [sum, n] = [0, 0];
+  for (let k = 0; k < model.count; k++) {
+    if (input.visibility[k] < 0.5) continue;
+    sum += Math.hypot(input.keypoints[2 * k] - t2d[2 * k], input.keypoints[2 * k + 1] - t2d[2 * k + 1]);
+    n++;
   }
+  const detectionPx = sum / n;
   const out: RenderOutcome[] = [];
   for (const c of configurations) {
     // Each term is switched both ways, by the input and by stage 3's `terms` option, so that the rows

@@ -8,6 +8,7 @@ import type { BodyKeypointModel, BodyState } from '../../src/fit/solve/BodyKeypo
 import { FILM_DIAGONAL_MM, FitCamera } from '../../src/fit/solve/FitCamera';
 import { multiply3, rotationVectorToMatrix } from '../../src/fit/solve/rotation';
 import { normal, random } from '../../tests/node/fitSynthetic';
+import type { RenderTruth } from './truth';
 
 /** A body's parameters as `BodyParameters.setParams` takes them, every array at its full length. */
 export interface RenderParameters {
@@ -64,6 +65,8 @@ export interface RenderScene {
   skinTone: number;
   light: RenderLight;
   background: RenderBackground;
+  /** In the saved JSON: the joints and keypoints at `parameters` (`scripts/fitRenders.mjs` adds it). */
+  truth?: RenderTruth;
 }
 
 /** Options of {@link makeRenderScene}. */

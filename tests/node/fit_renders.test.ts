@@ -62,7 +62,8 @@ describe('the photo fitter on rendered bodies (perception + solver, fast schedul
   it("has the truth the evaluator computes from each render's parameters", () => {
     for (const name of FIT_RENDER_FIXTURES) {
       const { scene } = readRender(DIR, name);
-      const stored = (scene as typeof scene & { truth: ReturnType<typeof truthOf> }).truth;
+      const stored = scene.truth;
+      if (!stored) throw new Error(`${name}.json has no truth`);
       const now = truthOf(model, scene);
       let worst = 0;
       for (let i = 0; i < now.keypoints2d.length; i++)
