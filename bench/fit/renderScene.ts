@@ -208,5 +208,9 @@ export function keypointsAt(model: BodyKeypointModel, parameters: RenderParamete
   ev.evaluate();
   model.keypoints.setRestVertices(ev.rig, ev.top);
   model.keypoints.evaluate(ev.rig, false);
-  return Float64Array.from(model.keypoints.positions);
+  const q = Float64Array.from(model.keypoints.positions);
+  // Back to the mean surface without expressions, where the solver expects the shared evaluator.
+  ev.meshes[0].surfaceCoefficients.fill(0);
+  ev.meshes[0].expressionCoefficients.fill(0);
+  return q;
 }

@@ -59,7 +59,11 @@ function complete(model: BodyKeypointModel, params: BodyParams): BodyParams {
   };
 }
 
-/** Evaluates the body at `params` (missing groups zero). */
+/**
+ * Evaluates the body at `params` (missing groups zero), then puts the evaluator's surface and
+ * expressions back to zero: the solver shares the evaluator and takes the surface to be the mean, so
+ * a truth's β^s left in it would leak into the next fit.
+ */
 export function evaluateBody(model: BodyKeypointModel, params: BodyParams): Evaluated {
   const ev = model.evaluator;
   ev.setParams(complete(model, params));
@@ -67,12 +71,15 @@ export function evaluateBody(model: BodyKeypointModel, params: BodyParams): Eval
   model.keypoints.setRestVertices(ev.rig, ev.top);
   model.keypoints.evaluate(ev.rig, false);
   const all = ev.rig.jointPositions;
-  return {
+  const out = {
     joints: Float64Array.from(bodyJoints(model).flatMap((j) => [all[3 * j], all[3 * j + 1], all[3 * j + 2]])),
     keypoints: Float64Array.from(model.keypoints.positions),
     vertices: Float64Array.from(ev.positions),
     attributes: Float64Array.from(ev.rig.attributes),
   };
+  ev.meshes[0].surfaceCoefficients.fill(0);
+  ev.meshes[0].expressionCoefficients.fill(0);
+  return out;
 }
 
 /** The camera of a render. */

@@ -37,8 +37,8 @@ const { missing, message } = missingModels(['pose_detection.onnx', 'pose_landmar
  * `npx vitest run --project node tests/node/fit_renders.test.ts`, which prints every render's errors).
  */
 const BOUNDS: Record<string, { paMpjpe: number; paPve: number; keypointPx: number; boneMm: number }> = {
-  // Measured: PA-MPJPE 34.0 mm, PA-PVE 50.0 mm, 2D 5.43 px, bone lengths 7.03 mm.
-  'E_kps2d + priors': { paMpjpe: 51, paPve: 75, keypointPx: 8.1, boneMm: 10.5 },
+  // Measured: PA-MPJPE 35.1 mm, PA-PVE 50.8 mm, 2D 5.31 px, bone lengths 7.32 mm.
+  'E_kps2d + priors': { paMpjpe: 53, paPve: 76, keypointPx: 8.0, boneMm: 11 },
   // Measured: PA-MPJPE 36.1 mm, PA-PVE 51.5 mm, 2D 5.30 px, bone lengths 6.49 mm.
   'E_kps2d + E_depth + priors': { paMpjpe: 54, paPve: 77, keypointPx: 8.0, boneMm: 9.7 },
 };
