@@ -1,9 +1,11 @@
 import type { BodyParams } from '../../model/BodyParameters';
 import type { BodyKeypointModel, BodyState } from './BodyKeypointModel';
+import { DistanceField, type MaskImage } from './DistanceField';
 import type { ExpressionWeights } from './ExpressionFitProblem';
 import { FitCamera, type FitCameraData } from './FitCamera';
 import { fitExpression } from './fitExpression';
 import { fitHands } from './fitHands';
+import { fitSurface } from './fitSurface';
 import type { HandWeights } from './HandFitProblem';
 import type { HandSide } from './HandPoseSpace';
 import { initialiseFromTorso } from './initialiseFromTorso';
@@ -14,6 +16,7 @@ import {
   type Stage1Weights,
 } from './KeypointFitProblem';
 import { levenbergMarquardt, type MinimiseResult, type StopReason } from './LevenbergMarquardt';
+import type { SilhouetteWeights } from './SilhouetteFitProblem';
 
 /** Stage 1's default schedule: priors ×10 for up to 20 iterations, then ×1 for up to 60. */
 export const DEFAULT_SCHEDULE: readonly { prior: number; iterations?: number }[] = Object.freeze([
@@ -41,6 +44,11 @@ export interface BodyFitInput {
   rightHand?: HandKeypoints;
   /** The face (stage 2's expressions), optional: `[22,2]` in the model's `face` keypoint order. */
   face?: HandKeypoints;
+  /**
+   * The person's mask (stage 3, the surface), optional: `[H,W]` row-major probabilities over the whole
+   * photo at any resolution of the photo's aspect (Float32Array in [0, 1], or Uint8Array in 0..255).
+   */
+  mask?: MaskImage;
 }
 
 /** One hand's (or the face's) detections. */
@@ -52,7 +60,7 @@ export interface HandKeypoints {
 }
 
 /** Fit stages. */
-export type FitStage = 'initialise' | 'body' | 'hands' | 'expression';
+export type FitStage = 'initialise' | 'body' | 'hands' | 'expression' | 'surface';
 
 /** One iteration's progress. */
 export interface FitProgress {
@@ -84,6 +92,13 @@ export interface BodyFitOptions {
   handWeights?: Partial<HandWeights>;
   /** Stage 2's weights for the expressions (default `DEFAULT_EXPRESSION_WEIGHTS`). */
   expressionWeights?: Partial<ExpressionWeights>;
+  /** Stage 3's weights (default `DEFAULT_SILHOUETTE_WEIGHTS`). */
+  surfaceWeights?: Partial<SilhouetteWeights>;
+  /**
+   * Data terms to use when the input has them (default all): `depth: false` fits stage 1 without the
+   * relative depths, `mask: false` skips stage 3 (the evaluation's ablation: keypoints only, + depth, + mask).
+   */
+  terms?: { depth?: boolean; mask?: boolean };
   /** Awaited before each iteration (see `MinimiseOptions.yieldControl`). */
   yieldControl?: () => Promise<void>;
 }
@@ -109,12 +124,13 @@ export interface StageEnergy {
 }
 
 /**
- * Fitted parameters in {@link BodyParams} form: `surface` and `expression` empty (zero), skeleton
+ * Fitted parameters in {@link BodyParams} form: `surface` β^s from the mask or empty (zero), `expression`
+ * β^f from the face or empty, skeleton
  * `coefficients` `[K]` β^k and `attributeOffsets` `[A]` zeros, pose `rotations` `[J,3]` XYZ Euler
  * radians, `translation` `[3]` metres.
  */
 export interface FittedParameters extends BodyParams {
-  /** `[0]` the surface stays at its mean. */
+  /** `[S]` β^s from the mask (stage 3), or `[0]` (the mean surface) without one. */
   surface: number[];
   /** `[E]` β^f from the face keypoints, or `[0]` (none) without them. */
   expression: number[];
@@ -126,7 +142,7 @@ export interface FittedParameters extends BodyParams {
 
 /** What {@link fitBody} returns. */
 export interface BodyFitResult {
-  /** The fitted parameters as `BodyParameters.setParams` takes them (surface and expression at zero). */
+  /** The fitted parameters as `BodyParameters.setParams` takes them. */
   parameters: FittedParameters;
   /** `[L]` the pose prior's latent z. */
   latent: number[];
@@ -198,9 +214,10 @@ function observe(
 /**
  * Stage 1 of the single-photo fit (docs/fitting.md): the skeleton β^k, global orientation and
  * translation, and the body pose in the VAE prior's latent space, from 2D body keypoints (and their
- * relative depths when given), by Levenberg–Marquardt from the torso initialisation. Runs without
- * the DOM (a Worker's `fit.worker.ts` wraps it).
- * @throws Error naming the bad input (wrong length, NaN, nothing visible, no torso); the signal's
+ * relative depths when given), by Levenberg–Marquardt from the torso initialisation; then stage 2
+ * (hands, expressions) and stage 3 (the surface β^s from `input.mask`) where the input has them. Runs
+ * without the DOM (a Worker's `fit.worker.ts` wraps it).
+ * @throws Error naming the bad input (wrong length, NaN, nothing visible, no torso, a bad mask); the signal's
  *   reason when aborted
  */
 export async function fitBody(
@@ -210,7 +227,11 @@ export async function fitBody(
 ): Promise<BodyFitResult> {
   const camera = FitCamera.fromFocal35mm(input.imageWidth, input.imageHeight, input.focalLength35mm);
   const minVisibility = options.minVisibility ?? 0.5;
-  const observations = observationsOf(input, model.count, minVisibility);
+  const observations = observationsOf(
+    options.terms?.depth === false ? { ...input, depth: undefined } : input,
+    model.count,
+    minVisibility,
+  );
   const handInputs: Partial<Record<HandSide, KeypointObservations>> = {};
   for (const side of ['left', 'right'] as const) {
     const hand = side === 'left' ? input.leftHand : input.rightHand;
@@ -222,6 +243,14 @@ export async function fitBody(
     throw new Error('fitBody: face keypoints given, but the model has no face set or expressions');
   const faceInput =
     input.face && model.face ? partObservations('face', input.face, model.face.keypoints.count, minVisibility) : null;
+  let field: DistanceField | null = null;
+  if (input.mask && options.terms?.mask !== false) {
+    try {
+      field = DistanceField.fromMask(input.mask);
+    } catch (error) {
+      throw new Error(`fitBody: ${(error as Error).message}`);
+    }
+  }
   const weights: Stage1Weights = { ...DEFAULT_STAGE1_WEIGHTS, ...options.weights };
   const energies: StageEnergy[] = [];
   const signal = options.signal;
@@ -321,8 +350,31 @@ export async function fitBody(
     });
     expression = Array.from(e.state);
   }
+  let surface: number[] = [];
+  if (field) {
+    // Last, on the fitted pose with the hands; the expressions' few outline pixels are left out of its mesh.
+    t0 = performance.now();
+    const s = await fitSurface(model, state, offsets, camera, field, {
+      signal,
+      yieldControl: options.yieldControl,
+      weights: options.surfaceWeights,
+      onIteration: (r) =>
+        options.onProgress?.({ stage: 'surface', iteration: r.iteration, energy: r.energy, terms: r.terms }),
+    });
+    energies.push({
+      stage: 'surface',
+      initial: s.initial,
+      final: s.final,
+      terms: s.terms,
+      iterations: s.iterations,
+      reason: s.reason,
+      milliseconds: performance.now() - t0,
+    });
+    surface = Array.from(s.surface);
+  }
   const parameters = parametersOf(model, state, offsets);
   parameters.expression = expression;
+  parameters.surface = surface;
   return {
     parameters,
     latent: Array.from(state.latent),
