@@ -5,6 +5,7 @@ import type { PerceptionResult, PerceptionStage } from './perception/protocol';
 import type { Detection } from './perception/types';
 import type { Photo } from './photo/loadPhoto';
 import type { BodyFitInput, BodyFitResult, FitStage, HandKeypoints } from './solve/fitBody';
+import { shrinkMask } from './solve/shrinkMask';
 
 /** Why a photo could not be fitted, for the UI to pick its help text. */
 export type PhotoFitErrorCode = 'no-person' | 'person-too-small' | 'models' | 'fit';
@@ -172,7 +173,7 @@ function translatePerceptionError(error: unknown): Error {
 
 /**
  * The solver's input from perception's landmarks: the 33 body keypoints in pixels with their visibility
- * and relative depth, and each hand found near one of the person's wrists.
+ * and relative depth, each hand found near one of the person's wrists, and the person's mask (shrunk).
  * @throws PhotoFitError `person-too-small` when the visible landmarks span fewer than {@link MIN_PERSON_PIXELS}
  */
 export function fitInput(photo: Pick<Photo, 'width' | 'height' | 'exif'>, perception: PerceptionResult): BodyFitInput {
@@ -204,6 +205,9 @@ export function fitInput(photo: Pick<Photo, 'width' | 'height' | 'exif'>, percep
   }
   const input: BodyFitInput = { keypoints, visibility, depth, imageWidth: width, imageHeight: height };
   if (photo.exif.focalLength35mm) input.focalLength35mm = photo.exif.focalLength35mm;
+  // The person's mask for stage 3 (the surface), as bytes at most 640 pixels on a side.
+  const mask = perception.pose.pose.mask;
+  if (mask.length === width * height) input.mask = shrinkMask(mask, width, height);
   for (const side of ['left', 'right'] as const) {
     const hand = handNear(perception, keypoints, WRISTS[side], width, height);
     if (hand) input[side === 'left' ? 'leftHand' : 'rightHand'] = hand;

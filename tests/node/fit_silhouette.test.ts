@@ -12,6 +12,7 @@ import { maskOutline, outlineOf } from '../../src/fit/solve/fitSurface';
 import { PosedSurface } from '../../src/fit/solve/PosedSurface';
 import { rasteriseMesh } from '../../src/fit/solve/rasteriseMesh';
 import { SilhouetteFitProblem } from '../../src/fit/solve/SilhouetteFitProblem';
+import { shrinkMask } from '../../src/fit/solve/shrinkMask';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import { normal, random } from './fitSynthetic';
 import { loadDefaultModel } from './kinematicsModel';
@@ -98,6 +99,27 @@ describe('stage 3: distance transform and rasteriser', () => {
     expect(() => DistanceField.fromMask({ width: 1.5, height: 2, data: new Uint8Array(3) })).toThrow(
       /the size must be/,
     );
+  });
+
+  it("shrinks perception's mask so that the solver's map u·w/W puts its outline where it was, far from the origin too (within 0.7 mask px: the threshold's half pixel and a photo pixel's share; measured 0.41 and 0.49)", () => {
+    const [W, H] = [1283, 962];
+    // A person edge at u = 1200.3 and v = 900.6 of the photo, where a wrong scale would show.
+    const p = Float32Array.from({ length: W * H }, (_, i) => (i % W < 1200 && Math.floor(i / W) < 900 ? 1 : 0));
+    p.forEach((_, i) => {
+      if (i % W === 1200 && Math.floor(i / W) < 900) p[i] = 0.3;
+      if (Math.floor(i / W) === 900 && i % W < 1200) p[i] = 0.6;
+    });
+    const mask = shrinkMask(p, W, H);
+    expect([mask.width, mask.height]).toEqual([428, 321]);
+    expect(mask.data).toBeInstanceOf(Uint8Array);
+    const field = DistanceField.fromMask(mask);
+    const [sx, sy] = [mask.width / W, mask.height / H];
+    const u = field.sample(1200.3 * sx, 400 * sy);
+    const v = field.sample(600 * sx, 900.6 * sy);
+    console.log(`shrunk mask outline at the mapped edge: ${u.toFixed(3)}, ${v.toFixed(3)} mask px`);
+    expect(Math.abs(u)).toBeLessThan(0.7);
+    expect(Math.abs(v)).toBeLessThan(0.7);
+    expect(() => shrinkMask(new Float32Array(3), 2, 2)).toThrow(/has 3 values, expected 2×2/);
   });
 
   it('rasterises a rectangle to exactly its pixels and triangles to within their perimeter of their area', () => {
