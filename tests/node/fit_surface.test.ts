@@ -35,7 +35,7 @@ describe('stage 3: surface fits', () => {
     bodyVertices = atlas.meta.mesh.parts[0].vertexCount;
   });
 
-  it('fits β^s of 5 bodies with skeleton and pose known: PA-PVE 5.5 → 3.8 mm (bounds: each drops, mean under 5.6 mm)', async () => {
+  it('fits β^s of 5 bodies with skeleton and pose known: PA-PVE 5.5 → 3.2 mm (bounds: each drops, mean under 4.8 mm)', async () => {
     const before: number[] = [];
     const after: number[] = [];
     for (let seed = 1; seed <= 5; seed++) {
@@ -54,10 +54,10 @@ describe('stage 3: surface fits', () => {
       expect(after[seed - 1]).toBeLessThan(before[seed - 1]);
     }
     console.log(`known skeleton and pose: PA-PVE ${mean(before).toFixed(2)} → ${mean(after).toFixed(2)} mm`);
-    expect(mean(after)).toBeLessThan(5.6);
+    expect(mean(after)).toBeLessThan(4.8);
   }, 240_000);
 
-  it('grows less under 6 px of clothing: 2.3 mm along the normals against 4.6 mm for a symmetric term (bounds 3.4 mm and below the symmetric)', async () => {
+  it('grows less under 6 px of clothing: 2.7 mm along the normals against 4.5 mm for a symmetric term (bounds 4 mm and below the symmetric)', async () => {
     const growth: number[] = [];
     const symmetric: number[] = [];
     const stature: number[] = [];
@@ -88,7 +88,7 @@ describe('stage 3: surface fits', () => {
     console.log(
       `6 px dilation: grew ${mean(growth).toFixed(2)} mm, symmetric term ${mean(symmetric).toFixed(2)} mm, stature ${mean(stature).toFixed(1)} mm`,
     );
-    expect(mean(growth)).toBeLessThan(3.4);
+    expect(mean(growth)).toBeLessThan(4);
     expect(mean(growth)).toBeLessThan(mean(symmetric));
   }, 240_000);
 

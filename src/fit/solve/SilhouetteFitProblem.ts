@@ -26,7 +26,7 @@ export interface SilhouetteWeights {
 /** Default stage 3 weights. */
 export const DEFAULT_SILHOUETTE_WEIGHTS: Readonly<SilhouetteWeights> = Object.freeze({
   outlineNoise: 0.005,
-  outline: 200,
+  outline: 800,
   outsideScale: 0.05,
   insideWeight: 0.3,
   insideScale: 0.002,
