@@ -205,9 +205,15 @@ export function fitInput(photo: Pick<Photo, 'width' | 'height' | 'exif'>, percep
   }
   const input: BodyFitInput = { keypoints, visibility, depth, imageWidth: width, imageHeight: height };
   if (photo.exif.focalLength35mm) input.focalLength35mm = photo.exif.focalLength35mm;
-  // The person's mask for stage 3 (the surface), as bytes at most 640 pixels on a side.
+  // The person's mask for stage 3 (the surface), as bytes at most 640 pixels on a side; one with no
+  // outline (empty or full) would only make the solver refuse the whole fit, so it is left out.
   const mask = perception.pose.pose.mask;
-  if (mask.length === width * height) input.mask = shrinkMask(mask, width, height);
+  if (mask.length === width * height) {
+    const shrunk = shrinkMask(mask, width, height);
+    let person = 0;
+    for (const p of shrunk.data) if (p >= 128) person++;
+    if (person > 0 && person < shrunk.data.length) input.mask = shrunk;
+  }
   for (const side of ['left', 'right'] as const) {
     const hand = handNear(perception, keypoints, WRISTS[side], width, height);
     if (hand) input[side === 'left' ? 'leftHand' : 'rightHand'] = hand;

@@ -5,6 +5,8 @@
  * on synthetic bodies with known β^s (docs/fitting.md, "Stage 3: surface from the silhouette").
  */
 import { beforeAll, describe, expect, it } from 'vitest';
+import { fitInput } from '../../src/fit/PhotoFitter';
+import type { PerceptionResult } from '../../src/fit/perception/protocol';
 import { BodyKeypointModel } from '../../src/fit/solve/BodyKeypointModel';
 import { DistanceField } from '../../src/fit/solve/DistanceField';
 import { signedDistance, squaredDistanceTransform } from '../../src/fit/solve/distanceTransform';
@@ -120,6 +122,22 @@ describe('stage 3: distance transform and rasteriser', () => {
     expect(Math.abs(u)).toBeLessThan(0.7);
     expect(Math.abs(v)).toBeLessThan(0.7);
     expect(() => shrinkMask(new Float32Array(3), 2, 2)).toThrow(/has 3 values, expected 2×2/);
+  });
+
+  it("hands perception's mask to the solver shrunk to 640 px as bytes, and leaves out one without an outline", () => {
+    const [W, H] = [1280, 960];
+    const landmarks = new Float32Array(33 * 5);
+    for (let i = 0; i < 33; i++) landmarks.set([0.5, 0.2 + (0.6 * i) / 32, 0, 0.9, 0.9], 5 * i);
+    const perceive = (mask: Float32Array) =>
+      ({ pose: { pose: { landmarks, mask }, detections: [], person: 0 } }) as unknown as PerceptionResult;
+    const photo = { width: W, height: H, exif: {} };
+    const person = Float32Array.from({ length: W * H }, (_, i) => (Math.abs((i % W) - 640) < 100 ? 0.9 : 0.05));
+    const input = fitInput(photo, perceive(person));
+    expect(input.mask?.width).toBe(640);
+    expect(input.mask?.height).toBe(480);
+    expect(input.mask?.data).toBeInstanceOf(Uint8Array);
+    expect(input.mask?.data[240 * 640 + 320]).toBe(Math.round(Math.fround(0.9) * 255));
+    expect(fitInput(photo, perceive(new Float32Array(W * H))).mask).toBeUndefined();
   });
 
   it('rasterises a rectangle to exactly its pixels and triangles to within their perimeter of their area', () => {

@@ -60,6 +60,12 @@ export class SilhouetteFitProblem implements LeastSquaresProblem<Float64Array> {
   private readonly sx: number;
   private readonly sy: number;
 
+  /**
+   * @param surface the posed mesh's linear model in β^s
+   * @param camera the fitted camera (photo pixels; the mask maps onto the photo by its size)
+   * @param field the mask's signed distance
+   * @param correspondences the round's outline vertices and reverse pairs
+   */
   constructor(
     readonly surface: PosedSurface,
     readonly camera: FitCamera,
