@@ -217,7 +217,7 @@ describe('stage 3: the surface model and its energy', () => {
     expect(mean).toBeLessThan(1);
   });
 
-  it('has a gradient 2·J̃ᵀr̃ within 2e-8 of directional central differences of E, relative to ‖∇E‖ (measured 2.8e-9)', () => {
+  it('has a gradient 2·J̃ᵀr̃ within 2e-8 of directional central differences of E, relative to ‖∇E‖ (measured 2.4e-9)', () => {
     const body = makeSurfaceBody(model, 6);
     const surface = PosedSurface.create(model, body.truth, null);
     const field = DistanceField.fromMask(maskOf(model, posedMesh(model, body.truth, body.surface), body.camera, 4));

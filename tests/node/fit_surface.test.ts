@@ -92,7 +92,7 @@ describe('stage 3: surface fits', () => {
     expect(mean(growth)).toBeLessThan(mean(symmetric));
   }, 240_000);
 
-  it('lowers the PA-PVE through fitBody with stage 1 fitted (+ mask): 22.6 → 21.9 mm on 3 bodies (bound: each drops)', async () => {
+  it('lowers the PA-PVE through fitBody with stage 1 fitted (+ mask): 22.6 → 21.8 mm on 3 bodies (bound: each drops)', async () => {
     const before: number[] = [];
     const after: number[] = [];
     for (let seed = 1; seed <= 3; seed++) {

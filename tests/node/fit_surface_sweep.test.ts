@@ -20,6 +20,7 @@ const CHOICES: [string, Partial<SilhouetteWeights>][] = [
   ],
   ['no reverse term', { reverse: 0 }],
   ['reverse 10', { reverse: 10 }],
+  ['outside scale 0.05', { outsideScale: 0.05 }],
   ['inside scale 0.004', { insideScale: 0.004 }],
   ['inside weight 0.1', { insideWeight: 0.1 }],
   ['outline 200', { outline: 200 }],

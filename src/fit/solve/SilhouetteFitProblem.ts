@@ -27,7 +27,7 @@ export interface SilhouetteWeights {
 export const DEFAULT_SILHOUETTE_WEIGHTS: Readonly<SilhouetteWeights> = Object.freeze({
   outlineNoise: 0.005,
   outline: 800,
-  outsideScale: 0.05,
+  outsideScale: 0.02,
   insideWeight: 0.3,
   insideScale: 0.002,
   reverse: 50,
