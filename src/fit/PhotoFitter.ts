@@ -6,6 +6,7 @@ import type { Detection } from './perception/types';
 import type { Photo } from './photo/loadPhoto';
 import type { FittedMesh } from './solve/FitWorkerHost';
 import type { BodyFitInput, BodyFitResult, FitStage, HandKeypoints } from './solve/fitBody';
+import { shrinkMask } from './solve/shrinkMask';
 
 /** Why a photo could not be fitted, for the UI to pick its help text. */
 export type PhotoFitErrorCode = 'no-person' | 'person-too-small' | 'models' | 'fit';
@@ -72,6 +73,19 @@ export const MIN_PERSON_PIXELS = 96;
 const WRISTS = { left: 15, right: 16 } as const;
 /** Iterations the solver's stage 1 takes at most (its default schedule: 20 + 60), for the progress bar. */
 const SOLVE_ITERATIONS = 80;
+/** Iterations stage 3 takes at most (4 rounds of up to 10), for the progress bar. */
+const SURFACE_ITERATIONS = 40;
+
+/**
+ * The whole fit's fraction (0.5 to 1 while solving) at `iteration` of solver stage `stage`: stage 1 takes
+ * the first 0.3, hands and expressions the next 0.05, the surface the last 0.15.
+ */
+function solveFraction(stage: FitStage, iteration: number): number {
+  if (stage === 'initialise') return 0.5;
+  if (stage === 'body') return 0.5 + 0.3 * Math.min(1, iteration / SOLVE_ITERATIONS);
+  if (stage === 'surface') return 0.85 + 0.15 * Math.min(1, iteration / SURFACE_ITERATIONS);
+  return 0.85;
+}
 
 /**
  * Single-photo fitting in the page's own Workers: MediaPipe's pose and hands on onnxruntime-web (the
@@ -129,7 +143,7 @@ export class PhotoFitter {
             phase: 'solve',
             stage: p.stage,
             iteration: p.iteration,
-            fraction: 0.5 + 0.5 * Math.min(1, p.stage === 'body' ? p.iteration / SOLVE_ITERATIONS : 1),
+            fraction: solveFraction(p.stage, p.iteration),
           }),
       })
       .catch((error: unknown) => {
@@ -194,7 +208,7 @@ function translatePerceptionError(error: unknown): Error {
 
 /**
  * The solver's input from perception's landmarks: the 33 body keypoints in pixels with their visibility
- * and relative depth, and each hand found near one of the person's wrists.
+ * and relative depth, each hand found near one of the person's wrists, and the person's mask (shrunk).
  * @throws PhotoFitError `person-too-small` when the visible landmarks span fewer than {@link MIN_PERSON_PIXELS}
  */
 export function fitInput(photo: Pick<Photo, 'width' | 'height' | 'exif'>, perception: PerceptionResult): BodyFitInput {
@@ -226,6 +240,15 @@ export function fitInput(photo: Pick<Photo, 'width' | 'height' | 'exif'>, percep
   }
   const input: BodyFitInput = { keypoints, visibility, depth, imageWidth: width, imageHeight: height };
   if (photo.exif.focalLength35mm) input.focalLength35mm = photo.exif.focalLength35mm;
+  // The person's mask for stage 3 (the surface), as bytes at most 640 pixels on a side; one with no
+  // outline (empty or full) would only make the solver refuse the whole fit, so it is left out.
+  const mask = perception.pose.pose.mask;
+  if (mask.length === width * height) {
+    const shrunk = shrinkMask(mask, width, height);
+    let person = 0;
+    for (const p of shrunk.data) if (p >= 128) person++;
+    if (person > 0 && person < shrunk.data.length) input.mask = shrunk;
+  }
   for (const side of ['left', 'right'] as const) {
     const hand = handNear(perception, keypoints, WRISTS[side], width, height);
     if (hand) input[side === 'left' ? 'leftHand' : 'rightHand'] = hand;

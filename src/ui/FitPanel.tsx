@@ -34,6 +34,7 @@ const STAGE_TEXT: Record<string, string> = {
   initialise: 'Placing the camera…',
   body: 'Fitting skeleton and pose',
   expression: 'Fitting the expression…',
+  surface: 'Fitting the surface to the outline',
 };
 
 /** Pixels of the overlay's longest side. */
@@ -74,7 +75,7 @@ export function FitPanel({ body, modelUrl, onApplied, onViewFromPhoto }: FitPane
           signal: controller.signal,
           onProgress: (p) => {
             const base = STAGE_TEXT[p.stage] ?? 'Working…';
-            const text = p.stage === 'body' ? `${base} (iteration ${p.iteration})…` : base;
+            const text = p.stage === 'body' || p.stage === 'surface' ? `${base} (iteration ${p.iteration})…` : base;
             setState({ kind: 'running', text, fraction: p.fraction });
           },
         });
@@ -194,7 +195,7 @@ export function FitPanel({ body, modelUrl, onApplied, onViewFromPhoto }: FitPane
             {result.fit.camera.focalSource === 'exif'
               ? 'from the photo’s EXIF'
               : 'assumed: the photo has no focal length'}
-            ). The surface stays at the mean: keypoints say nothing about soft tissue.
+            ). The surface comes from the person's outline; loose clothing widens it, so the fit leans thin there.
           </p>
           {result.people.length > 1 && (
             <p>
