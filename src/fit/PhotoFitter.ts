@@ -174,8 +174,20 @@ export class PhotoFitter {
   }
 }
 
-/** `[468,2]` pixels of the chosen person's face mesh, or `undefined` when no face was found. */
-function faceMeshPixels(perception: PerceptionResult, width: number, height: number): number[] | undefined {
+/**
+ * Outer eye corners must lie this many pixels apart for the expressions to be fitted: on smaller faces the
+ * 14 face keypoints are a few pixels apart and the fit turns detection noise into expressions (a 360 px
+ * render of a whole body, eyes ~9 px apart, came out puckered).
+ */
+export const MIN_EYE_SPAN_PIXELS = 24;
+/** MediaPipe face mesh indices of the outer eye corners. */
+const EYE_CORNERS = [33, 263] as const;
+
+/**
+ * `[468,2]` pixels of the chosen person's face mesh, or `undefined` when no face was found or it is too
+ * small to fit expressions from ({@link MIN_EYE_SPAN_PIXELS}).
+ */
+export function faceMeshPixels(perception: PerceptionResult, width: number, height: number): number[] | undefined {
   const face = perception.face?.faces[0];
   if (!face) return undefined;
   const out = new Array<number>(936);
@@ -183,7 +195,9 @@ function faceMeshPixels(perception: PerceptionResult, width: number, height: num
     out[2 * i] = face.landmarks[5 * i] * width;
     out[2 * i + 1] = face.landmarks[5 * i + 1] * height;
   }
-  return out;
+  const [a, b] = EYE_CORNERS;
+  const span = Math.hypot(out[2 * a] - out[2 * b], out[2 * a + 1] - out[2 * b + 1]);
+  return span >= MIN_EYE_SPAN_PIXELS ? out : undefined;
 }
 
 function translatePerceptionError(error: unknown): Error {

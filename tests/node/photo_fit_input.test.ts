@@ -1,5 +1,11 @@
 import { describe, expect, it } from 'vitest';
-import { fitInput, MIN_PERSON_PIXELS, PhotoFitError } from '../../src/fit/PhotoFitter';
+import {
+  faceMeshPixels,
+  fitInput,
+  MIN_EYE_SPAN_PIXELS,
+  MIN_PERSON_PIXELS,
+  PhotoFitError,
+} from '../../src/fit/PhotoFitter';
 import type { PerceptionResult } from '../../src/fit/perception/protocol';
 
 const W = 400;
@@ -89,5 +95,29 @@ describe('fitInput: perception to the solver', () => {
     const run = () => fitInput({ width: W, height: H, exif: {} }, perceived(small, vis));
     expect(run).toThrow(PhotoFitError);
     expect(run).toThrow(`at least ${MIN_PERSON_PIXELS} are needed`);
+  });
+});
+
+describe('faceMeshPixels: the face mesh for the expressions', () => {
+  /** A perception result with a face mesh whose outer eye corners (33, 263) are `span` pixels apart. */
+  function withFace(span: number): PerceptionResult {
+    const result = perceived(standing(), new Array(33).fill(0.9));
+    const landmarks = new Float32Array(468 * 5).fill(0.5);
+    landmarks[5 * 33] = 0.5 - span / 2 / W;
+    landmarks[5 * 263] = 0.5 + span / 2 / W;
+    const box = { score: 1, xmin: 0, ymin: 0, width: 0, height: 0, keypoints: new Float32Array(12) };
+    const roi = { xCenter: 0, yCenter: 0, width: 0, height: 0, rotation: 0 };
+    return {
+      ...result,
+      face: { detections: [], faces: [{ detection: box, roi, presence: 1, landmarks }], timings: {}, bestScore: 1 },
+    };
+  }
+
+  it(`gives [468,2] pixels when the eyes are ${MIN_EYE_SPAN_PIXELS} px apart or more, nothing below`, () => {
+    const big = faceMeshPixels(withFace(MIN_EYE_SPAN_PIXELS + 1), W, H);
+    expect(big?.length).toBe(936);
+    expect(big?.[2 * 263] ?? 0).toBeCloseTo(0.5 * W + (MIN_EYE_SPAN_PIXELS + 1) / 2, 3);
+    expect(faceMeshPixels(withFace(MIN_EYE_SPAN_PIXELS - 1), W, H)).toBeUndefined();
+    expect(faceMeshPixels(perceived(standing(), new Array(33).fill(0.9)), W, H)).toBeUndefined();
   });
 });
