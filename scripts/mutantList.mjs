@@ -181,8 +181,8 @@ export const MUTANTS = [
     name: 'fit-mesh-upside-down',
     bug: "the fitted mesh drawn over the photo is projected with the image's v axis up",
     file: 'src/fit/solve/FitWorkerHost.ts',
-    find: 'pixels[2 * v + 1] = principalPoint[1] - (focalPx * x[3 * v + 1]) / d;',
-    replace: 'pixels[2 * v + 1] = principalPoint[1] + (focalPx * x[3 * v + 1]) / d;',
+    find: 'return { positions, pixels: Float32Array.from(uv) };',
+    replace: 'return { positions, pixels: Float32Array.from(uv, (x, i) => (i % 2 ? height - x : x)) };',
     command: vitest('node', 'tests/node/fit_worker_host.test.ts'),
   },
 ];

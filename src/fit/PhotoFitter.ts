@@ -51,7 +51,7 @@ export interface PhotoFitResult {
   input: BodyFitInput;
   /** The solver's result: parameters, camera, energies, the fitted keypoints projected. */
   fit: BodyFitResult;
-  /** The fitted body's base mesh through the fitted camera (pixels and depth per vertex). */
+  /** The fitted body's base mesh in the camera's frame and through the fitted camera (pixels). */
   mesh: FittedMesh;
   /** Milliseconds in perception and in the solver. */
   milliseconds: { perception: number; solve: number };

@@ -133,13 +133,13 @@ export function FitPanel({ body, modelUrl, onApplied, onViewFromPhoto }: FitPane
     return () => document.removeEventListener('paste', onPaste);
   }, [take]);
 
+  const result = state.kind === 'done' ? state.result : null;
+  // Redrawn when the photo, the result or the mode changes, not on every progress report of a fit.
   useEffect(() => {
     if (!canvas.current || !photo) return;
-    const done = state.kind === 'done' ? state.result : null;
-    drawFitOverlay(canvas.current, photo.bitmap, OVERLAY_SIDE, done, { mode, faces: body.model.faces });
-  }, [photo, state, mode, body]);
+    drawFitOverlay(canvas.current, photo.bitmap, OVERLAY_SIDE, result, { mode, faces: body.model.faces });
+  }, [photo, result, mode, body]);
 
-  const result = state.kind === 'done' ? state.result : null;
   return (
     <details
       className="fit-panel"

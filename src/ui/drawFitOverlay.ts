@@ -131,18 +131,8 @@ function drawPeople(g: CanvasRenderingContext2D, result: PhotoFitResult, width: 
  * opaque on a layer that is then laid over the photo at 60 % so that overlaps do not darken.
  */
 function drawMesh(g: CanvasRenderingContext2D, result: PhotoFitResult, faces: Uint32Array, scale: number): void {
-  const { pixels, depth } = result.mesh;
-  const { focalPx, principalPoint } = result.fit.camera;
-  const [cu, cv] = principalPoint;
-  const count = depth.length;
-  // Camera-frame points back from pixel and depth (x right, y up, z towards the viewer).
-  const p = new Float64Array(3 * count);
-  for (let v = 0; v < count; v++) {
-    const d = depth[v];
-    p[3 * v] = ((pixels[2 * v] - cu) * d) / focalPx;
-    p[3 * v + 1] = (-(pixels[2 * v + 1] - cv) * d) / focalPx;
-    p[3 * v + 2] = -d;
-  }
+  const { positions: p, pixels } = result.mesh;
+  const count = p.length / 3;
   const quads: { f: number; z: number; shade: number }[] = [];
   for (let f = 0; f < faces.length / 4; f++) {
     const [a, b, c, d] = [faces[4 * f], faces[4 * f + 1], faces[4 * f + 2], faces[4 * f + 3]];

@@ -41,10 +41,10 @@ describe('FitWorkerHost', () => {
     // The fitted base mesh through the fitted camera: every vertex in front of it, and the body keypoints,
     // projected by the solver itself, inside the mesh's projected extent (the keypoints are joints and
     // vertices of that mesh).
-    const { pixels, depth } = last.mesh;
-    expect(pixels.length).toBe(2 * depth.length);
-    expect(depth.length).toBeGreaterThan(1000);
-    expect(Math.min(...depth)).toBeGreaterThan(0);
+    const { pixels, positions } = last.mesh;
+    expect(3 * pixels.length).toBe(2 * positions.length);
+    expect(positions.length / 3).toBeGreaterThan(1000);
+    expect(Math.max(...positions.filter((_, i) => i % 3 === 2))).toBeLessThan(0);
     const xs = Array.from(pixels.filter((_, i) => i % 2 === 0));
     const ys = Array.from(pixels.filter((_, i) => i % 2 === 1));
     const projected = last.result.projected;

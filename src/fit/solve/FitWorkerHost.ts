@@ -1,6 +1,7 @@
 import type { Kinematics } from '../../kinematics/Kinematics';
 import type { AtlasModel } from '../../model/AtlasModel';
 import { BodyKeypointModel } from './BodyKeypointModel';
+import { FitCamera } from './FitCamera';
 import { type BodyFitInput, type BodyFitOptions, type BodyFitResult, type FitProgress, fitBody } from './fitBody';
 
 /** What a page posts to the fit worker. */
@@ -27,15 +28,14 @@ export type FitWorkerReply =
   | { type: 'error'; id: number | null; message: string; cancelled: boolean };
 
 /**
- * The fitted body's base mesh seen through the fitted camera, for drawing it over the photo: vertex `v`
- * of the model's base mesh (`mesh.faces` indexes it) at pixel `(pixels[2v], pixels[2v+1])` and depth
- * `depth[v]` metres in front of the camera.
+ * The fitted body's base mesh and where the fitted camera sees it, for drawing it over the photo: vertex `v`
+ * of the model's base mesh (`mesh.faces` indexes it).
  */
 export interface FittedMesh {
-  /** `[V,2]` row-major, pixels of the photo (origin top-left, v down). */
+  /** `[V,3]` row-major, metres, the camera's frame (x right, y up, looking down −z): the fitted body as posed. */
+  positions: Float32Array;
+  /** `[V,2]` row-major, pixels of the photo (origin top-left, v down): `positions` through the fitted camera. */
   pixels: Float32Array;
-  /** `[V]` metres along the camera's view direction. */
-  depth: Float32Array;
 }
 
 /** The fitted parameters' base mesh through the fitted camera (the evaluator is left at those parameters). */
@@ -43,18 +43,11 @@ export function projectFittedMesh(model: BodyKeypointModel, result: BodyFitResul
   const evaluator = model.evaluator;
   evaluator.setParams(result.parameters);
   evaluator.evaluate();
-  const x = evaluator.positions;
-  const count = x.length / 3;
-  const { focalPx, principalPoint } = result.camera;
-  const pixels = new Float32Array(2 * count);
-  const depth = new Float32Array(count);
-  for (let v = 0; v < count; v++) {
-    const d = -x[3 * v + 2];
-    depth[v] = d;
-    pixels[2 * v] = principalPoint[0] + (focalPx * x[3 * v]) / d;
-    pixels[2 * v + 1] = principalPoint[1] - (focalPx * x[3 * v + 1]) / d;
-  }
-  return { pixels, depth };
+  const positions = Float32Array.from(evaluator.positions);
+  const { width, height, focalPx, focalSource } = result.camera;
+  const uv = new Float64Array((2 * positions.length) / 3);
+  new FitCamera(width, height, focalPx, focalSource).project(positions, uv);
+  return { positions, pixels: Float32Array.from(uv) };
 }
 
 /** Loads the kinematics module and a model (with its graphs) from a URL. */
