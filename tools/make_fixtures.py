@@ -56,6 +56,12 @@ def cases(model, rng):
     surface = rng.normal(size=meta["shapeComponents"])
     skeleton = rng.normal(size=meta["skeletonComponents"])
     attribute_offsets = rng.normal(0, 0.1, 76) * np.array([0.3 if a["kind"] == "scale" else 0.1 for a in meta["skeletalAttributes"]])
+    # The evaluators clamp ℓ = Kᵀβ^k + δℓ to the attribute ranges and the reference does not: move δℓ so that ℓ
+    # lands inside them, which keeps the fixture valid for both.
+    lower = np.array([a["min"] for a in meta["skeletalAttributes"]])
+    upper = np.array([a["max"] for a in meta["skeletalAttributes"]])
+    ell = fw.skeletal_attributes(model, skeleton, attribute_offsets)
+    attribute_offsets = attribute_offsets + np.clip(ell, lower, upper) - ell
     rotations = rng.normal(0, 0.3, (joints, 3))
     if "jointLimits.lower" in model.t:  # the CPU evaluator clamps to the limits, the reference does not
         rotations = np.clip(rotations, model.t["jointLimits.lower"], model.t["jointLimits.upper"])

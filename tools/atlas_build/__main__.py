@@ -53,14 +53,15 @@ def main():
                         help="build the surface basis from the whole residuals, skeleton part included (format "
                              "version 1's basis; for comparison), instead of their part off the span of the 76 "
                              "attributes' vertex fields and stature extents with crotch and acromions held (issue 11)")
-    parser.add_argument("--combined-fold-caps", action="store_true",
-                        help="also cap the ranges where attributes edited together fold the skin: each family all at "
-                             "its minimum or maximum, each pair whose transition zones meet at its range's corners "
-                             "(issue 11, item 2; tools/atlas_build/ranges.py)")
+    parser.add_argument("--per-attribute-fold-caps-only", action="store_true",
+                        help="cap each attribute's range only where it folds the skin alone (format version 2's first "
+                             "ranges; for comparison), not also where attributes edited together fold it: each family "
+                             "all at its minimum or maximum, each pair whose transition zones meet at its range's "
+                             "corners (issue 11, item 2; tools/atlas_build/ranges.py)")
     args = parser.parse_args()
     config = BuildConfig(bodies=args.bodies, test_bodies=args.test_bodies, seed=args.seed,
                          surface_off_skeleton=not args.keep_skeleton_in_surface,
-                         combined_fold_caps=args.combined_fold_caps)
+                         combined_fold_caps=not args.per_attribute_fold_caps_only)
     b = run(config)
     b["expression_names"] = EXPRESSION_NAMES
     names = b["keypoints"]["face"][0]
@@ -72,8 +73,7 @@ def main():
              "bodyVertices": int(counts[l][0] - eye_counts[l]), "stored": False} for n, l in LOD_NAMES.items()]
     built = provenance(config)
     built["build"]["surfaceOffSkeleton"] = config.surface_off_skeleton
-    if config.combined_fold_caps:
-        built["build"]["combinedFoldCaps"] = True
+    built["build"]["combinedFoldCaps"] = config.combined_fold_caps
     meta = write(b, args.out, built, lods)
     args.samples.parent.mkdir(parents=True, exist_ok=True)
     # The wall time stays out of model.json, which must come out byte for byte the same every run.

@@ -37,7 +37,7 @@ class BuildConfig:
     surface_components: int = 128
     skeleton_components: int = 16
     surface_off_skeleton: bool = True
-    combined_fold_caps: bool = False
+    combined_fold_caps: bool = True
 
 
 def mesh_layout(base, groups):

@@ -19,7 +19,7 @@ range at ``MARGIN`` times the bound, at the base level and at ``ultra`` (the vie
 whose weights are the subdivided ones), keeping the smaller. Both act only where a range reaches a
 fold; the other ranges stay as the writer sets them (±max(4σ, floor)). The bound is per attribute:
 several attributes edited together (all at their minimum, the skeleton prior's bodies) can still fold
-(tools/atlas_check measures them); ``combined_fold_free_ranges`` (the build's ``--combined-fold-caps``)
+(tools/atlas_check measures them); ``combined_fold_free_ranges`` (on by default; the build's ``--per-attribute-fold-caps-only`` turns it off)
 also caps families and pairs of attributes edited together.
 """
 import numpy as np
