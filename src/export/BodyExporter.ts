@@ -1,6 +1,6 @@
 import type { Kinematics } from '../kinematics/Kinematics';
 import type { AtlasModel } from '../model/AtlasModel';
-import type { BodyParams } from '../model/BodyParameters';
+import { BodyParameters, type BodyParams } from '../model/BodyParameters';
 import type { LevelName } from '../model/lod';
 import type { ModelSource } from '../model/ModelSource';
 import { toModelSource } from '../model/toModelSource';
@@ -68,6 +68,7 @@ export class BodyExporter {
    * not part of a VRM: avatar platforms pose the humanoid themselves.
    */
   toVrm(params: BodyParams, options: Omit<SkinnedExportOptions, 'includePose'> = {}): Uint8Array {
+    this.check(params);
     const meta = this.model.meta;
     const rotations = tPoseRotations(
       this.kinematics,
@@ -101,6 +102,7 @@ export class BodyExporter {
 
   /** A Wavefront OBJ of the posed mesh: positions, normals and the model's UVs, quads as faces. */
   toObj(params: BodyParams, options: ObjExportOptions = {}): string {
+    this.check(params);
     const baked = bakeBody(this.kinematics, this.source, params, {
       level: options.level,
       pose: options.includePose === false ? 'rest' : 'current',
@@ -109,7 +111,13 @@ export class BodyExporter {
     return writeObj(baked.level, baked.posed, baked.posedNormals, this.model.meta.name);
   }
 
+  /** The parameters checked as the body checks them. @throws ParameterError naming the bad one */
+  private check(params: BodyParams): void {
+    new BodyParameters(this.model.meta).setParams(params);
+  }
+
   private document(params: BodyParams, options: SkinnedExportOptions, bakeExpression: boolean) {
+    this.check(params);
     const meta = this.model.meta;
     const baked = bakeBody(this.kinematics, this.source, params, {
       level: options.level,

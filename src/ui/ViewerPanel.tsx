@@ -2,6 +2,7 @@ import { useCallback, useEffect, useRef, useState } from 'react';
 import { Vector3 } from 'three/webgpu';
 import type { PhotoFitResult } from '../fit/PhotoFitter';
 import { Customizer } from './Customizer';
+import { ExportMenu } from './export/ExportMenu';
 import { FitPanel } from './FitPanel';
 import { DEFAULT_MODEL_URL, type ShownBody } from './showDefaultModel';
 import { Viewer } from './Viewer';
@@ -138,6 +139,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
       )}
       {shown && (
         <div className="side-panel">
+          <ExportMenu body={shown.body} viewer={viewerRef.current} />
           <FitPanel
             body={shown.body}
             modelUrl={new URL(DEFAULT_MODEL_URL, globalThis.location.href).href}

@@ -14,7 +14,7 @@ import { HUMANOID_BONES, tPoseRotations } from '../../src/export/vrm';
 import { CpuEvaluator } from '../../src/kinematics/CpuEvaluator';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import type { AtlasModel } from '../../src/model/AtlasModel';
-import type { BodyParams } from '../../src/model/BodyParameters';
+import { type BodyParams, ParameterError } from '../../src/model/BodyParameters';
 import { toModelSource } from '../../src/model/toModelSource';
 import { nodeMatrix, readAccessor, readGltf, skinnedPositions, worldMatrices } from './gltfFile';
 import { loadDefaultModel } from './kinematicsModel';
@@ -226,7 +226,8 @@ describe('glTF and GLB export', () => {
     expect(() => exporter.toGlb(params, { clip: { fps: 30, rotations: new Float32Array(5) } })).toThrow(ClipError);
     expect(() => exporter.toGlb(params, { clip: { fps: 0, rotations: new Float32Array(J * 3) } })).toThrow(/fps/);
     const bad = { ...params, surface: [Number.NaN] };
-    expect(() => exporter.toGlb(bad)).toThrow();
+    expect(() => exporter.toGlb(bad)).toThrow(ParameterError);
+    expect(() => exporter.toObj(bad)).toThrow(/surface\[0\]/);
   });
 });
 
