@@ -218,6 +218,15 @@ describe('glTF and GLB export', () => {
       `three.js 4 influences vs our 4: ${same.toExponential(2)} m; vs the 8-influence body: max ${(diff * 1000).toFixed(2)} mm, mean ${(mean * 1000).toFixed(3)} mm`,
     );
     expect(same).toBeLessThan(1e-6); // measured 1.1e-7
+    // GLTFLoader reads JOINTS_0/WEIGHTS_0 only and renormalises them; ours are the 4 largest, so the
+    // 8-influence file skins in three.js as the 4-influence one does.
+    const eight = await loadThree(exporter.toGlb(params, { includePose: true }));
+    const eightMixer = new AnimationMixer(eight.scene);
+    eightMixer.clipAction(eight.animations[0]).play();
+    eightMixer.setTime(0);
+    const asFour = maxDistance(threeSkinned(eight.scene), three);
+    console.log(`three.js on the 8-influence file vs the 4-influence file: ${asFour.toExponential(2)} m`);
+    expect(asFour).toBeLessThan(1e-6); // measured 3.9e-8
     // Dropping the 4 smallest influences: measured max 11.2 mm, mean 0.08 mm on this pose.
     expect(diff).toBeLessThan(0.05);
   });
