@@ -1,5 +1,6 @@
 import { useRef, useState } from 'react';
 import { BodyExporter } from '../../export/BodyExporter';
+import type { PoseClip } from '../../export/PoseClip';
 import { Kinematics } from '../../kinematics/Kinematics';
 import type { Body } from '../../scene/Body';
 import type { Viewer } from '../Viewer';
@@ -11,6 +12,8 @@ export interface ExportMenuProps {
   body: Body;
   /** The viewer whose canvas the PNG screenshot is taken from (`null` before it exists). */
   viewer: Viewer | null;
+  /** A motion clip to offer as an animation in the glTF, GLB and VRM files (the pose controls' clip). */
+  clip?: PoseClip | null;
 }
 
 type Format = 'glb' | 'glb4' | 'gltf' | 'vrm' | 'obj' | 'png';
@@ -77,11 +80,13 @@ const message = (error: unknown) => (error instanceof Error ? error.message : St
  * the viewer as PNG, downloaded by the browser. Each export evaluates the body once on the CPU
  * (docs/export.md); a failure says why on an error line and changes nothing.
  */
-export function ExportMenu({ body, viewer }: ExportMenuProps) {
+export function ExportMenu({ body, viewer, clip }: ExportMenuProps) {
   const [includePose, setIncludePose] = useState(true);
+  const [includeClip, setIncludeClip] = useState(true);
   const [busy, setBusy] = useState<string | null>(null);
   const [error, setError] = useState<string | null>(null);
-  const exporter = useRef<Promise<BodyExporter> | null>(null);
+  // One exporter per model, made on the first export (it loads its own wasm instance).
+  const exporter = useRef<{ model: Body['model']; ready: Promise<BodyExporter> } | null>(null);
 
   const run = async (format: Format) => {
     setError(null);
@@ -94,15 +99,20 @@ export function ExportMenu({ body, viewer }: ExportMenuProps) {
         download(await screenshot(viewer), format);
         return;
       }
-      exporter.current ??= Kinematics.load().then((k) => new BodyExporter(k, body.model));
-      const ex = await exporter.current;
+      if (exporter.current?.model !== body.model) {
+        const model = body.model;
+        exporter.current = { model, ready: Kinematics.load().then((k) => new BodyExporter(k, model)) };
+      }
+      const ex = await exporter.current.ready;
       const params = body.params.getParams();
       const level = body.level;
+      const withClip = includeClip && clip ? clip : undefined;
       if (format === 'glb' || format === 'glb4') {
-        const bytes = ex.toGlb(params, { level, includePose, influences: format === 'glb4' ? 4 : 8 });
+        const bytes = ex.toGlb(params, { level, includePose, influences: format === 'glb4' ? 4 : 8, clip: withClip });
         download(bytes as Uint8Array<ArrayBuffer>, format);
-      } else if (format === 'gltf') download(ex.toGltf(params, { level, includePose }), format);
-      else if (format === 'vrm') download(ex.toVrm(params, { level }) as Uint8Array<ArrayBuffer>, format);
+      } else if (format === 'gltf') download(ex.toGltf(params, { level, includePose, clip: withClip }), format);
+      else if (format === 'vrm')
+        download(ex.toVrm(params, { level, clip: withClip }) as Uint8Array<ArrayBuffer>, format);
       else download(ex.toObj(params, { level, includePose }), format);
     } catch (e) {
       exporter.current = null;
@@ -133,6 +143,12 @@ export function ExportMenu({ body, viewer }: ExportMenuProps) {
         <input type="checkbox" checked={includePose} onChange={(e) => setIncludePose(e.target.checked)} /> Include the
         pose (glTF, GLB, OBJ; VRM is always in a T-pose)
       </label>
+      {clip && (
+        <label className="export-pose">
+          <input type="checkbox" checked={includeClip} onChange={(e) => setIncludeClip(e.target.checked)} /> Include the
+          clip “{clip.name ?? 'clip'}” as an animation
+        </label>
+      )}
       <p className="export-note">
         three.js skins with 4 influences per vertex: use “GLB (4 influences)” there. Exports the level shown.
       </p>
