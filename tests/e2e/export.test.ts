@@ -7,7 +7,8 @@ import type { Page } from 'playwright-core';
 import { describe, expect, it } from 'vitest';
 import { readAccessor, readGltf } from '../node/gltfFile';
 import { webgpuArgs } from '../support/chromium.mjs';
-import { fetchModelJson, serveApp, waitForBody } from './support';
+import { decodePng } from './png';
+import { BACKGROUND, fetchModelJson, serveApp, waitForBody } from './support';
 
 async function downloadOf(page: Page, testId: string): Promise<Uint8Array> {
   const [download] = await Promise.all([
@@ -38,8 +39,17 @@ describe('the Export menu', () => {
       expect(distinct.size).toBe(vertices);
       expect(glb.json.skins[0].joints.length).toBe(model.joints.length);
       expect(glb.json.skins[0].joints.map((n) => glb.json.nodes[n].name)).toEqual(model.joints.map((j) => j.name));
-      const png = await downloadOf(page, 'export-png');
-      expect(Array.from(png.subarray(1, 4))).toEqual([0x50, 0x4e, 0x47]);
+      // The screenshot is a drawn frame, not an empty canvas (transparent black): the scene's
+      // background fills part of it and the body and floor the rest.
+      const png = decodePng(await downloadOf(page, 'export-png'));
+      let background = 0;
+      for (let i = 0; i < png.data.length; i += 4) {
+        if ([0, 1, 2].every((k) => Math.abs(png.data[i + k] - BACKGROUND[k]) <= 2)) background++;
+      }
+      const share = background / (png.width * png.height);
+      console.log(`PNG ${png.width}×${png.height}, ${(share * 100).toFixed(1)} % background`);
+      expect(share).toBeGreaterThan(0.1);
+      expect(share).toBeLessThan(0.98);
       expect(await page.getByTestId('export-error').count()).toBe(0);
     });
   });
