@@ -30,7 +30,8 @@ export interface GltfDocument {
 }
 
 const MATERIALS: Record<string, { color: [number, number, number, number]; roughness: number }> = {
-  body: { color: [0.8, 0.6, 0.5, 1], roughness: 0.6 },
+  // The viewer's skin tone 0xc99a82 (sRGB) in linear RGB, as glTF's baseColorFactor is.
+  body: { color: [0.584, 0.323, 0.223, 1], roughness: 0.6 },
   eyes: { color: [0.92, 0.92, 0.9, 1], roughness: 0.2 },
 };
 
