@@ -236,7 +236,7 @@ describe('glTF and GLB export', () => {
     expect(() => exporter.toGlb(params, { clip: { fps: 0, rotations: new Float32Array(J * 3) } })).toThrow(/fps/);
     const bad = { ...params, surface: [Number.NaN] };
     expect(() => exporter.toGlb(bad)).toThrow(ParameterError);
-    expect(() => exporter.toObj(bad)).toThrow(/surface\[0\]/);
+    expect(() => exporter.toObj(bad)).toThrow(/surface coefficients\[0\]: NaN/);
   });
 });
 
@@ -289,5 +289,33 @@ describe('VRM 1.0 export', () => {
     const d = maxDistance(skinnedPositions(f, world), reference(tPose, true));
     console.log(`VRM rest vs the evaluator at the T-pose: ${d.toExponential(2)} m`);
     expect(d).toBeLessThan(2e-6); // measured 2.3e-7
+  });
+});
+
+describe('file sizes (the table in docs/export.md)', () => {
+  it('of the default body at base (EXPORT_SIZE_LEVELS=base,high for more): 4 influences cost less, embedding ~4/3', () => {
+    const levels = (process.env.EXPORT_SIZE_LEVELS ?? 'base').split(',') as ('base' | 'high' | 'ultra')[];
+    const none = {};
+    for (const level of levels) {
+      const ms: Record<string, number> = {};
+      const timed = (name: string, f: () => { length: number }) => {
+        const t = performance.now();
+        const n = f().length;
+        ms[name] = Math.round(performance.now() - t);
+        return n;
+      };
+      const sizes = {
+        glb: timed('glb', () => exporter.toGlb(none, { level })),
+        glbPose: timed('glbPose', () => exporter.toGlb(none, { level, includePose: true })),
+        glb4: timed('glb4', () => exporter.toGlb(none, { level, influences: 4 })),
+        gltf: timed('gltf', () => exporter.toGltf(none, { level })),
+        vrm: timed('vrm', () => exporter.toVrm(none, { level })),
+        obj: timed('obj', () => exporter.toObj(none, { level })),
+      };
+      console.log(`sizes at ${level} (bytes): ${JSON.stringify(sizes)}; ms: ${JSON.stringify(ms)}`);
+      expect(sizes.glb4).toBeLessThan(sizes.glb);
+      expect(sizes.gltf / sizes.glb).toBeGreaterThan(1.3);
+      expect(sizes.gltf / sizes.glb).toBeLessThan(1.34);
+    }
   });
 });
