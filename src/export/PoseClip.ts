@@ -16,6 +16,7 @@ export interface PoseClip {
 
 /** A clip that cannot be exported: what is wrong with it. */
 export class ClipError extends Error {
+  /** @param problem what is wrong, as a clause (`fps is 0; it must be above 0`) */
   constructor(problem: string) {
     super(`The clip cannot be exported: ${problem}`);
     this.name = 'ClipError';

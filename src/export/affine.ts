@@ -92,23 +92,3 @@ export function decompose(m: ArrayLike<number>): Trs {
   const n = Math.hypot(x, y, z, w) * (w < 0 ? -1 : 1);
   return { translation: [m[12], m[13], m[14]], rotation: [x / n, y / n, z / n, w / n], scale: [s, s, s] };
 }
-
-/** `[16]` column-major matrix of a translation, rotation and scale (glTF's T·R·S). */
-export function compose(t: ArrayLike<number>, q: ArrayLike<number>, s: ArrayLike<number>): Float64Array {
-  const [x, y, z, w] = [q[0], q[1], q[2], q[3]];
-  const out = new Float64Array(16);
-  out[0] = (1 - 2 * (y * y + z * z)) * s[0];
-  out[1] = 2 * (x * y + z * w) * s[0];
-  out[2] = 2 * (x * z - y * w) * s[0];
-  out[4] = 2 * (x * y - z * w) * s[1];
-  out[5] = (1 - 2 * (x * x + z * z)) * s[1];
-  out[6] = 2 * (y * z + x * w) * s[1];
-  out[8] = 2 * (x * z + y * w) * s[2];
-  out[9] = 2 * (y * z - x * w) * s[2];
-  out[10] = (1 - 2 * (x * x + y * y)) * s[2];
-  out[12] = t[0];
-  out[13] = t[1];
-  out[14] = t[2];
-  out[15] = 1;
-  return out;
-}

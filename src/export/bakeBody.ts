@@ -204,9 +204,9 @@ export function bakeBody(
     const expressions = expressionDeltas(source, evaluator.levels);
     const weights = Float32Array.from(params.expression ?? []);
     const expressionWeights = new Float32Array(expressions.length);
-    if (options.bakeExpression) {
-      // X̃ already holds Σβ^f·F; the file's weights start at zero.
-    } else {
+    // With the expression baked, X̃ keeps Σβ^f·F and the file's weights start at zero; else X̃ goes
+    // back to the neutral face and the weights carry β^f.
+    if (!options.bakeExpression) {
       expressions.forEach((e, k) => {
         const w = weights[k] ?? 0;
         expressionWeights[k] = w;

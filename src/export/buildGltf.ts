@@ -54,7 +54,7 @@ function influenceAttributes(baked: BakedBody, renderVertices: Uint32Array, n: 4
     for (let i = 0; i < n; i++) {
       const k = order[i];
       const weight = weights[v + k] / total;
-      // A zero weight's joint is left at 0: the validator asks that unused slots not repeat joints.
+      // An unused slot (weight 0) names joint 0, whatever the model's table holds there.
       j[i >> 2][r * 4 + (i & 3)] = weight > 0 ? joints[v + k] : 0;
       w[i >> 2][r * 4 + (i & 3)] = weight;
     }

@@ -150,11 +150,24 @@ describe('glTF and GLB export', () => {
     const prim = mesh.primitives[0];
     for (const a of ['JOINTS_0', 'JOINTS_1']) expect(f.json.accessors[prim.attributes[a]].componentType).toBe(5123);
     for (const a of ['WEIGHTS_0', 'WEIGHTS_1']) expect(f.json.accessors[prim.attributes[a]].componentType).toBe(5126);
-    // The inverse bind matrices are the template skeleton's rest, whatever the body's skeleton.
+    // The inverse bind matrices are the template skeleton's rest (zero parameters), whatever the body's skeleton.
     const ibm = readAccessor(f, f.json.skins[0].inverseBindMatrices);
-    const world = worldMatrices(f);
-    expect(ibm.length).toBe(J * 16);
-    expect(world.length).toBeGreaterThan(J);
+    const rig = kinematics.createRig(toModelSource(model).skeleton);
+    rig.update();
+    let worst = 0;
+    for (let j = 0; j < J; j++) {
+      const w = rig.worldTransforms.subarray(j * 16, j * 16 + 16);
+      for (let c = 0; c < 4; c++) {
+        for (let r = 0; r < 4; r++) {
+          let v = 0;
+          for (let k = 0; k < 4; k++) v += ibm[j * 16 + k * 4 + r] * w[c * 4 + k];
+          worst = Math.max(worst, Math.abs(v - (r === c ? 1 : 0)));
+        }
+      }
+    }
+    rig.dispose();
+    console.log(`IBM · T(rest) − I: max ${worst.toExponential(2)}`);
+    expect(worst).toBeLessThan(1e-6); // measured 1.0e-7
   });
 
   it('skinned from the file with 8 influences, equals the CPU evaluator at the pose (1e-5 m)', () => {
@@ -164,7 +177,7 @@ describe('glTF and GLB export', () => {
     expect(d).toBeLessThan(2e-6); // measured 1.9e-7 (the product's goal: 1e-5)
   });
 
-  it('a clip of [rest, pose]: its second key, skinned from the file, equals the evaluator at the pose', () => {
+  it('a clip of [rest, pose]: its keys skinned from the file give the rest exactly, the pose but for its correctives', () => {
     const rotations = new Float32Array(2 * J * 3);
     rotations.set(rotationsAtPose, J * 3);
     const translation = Float32Array.of(0, 0, 0, ...translationAtPose);
