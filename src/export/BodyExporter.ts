@@ -7,7 +7,7 @@ import { toModelSource } from '../model/toModelSource';
 import { bakeBody } from './bakeBody';
 import { buildGltf } from './buildGltf';
 import type { PoseClip } from './PoseClip';
-import { addVrm, tPoseRotations } from './vrm';
+import { addVrm, standOnGround, tPoseRotations } from './vrm';
 import { writeObj } from './writeObj';
 
 /** What the skinned exports (glTF, GLB, VRM) take. */
@@ -63,7 +63,7 @@ export class BodyExporter {
   }
 
   /**
-   * A VRM 1.0 file (GLB with `VRMC_vrm`): the body in a T-pose (VRM's rest), humanoid bones, the
+   * A VRM 1.0 file (GLB with `VRMC_vrm`): the body in a T-pose (VRM's rest) standing on Y = 0, humanoid bones, the
    * ARKit expressions bound to VRM's presets, the model's CC0 terms in its meta. The current pose is
    * not part of a VRM: avatar platforms pose the humanoid themselves.
    */
@@ -83,6 +83,7 @@ export class BodyExporter {
       unlimited: true,
       clip: options.clip,
     });
+    standOnGround(baked);
     const doc = buildGltf(baked, {
       jointNames: meta.joints.map((j) => j.name),
       expressionNames: meta.expressions,

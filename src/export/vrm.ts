@@ -184,6 +184,24 @@ export function tPoseRotations(
 }
 
 /**
+ * Lifts a baked body so that its lowest vertex is at Y = 0, where VRM puts the ground: the root joint's
+ * translation, the world transforms, the posed vertices and a clip's root keys all move up alike (the
+ * model's origin is at the hips).
+ * @returns the lift, metres
+ */
+export function standOnGround(baked: BakedBody): number {
+  let low = Number.POSITIVE_INFINITY;
+  for (let i = 1; i < baked.posed.length; i += 3) low = Math.min(low, baked.posed[i]);
+  const lift = -low;
+  baked.locals[baked.parents.indexOf(-1)].translation[1] += lift;
+  for (let i = 1; i < baked.posed.length; i += 3) baked.posed[i] += lift;
+  for (let j = 0; j < baked.parents.length; j++) baked.world[j * 16 + 13] += lift;
+  const keys = baked.clip?.rootTranslation;
+  if (keys) for (let i = 1; i < keys.length; i += 3) keys[i] += lift;
+  return lift;
+}
+
+/**
  * Turns a glTF document of a body in a T-pose into VRM 1.0: `VRMC_vrm` with the humanoid bones,
  * meta (the model's CC0 terms), and the expression presets bound to the ARKit morph targets.
  */

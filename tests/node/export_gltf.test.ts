@@ -290,6 +290,13 @@ describe('VRM 1.0 export', () => {
         expect((x * (q[0] - p[0])) / len, `${a} along ${x > 0 ? '+' : '-'}X`).toBeGreaterThan(1 - 1e-9);
       }
     }
+    // Palms down: the line across the knuckles (index to little finger) about horizontal.
+    for (const s of ['L', 'R']) {
+      const [a, b] = [at(`finger2-1.${s}`), at(`finger5-1.${s}`)];
+      const tilt = (Math.asin((b[1] - a[1]) / Math.hypot(b[0] - a[0], b[1] - a[1], b[2] - a[2])) * 180) / Math.PI;
+      console.log(`VRM ${s} knuckles ${tilt.toFixed(1)}° from horizontal`);
+      expect(Math.abs(tilt)).toBeLessThan(15); // measured 2.5°
+    }
     // The file's rest is the evaluator at the T-pose with the expression baked into the vertices.
     expect(f.json.meshes[0].weights?.every((w) => w === 0)).toBe(true);
     const rotations = tPoseRotations(
@@ -298,10 +305,20 @@ describe('VRM 1.0 export', () => {
       params,
       model.meta.joints.map((j) => j.name),
     );
-    const tPose = { ...params, pose: { rotations, translation: [0, 0, 0] } };
-    const d = maxDistance(skinnedPositions(f, world), reference(tPose, true));
-    console.log(`VRM rest vs the evaluator at the T-pose: ${d.toExponential(2)} m`);
-    expect(d).toBeLessThan(2e-6); // measured 2.3e-7
+    // …standing on Y = 0: the evaluator's body at the T-pose, lifted by its lowest vertex.
+    const atOrigin = reference({ ...params, pose: { rotations, translation: [0, 0, 0] } }, true);
+    let low = Number.POSITIVE_INFINITY;
+    for (let i = 1; i < atOrigin.length; i += 3) low = Math.min(low, atOrigin[i]);
+    const tPose = { ...params, pose: { rotations, translation: [0, -low, 0] } };
+    const skinned = skinnedPositions(f, world);
+    let fileLow = Number.POSITIVE_INFINITY;
+    for (let i = 1; i < skinned.length; i += 3) fileLow = Math.min(fileLow, skinned[i]);
+    expect(Math.abs(fileLow)).toBeLessThan(1e-6); // measured 2.3e-8
+    const d = maxDistance(skinned, reference(tPose, true));
+    console.log(
+      `VRM rest vs the evaluator at the T-pose lifted ${(-low).toFixed(4)} m: ${d.toExponential(2)} m; lowest vertex ${fileLow.toExponential(2)} m`,
+    );
+    expect(d).toBeLessThan(4e-6); // measured 3.7e-7
   });
 });
 
