@@ -13,7 +13,7 @@ export const LAYERS = [
   ['kinematics'],
   ['gpu'],
   ['scene'],
-  ['fit', 'export'],
+  ['fit', 'export', 'measure'],
   ['ui'],
   ['widget'],
   ['main.tsx'],

@@ -86,10 +86,7 @@ export class MeshSlicer {
       const y0 = positions[t[i * 3] * 3 + 1];
       const y1 = positions[t[i * 3 + 1] * 3 + 1];
       const y2 = positions[t[i * 3 + 2] * 3 + 1];
-      return [
-        Math.floor((Math.min(y0, y1, y2) - low) / SLAB),
-        Math.floor((Math.max(y0, y1, y2) - low) / SLAB),
-      ];
+      return [Math.floor((Math.min(y0, y1, y2) - low) / SLAB), Math.floor((Math.max(y0, y1, y2) - low) / SLAB)];
     };
     const start = new Uint32Array(slabs + 1);
     for (let i = 0; i < T; i++) {

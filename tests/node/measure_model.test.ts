@@ -128,7 +128,7 @@ describe('"Set … to" on the skeleton alone', () => {
     p.setParams({ skeleton: { attributeOffsets: solveLength(measurer, p, names, 'stature', 1.9).attributeOffsets } });
     const after = measurer.measure(p);
     expect(after.shoulderWidth).toBe(before.shoulderWidth);
-    // Measured 0.6 mm (the hip's plane moves along the longer spine) while the stature moved 17 cm.
+    // Measured 0.6 mm (the hip's plane moves along the longer spine) while the stature went to 1.90 m.
     expect(Math.abs((after.hipGirth ?? 0) - (before.hipGirth ?? 0))).toBeLessThan(0.006);
   });
 
