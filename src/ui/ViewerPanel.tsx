@@ -3,6 +3,7 @@ import { Vector3 } from 'three/webgpu';
 import type { PhotoFitResult } from '../fit/PhotoFitter';
 import { Customizer } from './Customizer';
 import { FitPanel } from './FitPanel';
+import { MeasurementsPanel } from './measure/MeasurementsPanel';
 import { DEFAULT_MODEL_URL, type ShownBody } from './showDefaultModel';
 import { Viewer } from './Viewer';
 
@@ -144,6 +145,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
             onApplied={onFitApplied}
             onViewFromPhoto={onViewFromPhoto}
           />
+          <MeasurementsPanel body={shown.body} onParametersReplaced={onFitApplied} />
           <Customizer
             key={fitted}
             body={shown.body}
