@@ -6,6 +6,7 @@ import { benchCorrectiveMlp } from './correctiveMlp';
 import { benchFit } from './fitSuite';
 import { benchKinematics } from './kinematics';
 import { benchLoad } from './load';
+import { benchMeasure } from './measure';
 import { benchSkinning } from './skinning';
 import type { BenchPageResult } from './types';
 
@@ -38,6 +39,7 @@ async function run(): Promise<BenchPageResult> {
     'correctives-mlp': () => benchCorrectiveMlp(got.device),
     load: () => benchLoad(got.device),
     fit: () => benchFit(),
+    measure: () => benchMeasure(),
   };
   const suites = [];
   for (const [name, run] of Object.entries(all)) if (!wanted || wanted.includes(name)) suites.push(await run());

@@ -82,24 +82,22 @@ export class MeshSlicer {
     }
     this.slabBase = low;
     const slabs = Math.floor((high - low) / SLAB) + 1;
-    const range = (i: number): [number, number] => {
+    // Each triangle's first and last slab, then a CSR table of the triangles per slab.
+    const first = new Int32Array(T);
+    const last = new Int32Array(T);
+    const start = new Uint32Array(slabs + 1);
+    for (let i = 0; i < T; i++) {
       const y0 = positions[t[i * 3] * 3 + 1];
       const y1 = positions[t[i * 3 + 1] * 3 + 1];
       const y2 = positions[t[i * 3 + 2] * 3 + 1];
-      return [Math.floor((Math.min(y0, y1, y2) - low) / SLAB), Math.floor((Math.max(y0, y1, y2) - low) / SLAB)];
-    };
-    const start = new Uint32Array(slabs + 1);
-    for (let i = 0; i < T; i++) {
-      const [a, b] = range(i);
-      for (let s = a; s <= b; s++) start[s + 1]++;
+      first[i] = Math.floor((Math.min(y0, y1, y2) - low) / SLAB);
+      last[i] = Math.floor((Math.max(y0, y1, y2) - low) / SLAB);
+      for (let s = first[i]; s <= last[i]; s++) start[s + 1]++;
     }
     for (let s = 0; s < slabs; s++) start[s + 1] += start[s];
     const fill = start.slice(0, slabs);
     const filed = new Uint32Array(start[slabs]);
-    for (let i = 0; i < T; i++) {
-      const [a, b] = range(i);
-      for (let s = a; s <= b; s++) filed[fill[s]++] = i;
-    }
+    for (let i = 0; i < T; i++) for (let s = first[i]; s <= last[i]; s++) filed[fill[s]++] = i;
     this.slabStart = start;
     this.slabTriangles = filed;
   }

@@ -13,13 +13,14 @@ import type { AtlasModel } from '../../src/model/AtlasModel';
 import { BodyParameters } from '../../src/model/BodyParameters';
 import { loadDefaultModel } from './kinematicsModel';
 
-type Lengths = Omit<Measurements, 'levels'>;
 interface FixtureBody {
   name: string;
   surface: number[];
   skeleton: number[];
   attributeOffsets: number[];
-  measurements: Lengths & { heights: Record<'chest' | 'waist' | 'hip', number> };
+  measurements: Record<Exclude<keyof Measurements, 'levels'>, number> & {
+    heights: Record<'chest' | 'waist' | 'hip', number>;
+  };
 }
 const fixture = JSON.parse(readFileSync(new URL('../fixtures/model/measurements.json', import.meta.url), 'utf8')) as {
   model: string;
