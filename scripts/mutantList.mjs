@@ -185,4 +185,28 @@ export const MUTANTS = [
     replace: 'return { positions, pixels: Float32Array.from(uv, (x, i) => (i % 2 ? height - x : x)) };',
     command: vitest('node', 'tests/node/fit_worker_host.test.ts'),
   },
+  {
+    name: 'girth-without-hull',
+    bug: "a girth measured along the section's outline instead of its convex hull (into the hollows)",
+    file: 'src/measure/BodyMeasurer.ts',
+    find: 'return loop ? perimeter(convexHull(loop)) : null;',
+    replace: 'return loop ? perimeter(loop) + 0 * convexHull(loop).length : null;',
+    command: vitest('node', 'tests/node/measure_model.test.ts'),
+  },
+  {
+    name: 'girth-scan-coarse-only',
+    bug: 'the hip and waist planes searched every 1 cm only, without the 2 mm refinement',
+    file: 'src/measure/BodyMeasurer.ts',
+    find: 'for (let k = found.k - COARSE + 1; k < found.k + COARSE; k++) if (k !== found.k) visit(k);',
+    replace: '',
+    command: vitest('node', 'tests/node/measure_model.test.ts'),
+  },
+  {
+    name: 'solve-ignores-ranges',
+    bug: "'Set … to' moves bone lengths past their attribute ranges (the crate then clamps them silently)",
+    file: 'src/measure/solveLength.ts',
+    find: 'const clampShift = (k: number, s: number) => Math.min(high[k], Math.max(low[k], s));',
+    replace: 'const clampShift = (_k: number, s: number) => s;',
+    command: vitest('node', 'tests/node/measure_model.test.ts'),
+  },
 ];

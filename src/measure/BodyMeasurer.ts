@@ -62,8 +62,8 @@ export class BodyMeasurer {
   private readonly source: ModelSource;
   private readonly slicer: MeshSlicer;
   private readonly spine: number[];
-  private lastSurface: Float32Array | null = null;
-  private lastSkeleton: Float32Array | null = null;
+  /** What the evaluator last evaluated, or null before the first measurement and after a failed one. */
+  private last: { surface: Float32Array; coefficients: Float32Array; offsets: Float32Array } | null = null;
 
   private constructor(evaluator: CpuEvaluator, landmarks: Landmarks, source: ModelSource) {
     this.evaluator = evaluator;
@@ -158,22 +158,26 @@ export class BodyMeasurer {
     this.evaluator.dispose();
   }
 
+  /**
+   * Evaluates the rest-pose body of `p` unless the last evaluation was of the same surface and skeleton;
+   * the blend shapes rerun only when the surface changed. A failed evaluation forgets the last body.
+   */
   private evaluate(p: MeasuredParameters): void {
+    const last = this.last;
     const surface = Float32Array.from(p.surface);
-    const restChanged = !this.lastSurface || !sameValues(this.lastSurface, surface);
-    const skeleton = Float32Array.from([...Array.from(p.skeleton), Number.NaN, ...Array.from(p.attributeOffsets)]);
-    if (!restChanged && this.lastSkeleton && sameValues(this.lastSkeleton, skeleton)) return;
-    this.lastSurface = null;
-    this.lastSkeleton = null;
+    const coefficients = Float32Array.from(p.skeleton);
+    const offsets = Float32Array.from(p.attributeOffsets);
+    const restChanged = !last || !sameValues(last.surface, surface);
+    if (!restChanged && sameValues(last.coefficients, coefficients) && sameValues(last.offsets, offsets)) return;
+    this.last = null;
     this.evaluator.setParams({
       surface,
       expression: [],
-      skeleton: { coefficients: p.skeleton, attributeOffsets: p.attributeOffsets },
+      skeleton: { coefficients, attributeOffsets: offsets },
       pose: { rotations: [], translation: [] },
     });
     this.evaluator.evaluate({ rest: restChanged });
-    this.lastSurface = surface;
-    this.lastSkeleton = skeleton;
+    this.last = { surface, coefficients, offsets };
   }
 
   private extent(x: Float32Array): { floor: number; top: number } {

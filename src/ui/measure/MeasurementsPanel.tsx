@@ -84,7 +84,12 @@ export function MeasurementsPanel({ body, onParametersReplaced }: MeasurementsPa
   const set = (key: LengthMeasure, label: string) => {
     const current = live.current;
     if (!current) return;
-    const typed = Number(targets[key]);
+    const text = (targets[key] ?? '').trim();
+    const typed = Number(text);
+    if (text === '' || !Number.isFinite(typed)) {
+      setOutcome(`${label}: type a length in ${unit === 'cm' ? 'centimetres' : 'inches'} first.`);
+      return;
+    }
     try {
       const target = typed / PER_METRE[unit];
       const names = body.params.names.attribute;
@@ -98,7 +103,7 @@ export function MeasurementsPanel({ body, onParametersReplaced }: MeasurementsPa
           : `${label} ${format(target)} is out of reach of the attribute ranges; the nearest, ${format(solution.value)}, is set.`,
       );
     } catch (e) {
-      setOutcome(`${label}: ${Number.isNaN(typed) ? `"${targets[key] ?? ''}" is not a number` : message(e)}`);
+      setOutcome(message(e));
     }
   };
 
