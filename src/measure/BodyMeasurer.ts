@@ -42,7 +42,7 @@ export interface Measurements {
   inseam: number;
   /** Convex-hull perimeter of the torso's section just under the armpits. */
   chestGirth: number | null;
-  /** The smallest torso girth between the hip and the chest planes. */
+  /** The smallest torso girth over the lumbar spine: from the spine04 joint's plane to the spine02 joint's. */
   waistGirth: number | null;
   /** The largest torso girth from just above the crotch to the spine04 joint. */
   hipGirth: number | null;
@@ -123,10 +123,8 @@ export class BodyMeasurer {
     const chest = this.chestPlane(crotch);
     const hipStart = crotch + HIP_SCAN_START;
     const hip = this.extremeGirth(hipStart, Math.floor((this.jointY('spine04') - hipStart) / SCAN_STEP) + 1, 1);
-    const waist =
-      hip && chest !== null
-        ? this.extremeGirth(hip.h + SCAN_STEP, Math.ceil((chest - hip.h - SCAN_STEP) / SCAN_STEP), -1)
-        : null;
+    const waistStart = this.jointY('spine04');
+    const waist = this.extremeGirth(waistStart, Math.floor((this.jointY('spine02') - waistStart) / SCAN_STEP) + 1, -1);
     const [aL, aR] = this.landmarks.acromion;
     return {
       stature: top - floor,

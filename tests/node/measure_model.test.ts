@@ -72,6 +72,27 @@ describe('measurements of the default model', () => {
     expect(measurer.measure(p)).toEqual(before);
   });
 
+  it('finds every girth, each plane in its band, on bodies across the sliders’ ranges', () => {
+    let seed = 3;
+    const random = () => {
+      seed = (seed * 16807) % 2147483647;
+      return (seed / 2147483647) * 2 - 1;
+    };
+    for (let b = 0; b < 12; b++) {
+      const p = new BodyParameters(model.meta);
+      // The customizer's PCA sliders span ±3.
+      const draw = () => Array.from({ length: 16 }, () => 3 * random());
+      p.setParams({ surface: draw(), skeleton: { coefficients: draw() } });
+      const m = measurer.measure(p);
+      const { chest, waist, hip } = m.levels;
+      expect([m.chestGirth, m.waistGirth, m.hipGirth, chest, waist, hip], `body ${b}`).not.toContain(null);
+      expect(hip as number).toBeGreaterThan(m.inseam);
+      expect(waist as number).toBeGreaterThan(hip as number);
+      expect(chest as number).toBeGreaterThan(waist as number);
+      expect(m.stature).toBeGreaterThan(chest as number);
+    }
+  });
+
   it('moves the surface, not the lengths, with the surface coefficients', () => {
     const [template, surface] = ['template', 'surface'].map((n) => fixture.bodies.find((b) => b.name === n));
     const a = measurer.measure(template as FixtureBody);

@@ -172,10 +172,10 @@ def measure(model, params, marks=None):
         if g is not None and g > hip:
             hip_h, hip = h, g
         h += SCAN_STEP
-    # Waist: the smallest torso girth between the hip and the chest.
+    # Waist: the smallest torso girth over the lumbar spine, from the spine04 joint up to the spine02 joint.
     waist_h, waist = None, np.inf
-    h = hip_h + SCAN_STEP
-    while h < chest_h:
+    h = j["spine04"][1]
+    while h <= j["spine02"][1]:
         g = girth(x, tris, joints, names, h)
         if g is not None and g < waist:
             waist_h, waist = h, g

@@ -28,7 +28,7 @@ const ROWS: { key: Key; label: string; iso: string; settable?: boolean }[] = [
   },
   { key: 'inseam', label: 'Inseam', iso: 'ISO 8559-1 crotch height: floor to the crotch', settable: true },
   { key: 'chestGirth', label: 'Chest girth', iso: 'ISO 8559-1 chest girth: horizontal, just under the armpits' },
-  { key: 'waistGirth', label: 'Waist girth', iso: 'ISO 8559-1 waist girth: the narrowest between hip and chest' },
+  { key: 'waistGirth', label: 'Waist girth', iso: 'ISO 8559-1 waist girth: the narrowest over the lumbar spine' },
   { key: 'hipGirth', label: 'Hip girth', iso: 'ISO 8559-1 hip girth: the widest above the crotch' },
 ];
 
