@@ -108,11 +108,6 @@ export class BodyMeasurer {
     return { min: this.evaluator.rig.attributeMin, max: this.evaluator.rig.attributeMax };
   }
 
-  /** `[A]` the attributes ℓ of the last evaluation, after clamping. */
-  get attributes(): Float32Array {
-    return this.evaluator.rig.attributes;
-  }
-
   /** Every measurement of the body `p`. @throws KinematicsError on non-finite parameters */
   measure(p: MeasuredParameters): Measurements {
     this.evaluate(p);
