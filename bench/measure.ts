@@ -3,7 +3,10 @@ import { BodyMeasurer } from '../src/measure/BodyMeasurer';
 import { solveLength } from '../src/measure/solveLength';
 import { BodyParameters } from '../src/model/BodyParameters';
 import { loadModel } from '../src/model/loadModel';
-import { type BenchRow, type BenchSuite, median } from './types';
+import { type BenchFact, type BenchRow, type BenchSuite, median } from './types';
+
+/** The least time of each row's calls [ms]: the figure the other processes on a shared machine touch least. */
+const least: BenchFact[] = [];
 
 /** Median wall time [ms] of `call` over `runs` calls, after 300 ms of warm-up. */
 function time(label: string, runs: number, call: (i: number) => void): BenchRow {
@@ -15,6 +18,7 @@ function time(label: string, runs: number, call: (i: number) => void): BenchRow 
     call(i++);
     times.push(performance.now() - t0);
   }
+  least.push({ label: `least of the ${runs}: ${label}`, value: Math.min(...times), unit: 'ms' });
   return { label, medianMs: median(times), runs };
 }
 
@@ -29,6 +33,7 @@ export async function benchMeasure(): Promise<BenchSuite> {
   const names = model.meta.skeletalAttributes.map((a) => a.name);
   const p = new BodyParameters(model.meta);
   const rows: BenchRow[] = [];
+  least.length = 0;
   // Each call changes the group it times (a slider's drag), so no call finds the body already measured.
   rows.push(
     time('measure after a skeleton edit (skin + scans)', 40, (i) => {
@@ -60,5 +65,6 @@ export async function benchMeasure(): Promise<BenchSuite> {
     method:
       'BodyMeasurer on the default model in the page (wasm + JS, one thread): median wall time per call after 300 ms of warm-up.',
     rows,
+    facts: least.slice(),
   };
 }
