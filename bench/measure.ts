@@ -5,11 +5,11 @@ import { BodyParameters } from '../src/model/BodyParameters';
 import { loadModel } from '../src/model/loadModel';
 import { type BenchFact, type BenchRow, type BenchSuite, median } from './types';
 
-/** The least time of each row's calls [ms]: the figure the other processes on a shared machine touch least. */
-const least: BenchFact[] = [];
-
-/** Median wall time [ms] of `call` over `runs` calls, after 300 ms of warm-up. */
-function time(label: string, runs: number, call: (i: number) => void): BenchRow {
+/**
+ * Median wall time [ms] of `call` over `runs` calls, after 300 ms of warm-up; the least of them goes to
+ * `least` (the figure the other processes on a shared machine touch least).
+ */
+function time(least: BenchFact[], label: string, runs: number, call: (i: number) => void): BenchRow {
   let i = 0;
   for (const start = performance.now(); performance.now() - start < 300; ) call(i++);
   const times: number[] = [];
@@ -33,29 +33,29 @@ export async function benchMeasure(): Promise<BenchSuite> {
   const names = model.meta.skeletalAttributes.map((a) => a.name);
   const p = new BodyParameters(model.meta);
   const rows: BenchRow[] = [];
-  least.length = 0;
+  const least: BenchFact[] = [];
   // Each call changes the group it times (a slider's drag), so no call finds the body already measured.
   rows.push(
-    time('measure after a skeleton edit (skin + scans)', 40, (i) => {
+    time(least, 'measure after a skeleton edit (skin + scans)', 40, (i) => {
       p.setAttributeOffset('length.upperleg.L', (i % 10) * 0.005);
       measurer.measure(p);
     }),
   );
   rows.push(
-    time('measure after a surface edit (blend + skin + scans)', 40, (i) => {
+    time(least, 'measure after a surface edit (blend + skin + scans)', 40, (i) => {
       p.setSurface(0, (i % 10) * 0.2);
       measurer.measure(p);
     }),
   );
-  rows.push(time('girth scans alone (body unchanged)', 40, () => measurer.measure(p)));
+  rows.push(time(least, 'girth scans alone (body unchanged)', 40, () => measurer.measure(p)));
   rows.push(
-    time('stature alone after a skeleton edit (the solver’s step)', 100, (i) => {
+    time(least, 'stature alone after a skeleton edit (the solver’s step)', 100, (i) => {
       p.setAttributeOffset('length.upperleg.L', (i % 10) * 0.005);
       measurer.length('stature', p);
     }),
   );
   rows.push(
-    time('Set stature to 1.60 / 1.90 m (whole solve)', 20, (i) => {
+    time(least, 'Set stature to 1.60 / 1.90 m (whole solve)', 20, (i) => {
       solveLength(measurer, p, names, 'stature', i % 2 ? 1.6 : 1.9);
     }),
   );
@@ -65,6 +65,6 @@ export async function benchMeasure(): Promise<BenchSuite> {
     method:
       'BodyMeasurer on the default model in the page (wasm + JS, one thread): median wall time per call after 300 ms of warm-up.',
     rows,
-    facts: least.slice(),
+    facts: least,
   };
 }
