@@ -4,6 +4,7 @@ import type { PhotoFitResult } from '../fit/PhotoFitter';
 import { Customizer } from './Customizer';
 import { ExportMenu } from './export/ExportMenu';
 import { FitPanel } from './FitPanel';
+import { MeasurementsPanel } from './measure/MeasurementsPanel';
 import { DEFAULT_MODEL_URL, type ShownBody } from './showDefaultModel';
 import { Viewer } from './Viewer';
 
@@ -146,6 +147,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
             onApplied={onFitApplied}
             onViewFromPhoto={onViewFromPhoto}
           />
+          <MeasurementsPanel body={shown.body} onParametersReplaced={onFitApplied} />
           <Customizer
             key={fitted}
             body={shown.body}
