@@ -2,7 +2,6 @@ import { useState } from 'react';
 import type { LevelName } from '../model/lod';
 import type { Body } from '../scene/Body';
 import { ParameterSlider } from './ParameterSlider';
-import { PoseControls } from './PoseControls';
 
 /** Props of {@link Customizer}. */
 export interface CustomizerProps {
@@ -18,8 +17,8 @@ const PCA_RANGE = 3;
 
 /**
  * The avatar customizer: a slider for every parameter of the body — skeleton PCA components, each of
- * the 76 skeletal attributes, surface components, expressions — plus the pose of any joint, the level
- * of detail and the skeleton overlay. Moves take effect on the next frame.
+ * the 76 skeletal attributes, surface components, expressions — plus the level of detail and the
+ * skeleton overlay (the pose has its own panel, `pose/PosePanel.tsx`). Moves take effect on the next frame.
  */
 export function Customizer({ body, attributes, onLevelChange }: CustomizerProps) {
   const [generation, setGeneration] = useState(0);
@@ -131,17 +130,6 @@ export function Customizer({ body, attributes, onLevelChange }: CustomizerProps)
             onChange={(v) => p.setExpression(i, v)}
           />
         ))}
-      </details>
-      <details>
-        <summary>Pose</summary>
-        <PoseControls
-          params={p}
-          limits={
-            body.model.meta.learned.jointLimits
-              ? { lower: body.model.f32('jointLimits.lower'), upper: body.model.f32('jointLimits.upper') }
-              : null
-          }
-        />
       </details>
     </aside>
   );

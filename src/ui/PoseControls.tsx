@@ -1,5 +1,6 @@
-import { useState } from 'react';
+import { useMemo, useState } from 'react';
 import type { BodyParameters } from '../model/BodyParameters';
+import { groupJoints } from '../model/poses/jointGroups';
 import { ParameterSlider } from './ParameterSlider';
 
 /** Props of {@link PoseControls}. */
@@ -7,42 +8,54 @@ export interface PoseControlsProps {
   /** The body's parameters. */
   params: BodyParameters;
   /** `[J,3]` lower and upper angle limits, radians (the model's joint limits); ±180° where absent. */
-  limits: { lower: Float32Array; upper: Float32Array } | null;
+  limits: { lower: ArrayLike<number>; upper: ArrayLike<number> } | null;
+  /** Changes whenever the pose was set from elsewhere (a preset, a clip, a reset): the sliders then show it. */
+  revision?: number;
+  /** Called after each slider edit has been set on `params`. */
+  onEdited?: () => void;
 }
 
 const AXES = ['x', 'y', 'z'] as const;
+// Degrees as (r·180)/π, the formula the e2e test checks the slider ranges with, bit for bit.
+const degrees = (radians: number) => (radians * 180) / Math.PI;
 
 /**
- * A joint picker and its three Euler angles (XYZ, degrees on the sliders, radians in the model), each
- * slider spanning the joint's anatomical range.
+ * A joint picker, grouped by body part, and the picked joint's three Euler angles (XYZ, degrees on the
+ * sliders, radians in the model), each slider spanning the joint's anatomical range.
  */
-export function PoseControls({ params, limits }: PoseControlsProps) {
+export function PoseControls({ params, limits, revision = 0, onEdited }: PoseControlsProps) {
   const joints = params.names.joint;
+  const groups = useMemo(() => groupJoints(joints), [joints]);
   const [joint, setJoint] = useState(Math.max(0, joints.indexOf('upperarm01.L')));
   return (
-    <div className="pose">
+    <div className="pose-joint">
       <label>
         Joint{' '}
         <select value={joint} aria-label="joint" onChange={(e) => setJoint(Number(e.target.value))}>
-          {joints.map((name, j) => (
-            <option key={name} value={j}>
-              {name}
-            </option>
+          {groups.map((g) => (
+            <optgroup key={g.label} label={g.label}>
+              {g.joints.map((j) => (
+                <option key={joints[j]} value={j}>
+                  {joints[j]}
+                </option>
+              ))}
+            </optgroup>
           ))}
         </select>
       </label>
       {AXES.map((axis, k) => (
         <ParameterSlider
-          key={`${joint}-${axis}`}
+          key={`${joint}-${axis}-${revision}`}
           label={`${axis} angle`}
-          min={limits ? (limits.lower[joint * 3 + k] * 180) / Math.PI : -180}
-          max={limits ? (limits.upper[joint * 3 + k] * 180) / Math.PI : 180}
+          min={limits ? degrees(limits.lower[joint * 3 + k]) : -180}
+          max={limits ? degrees(limits.upper[joint * 3 + k]) : 180}
           units="°"
-          initial={(params.rotations[joint * 3 + k] * 180) / Math.PI}
+          initial={degrees(params.rotations[joint * 3 + k])}
           onChange={(deg) => {
             const e = Array.from(params.rotations.subarray(joint * 3, joint * 3 + 3));
             e[k] = (deg * Math.PI) / 180;
             params.setJointRotation(joint, e);
+            onEdited?.();
           }}
         />
       ))}

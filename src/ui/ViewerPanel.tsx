@@ -3,6 +3,7 @@ import { Vector3 } from 'three/webgpu';
 import type { PhotoFitResult } from '../fit/PhotoFitter';
 import { Customizer } from './Customizer';
 import { FitPanel } from './FitPanel';
+import { PosePanel } from './pose/PosePanel';
 import { DEFAULT_MODEL_URL, type ShownBody } from './showDefaultModel';
 import { Viewer } from './Viewer';
 
@@ -143,6 +144,12 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
             modelUrl={new URL(DEFAULT_MODEL_URL, globalThis.location.href).href}
             onApplied={onFitApplied}
             onViewFromPhoto={onViewFromPhoto}
+          />
+          <PosePanel
+            body={shown.body}
+            modelJsonUrl={DEFAULT_MODEL_URL}
+            clipsUrl={`${import.meta.env.BASE_URL}clips/`}
+            onParametersReplaced={onFitApplied}
           />
           <Customizer
             key={fitted}
