@@ -225,7 +225,7 @@ describe('pose library', () => {
       now += ms;
       callbacks[callbacks.length - 1](now);
     };
-    // Frames of 100 ms: below the player's cap of 0.25 s a frame, which keeps a stalled tab from skipping.
+    // Frames of 100 ms: below the player's cap of a second a frame, which keeps a stalled tab from skipping.
     const run = (seconds: number) => {
       for (let i = 0; i < Math.round(seconds * 10); i++) step(100);
     };

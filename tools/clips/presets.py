@@ -66,8 +66,8 @@ PRESETS = {
         "spine05": mid(("x", 8)), "spine03": mid(("x", 5)),
         "upperleg01": sides([("fwd", 55)], [("fwd", -18)]), "lowerleg01": sides([("back", 75)], [("back", 95)]),
         "foot": sides([("up", -10)], [("up", -25)]),
-        "upperarm01": sides([("z", -30), ("x", 40)], [("z", -30), ("x", -40)]),
-        "lowerarm01": sides([("parent", 70)], [("parent", 70)])}),
+        "upperarm01": sides([("z", -30), ("x", 40)], [("z", -30), ("x", -30)]),
+        "lowerarm01": sides([("parent", 70)], [("parent", 60)])}),
     "arms-crossed": ("Arms crossed", {
         "upperarm01": both(("z", -35), ("x", -10)), "lowerarm01": both(("parent", 90)),
         "reach": {"L": {"elbow": [0.21, 0.12, 0.08], "wrist": [-0.08, 0.25, 0.2]},

@@ -9,6 +9,9 @@ export interface ClipPlayerClock {
   cancel(handle: number): void;
 }
 
+/** The longest time one display frame advances the clip, seconds. */
+export const MAX_FRAME_SECONDS = 1;
+
 const ANIMATION_FRAMES: ClipPlayerClock = {
   request: (callback) => requestAnimationFrame(callback),
   cancel: (handle) => cancelAnimationFrame(handle),
@@ -106,8 +109,9 @@ export class ClipPlayer {
   private readonly tick = (nowMs: number): void => {
     const clip = this.clip;
     if (!clip) return;
-    // The first frame after play() only starts the clock: a long-idle tab must not jump ahead.
-    const dt = this.last === null ? 0 : Math.min((nowMs - this.last) / 1000, 0.25);
+    // The first frame after play() only starts the clock, and a frame counts at most MAX_FRAME_SECONDS:
+    // a slow renderer drops frames but keeps the clip's pace, a tab back from the background does not jump.
+    const dt = this.last === null ? 0 : Math.min((nowMs - this.last) / 1000, MAX_FRAME_SECONDS);
     this.last = nowMs;
     let t = this.seconds + dt * this.speed;
     let ended = false;

@@ -97,7 +97,10 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
         limits ?? { lower: params.rotations.map(() => -Math.PI), upper: params.rotations.map(() => Math.PI) },
       );
       setRotations(rotations);
-      setNote({ text: `Pose from the prior (seed ${seed}; ${clamped} angles clamped to the limits).`, failed: false });
+      setNote({
+        text: `Pose from the prior (seed ${seed}; ${clamped} ${clamped === 1 ? 'angle' : 'angles'} clamped to the limits).`,
+        failed: false,
+      });
     } catch (error) {
       decoder.current = null;
       setNote({ text: `No random pose: ${message(error)}`, failed: true });
