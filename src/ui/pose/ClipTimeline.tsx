@@ -113,7 +113,8 @@ export function ClipTimeline({ body, player, clipsUrl, onPoseSet }: ClipTimeline
   };
 
   const current = player.current;
-  const duration = current?.duration ?? 0;
+  const picked = manifest?.clips.find((c) => c.id === clipId);
+  const duration = current?.duration ?? (picked && manifest ? (picked.frames - 1) / manifest.fps : 0);
   return (
     <div className="pose-motion">
       {error && (
