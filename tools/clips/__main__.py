@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tools.atlas_build.rotations import euler_xyz_to_matrix
+from tools.atlas_build.rotations import euler_xyz_to_matrix, matrix_to_euler_xyz
 from tools.atlas_learn import cmu, dqs, limits, retarget
 from tools.atlas_ref.io import load_model
 
@@ -40,10 +40,24 @@ ASF_METRES = 0.0254 / 0.45
 
 def root_translation(motion, model_hip_height):
     """[F,3] metres: the CMU root's path from its first frame, scaled by the model's hip height over the
-    subject's (the root's height in the first frame), so that steps match the model's legs."""
+    subject's (the root's height above CMU's floor, y = 0, in the first frame), so that steps match the
+    model's legs."""
     t = motion["root.translation"] * ASF_METRES
     scale = model_hip_height / t[0, 1]
     return (t - t[0]) * scale
+
+
+def face_forward(theta, translation):
+    """Turns a clip about the vertical so that its first frame faces +Z (the viewer's camera): the root's
+    rotations and the root's path, in place. Returns the turn, degrees."""
+    root = euler_xyz_to_matrix(theta[:, 0])
+    forward = root[0, :, 2]
+    yaw = np.arctan2(forward[0], forward[2])
+    c, s = np.cos(-yaw), np.sin(-yaw)
+    turn = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+    theta[:, 0] = matrix_to_euler_xyz(turn @ root)
+    translation[:] = translation @ turn.T
+    return float(np.degrees(yaw))
 
 
 def main():
@@ -53,7 +67,8 @@ def main():
     hinges = retarget.hinge_axes(world, names, parents, limits)
     rest_rot = euler_xyz_to_matrix(model.t["skeleton.restRotations"])
     lower, upper = model.t["jointLimits.lower"].astype(np.float64), model.t["jointLimits.upper"].astype(np.float64)
-    hip_height = float(world[0, 1, 3])
+    # The root's height above the soles at rest (the template's lowest vertex).
+    hip_height = float(world[0, 1, 3] - model.t["template.vertices"][:, 1].min())
     OUT_DIR.mkdir(parents=True, exist_ok=True)
     manifest = {"format": "atlas-web-clips", "version": 1, "fps": SOURCE_FPS // STRIDE,
                 "angleStep": codec.ANGLE_STEP, "translationStep": codec.TRANSLATION_STEP,
@@ -68,7 +83,8 @@ def main():
         theta = retarget.retarget(skeleton, motion, names, parents, world[:, :3, :3], rest_rot, hinges)
         translation = root_translation(motion, hip_height)
         keep = min(len(theta), int(MAX_SECONDS * SOURCE_FPS / STRIDE))
-        theta, translation = theta[:keep], translation[:keep]
+        theta, translation = theta[:keep].copy(), translation[:keep].copy()
+        turned = face_forward(theta, translation)
         clamped = float(np.mean((theta[:, 1:] < lower[1:]) | (theta[:, 1:] > upper[1:])))
         theta = np.clip(theta, lower, upper)
         data, channels = codec.encode(theta, translation)
@@ -81,6 +97,7 @@ def main():
                  "channels": channels.tolist(), "bytes": len(data), "sha256": hashlib.sha256(data).hexdigest(),
                  "clampedShare": round(clamped, 5), "maxAngleErrorDegrees": angle_error,
                  "maxTranslationErrorMetres": translation_error,
+                 "turnedDegrees": round(turned, 2),
                  "source": f"CMU mocap subject {subject}, {clip}.amc (120 fps), every {STRIDE}th frame"}
         manifest["clips"].append(entry)
         frames = [len(theta) // 2, len(theta) - 1]
@@ -90,7 +107,8 @@ def main():
                                  "translation": [moved[f].tolist() for f in frames],
                                  "original": [theta[f, j, k].tolist() for f in frames]})
         print(f"{clip} {title:24s} {len(theta):4d} frames {len(channels):3d} channels {len(data):7d} bytes "
-              f"max error {angle_error:.5f}° {translation_error * 1000:.3f} mm, clamped {clamped:.2%}")
+              f"max error {angle_error:.5f}° {translation_error * 1000:.3f} mm, clamped {clamped:.2%}, "
+              f"turned {turned:.1f}°, travels {np.linalg.norm(translation[-1, [0, 2]]):.2f} m")
     text = json.dumps(manifest, indent=1)
     # One line per clip's channel list: the manifest stays readable.
     text = re.sub(r"\[\s*(-?\d+),\s*(-?\d+)\s*\]", r"[\1, \2]", text)
