@@ -6,7 +6,7 @@ import json
 
 import numpy as np
 
-from conftest import MODEL_DIR, REPO
+from tools.tests.conftest import MODEL_DIR, REPO
 from tools.clips import codec
 
 CLIPS = REPO / "public" / "clips"
