@@ -38,6 +38,20 @@ CLIPS = [
 ASF_METRES = 0.0254 / 0.45
 
 
+SKELETON_TENSORS = ("skeleton.parents", "skeleton.restOffsets", "skeleton.restRotations", "jointLimits.lower",
+                    "jointLimits.upper")
+
+
+def skeleton_digest(model):
+    """sha256 of the tensors the clips depend on (rest skeleton, joint limits): a model rebuilt with
+    another skeleton or other limits needs the clips made again."""
+    digest = hashlib.sha256()
+    for name in SKELETON_TENSORS:
+        digest.update(name.encode())
+        digest.update(np.ascontiguousarray(model.t[name], dtype=np.float64).tobytes())
+    return digest.hexdigest()
+
+
 def root_translation(motion, model_hip_height):
     """[F,3] metres: the CMU root's path from its first frame, scaled by the model's hip height over the
     subject's (the root's height above CMU's floor, y = 0, in the first frame), so that steps match the
@@ -74,7 +88,8 @@ def main():
                 "angleStep": codec.ANGLE_STEP, "translationStep": codec.TRANSLATION_STEP,
                 "layout": "little-endian int16: [F,C] angle codes (channels [joint, axis]), then [F,3] "
                           "translation codes; angle = code·angleStep rad, translation = code·translationStep m",
-                "model": model.meta["name"], "joints": list(names), "clips": []}
+                "model": model.meta["name"], "skeletonSha256": skeleton_digest(model), "joints": list(names),
+                "clips": []}
     fixture = {"clips": []}
     for clip, title, action in CLIPS:
         subject = clip.split("_")[0]

@@ -32,8 +32,13 @@ def test_codec_round_trips_within_half_a_code():
 
 
 def test_shipped_clips_match_the_manifest_and_lie_inside_the_limits(model):
+    from tools.clips.__main__ import skeleton_digest
+
     manifest = json.loads((CLIPS / "manifest.json").read_text())
     assert manifest["joints"] == model.joint_names
+    assert manifest["skeletonSha256"] == skeleton_digest(model), (
+        "the clips were retargeted to another skeleton or other joint limits: run "
+        "`tools/.venv/bin/python -m tools.clips` and `python -m tools.clips.presets` after a model rebuild")
     lower, upper = model.t["jointLimits.lower"], model.t["jointLimits.upper"]
     assert 4 <= len(manifest["clips"]) <= 8
     for clip in manifest["clips"]:
