@@ -4,7 +4,7 @@ import type { SeededRandom } from '../../model/poses/SeededRandom';
 
 /**
  * A pose drawn from the VAE pose prior: z ~ N(0, I) through its decoder (`PoseDecoder`, the graph's own
- * weights), the decoded joints' angles written over `base` (the joints it does not cover — root, hands,
+ * weights), the decoded joints' angles written over `base` (the joints it does not cover — root, fingers,
  * jaw, eyes — keep theirs), and the whole pose clamped into the joint limits.
  * @param base `[J,3]` XYZ Euler radians to start from (the body's current pose)
  * @returns `rotations` `[J,3]` radians and how many angles the clamp moved
