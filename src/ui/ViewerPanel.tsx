@@ -5,6 +5,7 @@ import { Customizer } from './Customizer';
 import { ExportMenu } from './export/ExportMenu';
 import { FitPanel } from './FitPanel';
 import { MeasurementsPanel } from './measure/MeasurementsPanel';
+import { PosePanel } from './pose/PosePanel';
 import { DEFAULT_MODEL_URL, type ShownBody } from './showDefaultModel';
 import { Viewer } from './Viewer';
 
@@ -148,6 +149,12 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
             onViewFromPhoto={onViewFromPhoto}
           />
           <MeasurementsPanel body={shown.body} onParametersReplaced={onFitApplied} />
+          <PosePanel
+            body={shown.body}
+            modelJsonUrl={DEFAULT_MODEL_URL}
+            clipsUrl={`${import.meta.env.BASE_URL}clips/`}
+            onParametersReplaced={onFitApplied}
+          />
           <Customizer
             key={fitted}
             body={shown.body}
