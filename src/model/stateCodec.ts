@@ -1,0 +1,248 @@
+import { crc32 } from './crc32';
+import { LEVEL_NAMES, type LevelName } from './lod';
+import { type ParameterSnapshot, SNAPSHOT_GROUPS, type SnapshotSizes, zeroSnapshot } from './parameterSnapshot';
+import { StateError } from './StateError';
+
+/** Version of the share-link format that {@link encodeStateToken} writes and {@link decodeStateToken} reads. */
+export const STATE_TOKEN_VERSION = 1;
+
+/** What a share link holds: every parameter and the view state worth keeping. */
+export interface SharedState {
+  /** The parameters, bit for bit. */
+  parameters: ParameterSnapshot;
+  /** The level of detail drawn. */
+  level: LevelName;
+}
+
+const BASE64URL = 'ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_';
+
+/** `bytes` as base64url without padding (RFC 4648 §5). */
+export function toBase64Url(bytes: Uint8Array): string {
+  let out = '';
+  for (let i = 0; i < bytes.length; i += 3) {
+    const n = (bytes[i] << 16) | ((bytes[i + 1] ?? 0) << 8) | (bytes[i + 2] ?? 0);
+    const chars = Math.min(4, Math.ceil(((bytes.length - i) * 8) / 6));
+    for (let k = 0; k < chars; k++) out += BASE64URL[(n >> (18 - 6 * k)) & 63];
+  }
+  return out;
+}
+
+/**
+ * The bytes of unpadded base64url `text`.
+ * @throws StateError on a character outside the alphabet or a length no byte string has
+ */
+export function fromBase64Url(text: string): Uint8Array {
+  if (text.length % 4 === 1) throw new StateError('data', `${text.length} characters is no whole number of bytes`);
+  const bytes = new Uint8Array(Math.floor((text.length * 6) / 8));
+  let bits = 0;
+  let value = 0;
+  let at = 0;
+  for (let i = 0; i < text.length; i++) {
+    const v = BASE64URL.indexOf(text[i]);
+    if (v < 0) throw new StateError('data', `character ${JSON.stringify(text[i])} at ${i} is not base64url`);
+    value = ((value << 6) | v) & 0xffffff;
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      bytes[at++] = (value >> bits) & 0xff;
+    }
+  }
+  // The last character's unused low bits must be zero, else two texts would give the same bytes and a
+  // changed character there would go unnoticed.
+  if (value & ((1 << bits) - 1))
+    throw new StateError('data', 'the last character has stray bits: the link was cut short or damaged');
+  return bytes;
+}
+
+/** Appends bytes: unsigned LEB128 varints, little-endian float32 bit patterns. */
+class ByteWriter {
+  private bytes: number[] = [];
+
+  writeByte(b: number): void {
+    this.bytes.push(b & 0xff);
+  }
+
+  writeVarint(n: number): void {
+    let v = n;
+    while (v >= 0x80) {
+      this.bytes.push((v & 0x7f) | 0x80);
+      v = Math.floor(v / 128);
+    }
+    this.bytes.push(v);
+  }
+
+  writeBits(bits: number): void {
+    for (let k = 0; k < 4; k++) this.bytes.push((bits >>> (8 * k)) & 0xff);
+  }
+
+  finish(): Uint8Array {
+    return Uint8Array.from(this.bytes);
+  }
+}
+
+/** Reads what {@link ByteWriter} wrote; running past the end is a cut-short link. */
+class ByteReader {
+  at = 0;
+
+  constructor(private readonly bytes: Uint8Array) {}
+
+  get left(): number {
+    return this.bytes.length - this.at;
+  }
+
+  readByte(what: string): number {
+    if (this.at >= this.bytes.length) {
+      throw new StateError(what, 'the link ends here: it was cut short (copy all of it) or damaged');
+    }
+    return this.bytes[this.at++];
+  }
+
+  readVarint(what: string): number {
+    let value = 0;
+    for (let shift = 0; shift < 35; shift += 7) {
+      const b = this.readByte(what);
+      value += (b & 0x7f) * 2 ** shift;
+      if (b < 0x80) return value;
+    }
+    throw new StateError(what, 'a number runs on past 5 bytes: the link is damaged');
+  }
+
+  readBits(what: string): number {
+    let bits = 0;
+    for (let k = 0; k < 4; k++) bits |= this.readByte(what) << (8 * k);
+    return bits >>> 0;
+  }
+}
+
+const LIST = 0;
+const MASK = 1;
+
+/**
+ * The share token of `state`: `1.` and base64url of, in order, the level's index (a byte), the six group
+ * sizes (varints), per group the non-zero entries (a varint `count·2 + mode`; mode 0 lists each index as
+ * a varint gap from the last, mode 1 a bitmask of the group's size rounded up to whole bytes,
+ * least-significant bit first; whichever is shorter; then the `count` float32 bit patterns, little-endian),
+ * and a CRC-32 of all that (4 bytes, little-endian). An entry is non-zero when its bits are: `-0` is kept.
+ */
+export function encodeStateToken(state: SharedState): string {
+  const out = new ByteWriter();
+  out.writeByte(LEVEL_NAMES.indexOf(state.level));
+  for (const group of SNAPSHOT_GROUPS) out.writeVarint(state.parameters[group].length);
+  for (const group of SNAPSHOT_GROUPS) {
+    const values = state.parameters[group];
+    const bits = new Uint32Array(values.buffer, values.byteOffset, values.length);
+    const indices: number[] = [];
+    for (let i = 0; i < bits.length; i++) if (bits[i] !== 0) indices.push(i);
+    const gaps = indices.map((i, k) => i - (k === 0 ? 0 : indices[k - 1] + 1));
+    const listBytes = gaps.reduce((sum, g) => sum + (g < 0x80 ? 1 : g < 0x4000 ? 2 : 3), 0);
+    const mode = listBytes <= Math.ceil(bits.length / 8) ? LIST : MASK;
+    out.writeVarint(indices.length * 2 + mode);
+    if (mode === LIST) {
+      for (const g of gaps) out.writeVarint(g);
+    } else {
+      const mask = new Uint8Array(Math.ceil(bits.length / 8));
+      for (const i of indices) mask[i >> 3] |= 1 << (i & 7);
+      for (const b of mask) out.writeByte(b);
+    }
+    for (const i of indices) out.writeBits(bits[i]);
+  }
+  const body = out.finish();
+  const sum = crc32(body);
+  const whole = new Uint8Array(body.length + 4);
+  whole.set(body);
+  new DataView(whole.buffer).setUint32(body.length, sum, true);
+  return `${STATE_TOKEN_VERSION}.${toBase64Url(whole)}`;
+}
+
+/** Reads one group's non-zero entries into `target`; throws on an index past its end or a non-finite value. */
+function readGroup(input: ByteReader, group: string, target: Float32Array): void {
+  const header = input.readVarint(group);
+  const count = Math.floor(header / 2);
+  if (count > target.length) throw new StateError(group, `${count} entries, the group has ${target.length}`);
+  const indices: number[] = [];
+  if (header % 2 === LIST) {
+    let next = 0;
+    for (let k = 0; k < count; k++) {
+      const i = next + input.readVarint(group);
+      if (i >= target.length)
+        throw new StateError(group, `index ${i} is out of range (the group has ${target.length})`);
+      indices.push(i);
+      next = i + 1;
+    }
+  } else {
+    for (let byte = 0; byte < Math.ceil(target.length / 8); byte++) {
+      const b = input.readByte(group);
+      for (let k = 0; k < 8; k++) {
+        if (!(b & (1 << k))) continue;
+        const i = byte * 8 + k;
+        if (i >= target.length)
+          throw new StateError(group, `index ${i} is out of range (the group has ${target.length})`);
+        indices.push(i);
+      }
+    }
+    if (indices.length !== count) throw new StateError(group, `the mask marks ${indices.length} entries, not ${count}`);
+  }
+  const bits = new Uint32Array(target.buffer, target.byteOffset, target.length);
+  for (const i of indices) {
+    bits[i] = input.readBits(group);
+    if (!Number.isFinite(target[i])) throw new StateError(`${group}[${i}]`, `${target[i]} is not a finite number`);
+  }
+}
+
+/** The body of {@link decodeStateToken} once the version is known: every check but the checksum's. */
+function readState(input: ByteReader, sizes: SnapshotSizes): SharedState {
+  const levelIndex = input.readByte('level');
+  const level = LEVEL_NAMES[levelIndex];
+  if (level === undefined) throw new StateError('level', `level ${levelIndex} is unknown (${LEVEL_NAMES.join(', ')})`);
+  for (const group of SNAPSHOT_GROUPS) {
+    const n = input.readVarint('sizes');
+    if (n !== sizes[group]) {
+      throw new StateError(
+        group,
+        `the link has ${n} values, this model ${sizes[group]}: it was made for another model`,
+      );
+    }
+  }
+  const parameters = zeroSnapshot(sizes);
+  for (const group of SNAPSHOT_GROUPS) readGroup(input, group, parameters[group]);
+  if (input.left < 4)
+    throw new StateError('checksum', 'the link ends here: it was cut short (copy all of it) or damaged');
+  if (input.left > 4) throw new StateError('data', `${input.left - 4} bytes too many after the parameters`);
+  return { parameters, level };
+}
+
+/**
+ * The state in a token that {@link encodeStateToken} wrote, for a model of `sizes`, with every bit as it
+ * was written. Checks everything before returning, so a rejected token changes nothing.
+ * @throws StateError naming the problem: no or an unknown version, a character outside base64url, a
+ * link cut short, a damaged one (the checksum), a model of other sizes, an index out of range, a
+ * non-finite value
+ */
+export function decodeStateToken(token: string, sizes: SnapshotSizes): SharedState {
+  const dot = token.indexOf('.');
+  if (dot < 0) throw new StateError('', 'not a body state (expected "<version>.<data>")');
+  const version = token.slice(0, dot);
+  if (version !== String(STATE_TOKEN_VERSION)) {
+    throw new StateError(
+      'version',
+      `state version ${JSON.stringify(version)} is unknown; this app reads version ${STATE_TOKEN_VERSION}`,
+    );
+  }
+  const bytes = fromBase64Url(token.slice(dot + 1));
+  const input = new ByteReader(bytes);
+  const damaged = () =>
+    bytes.length >= 4 &&
+    crc32(bytes.subarray(0, bytes.length - 4)) !== new DataView(bytes.buffer).getUint32(bytes.length - 4, true);
+  let state: SharedState;
+  try {
+    state = readState(input, sizes);
+  } catch (error) {
+    // A changed character shows first as whatever it broke; say so only where the checksum confirms
+    // that the token is intact (a crafted one), else call it damaged.
+    const cutShort = error instanceof StateError && /cut short/.test(error.message);
+    if (!cutShort && damaged()) throw new StateError('checksum', 'the link is damaged (a character was changed)');
+    throw error;
+  }
+  if (damaged()) throw new StateError('checksum', 'the link is damaged (a character was changed)');
+  return state;
+}

@@ -1,0 +1,186 @@
+/**
+ * The share-link codec: bit-exact round trips on seeded random states, rejection of every changed
+ * character and every cut, and a clear error for each kind of bad token; CRC-32 against its check value.
+ */
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { BodyParameters } from '../../src/model/BodyParameters';
+import { crc32 } from '../../src/model/crc32';
+import { LEVEL_NAMES } from '../../src/model/lod';
+import type { ModelMeta } from '../../src/model/modelMeta';
+import {
+  applySnapshot,
+  type ParameterSnapshot,
+  SNAPSHOT_GROUPS,
+  snapshotSizes,
+  snapshotsEqual,
+  takeSnapshot,
+  zeroSnapshot,
+} from '../../src/model/parameterSnapshot';
+import { StateError } from '../../src/model/StateError';
+import {
+  decodeStateToken,
+  encodeStateToken,
+  fromBase64Url,
+  type SharedState,
+  toBase64Url,
+} from '../../src/model/stateCodec';
+import { makeRandom } from '../support/syntheticSkin';
+
+const meta = JSON.parse(
+  readFileSync(new URL('../../public/models/default/model.json', import.meta.url), 'utf8'),
+) as ModelMeta;
+const sizes = snapshotSizes(new BodyParameters(meta));
+
+/**
+ * A seeded random state: per group a random share of entries set (none, a few, all), each a random
+ * finite float32 bit pattern (so subnormals, huge values and `-0` too) or an ordinary slider value.
+ */
+function randomState(random: () => number): SharedState {
+  const parameters = zeroSnapshot(sizes);
+  const word = new Uint32Array(1);
+  const asFloat = new Float32Array(word.buffer);
+  for (const group of SNAPSHOT_GROUPS) {
+    const share = [0, 0.05, 0.5, 1][Math.floor(random() * 4)];
+    const values = parameters[group];
+    for (let i = 0; i < values.length; i++) {
+      if (random() >= share) continue;
+      if (random() < 0.5) {
+        values[i] = (random() - 0.5) * 6;
+        continue;
+      }
+      do word[0] = Math.floor(random() * 2 ** 32);
+      while (!Number.isFinite(asFloat[0]));
+      values[i] = asFloat[0];
+    }
+  }
+  return { parameters, level: LEVEL_NAMES[Math.floor(random() * LEVEL_NAMES.length)] };
+}
+
+/** The token's bytes with a correct CRC-32 recomputed after `edit`: a crafted, undamaged link. */
+function craft(token: string, edit: (bytes: Uint8Array) => Uint8Array): string {
+  const bytes = edit(fromBase64Url(token.slice(2)).slice(0, -4));
+  const whole = new Uint8Array(bytes.length + 4);
+  whole.set(bytes);
+  new DataView(whole.buffer).setUint32(bytes.length, crc32(bytes), true);
+  return `1.${toBase64Url(whole)}`;
+}
+
+const errorOf = (f: () => unknown): StateError => {
+  try {
+    f();
+  } catch (error) {
+    if (error instanceof StateError) return error;
+    throw error;
+  }
+  throw new Error('no error was thrown');
+};
+
+describe('share-link codec', () => {
+  it('CRC-32 gives the standard check value and base64url round-trips every length', () => {
+    // The check value of CRC-32/ISO-HDLC (zlib, PNG) for the ASCII digits 1-9.
+    expect(crc32(new TextEncoder().encode('123456789'))).toBe(0xcbf43926);
+    const random = makeRandom(7);
+    for (let n = 0; n < 40; n++) {
+      const bytes = Uint8Array.from({ length: n }, () => Math.floor(random() * 256));
+      const text = toBase64Url(bytes);
+      expect(text).toBe(Buffer.from(bytes).toString('base64url'));
+      expect(fromBase64Url(text)).toEqual(bytes);
+    }
+  });
+
+  it('round-trips 2,000 seeded random states bit for bit, through the token and through BodyParameters', () => {
+    const random = makeRandom(14);
+    const params = new BodyParameters(meta);
+    for (let n = 0; n < 2000; n++) {
+      const state = randomState(random);
+      const token = encodeStateToken(state);
+      const back = decodeStateToken(token, sizes);
+      expect(back.level).toBe(state.level);
+      expect(snapshotsEqual(back.parameters, state.parameters), `case ${n}: ${token}`).toBe(true);
+      applySnapshot(params, back.parameters);
+      expect(snapshotsEqual(takeSnapshot(params), state.parameters), `case ${n} in BodyParameters`).toBe(true);
+    }
+  });
+
+  it('keeps -0 apart from 0 and zero groups cost one byte', () => {
+    const state: SharedState = { parameters: zeroSnapshot(sizes), level: 'base' };
+    const empty = encodeStateToken(state);
+    // 1 level byte, 6 size varints (128, 237 take two bytes each: 8 bytes), 6 one-byte group headers, 4 CRC bytes.
+    expect(fromBase64Url(empty.slice(2)).length).toBe(1 + 8 + 6 + 4);
+    state.parameters.surface[5] = -0;
+    const back = decodeStateToken(encodeStateToken(state), sizes).parameters.surface;
+    expect(Object.is(back[5], -0)).toBe(true);
+  });
+
+  it('rejects every changed character and every cut of a link, and says which', () => {
+    const random = makeRandom(99);
+    for (let n = 0; n < 6; n++) {
+      const token = encodeStateToken(randomState(random));
+      const data = token.slice(2);
+      for (let i = 0; i < data.length; i++) {
+        const alphabet = 'ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_';
+        const other = alphabet[(alphabet.indexOf(data[i]) + 1 + Math.floor(random() * 63)) % 64];
+        const changed = `1.${data.slice(0, i)}${other}${data.slice(i + 1)}`;
+        expect(() => decodeStateToken(changed, sizes), `character ${i} of ${token}`).toThrow(StateError);
+      }
+      for (let cut = 0; cut < data.length; cut++) {
+        const error = errorOf(() => decodeStateToken(`1.${data.slice(0, cut)}`, sizes));
+        expect(error.message).toMatch(/cut short|no whole number of bytes|damaged/);
+      }
+    }
+    const token = encodeStateToken(randomState(random));
+    const flipped = `1.${token[2] === 'A' ? 'B' : 'A'}${token.slice(3)}`;
+    expect(errorOf(() => decodeStateToken(flipped, sizes)).message).toMatch(/damaged/);
+    expect(errorOf(() => decodeStateToken(token.slice(0, 40), sizes)).message).toMatch(/cut short/);
+  });
+
+  it('names the problem: version, not base64url, other model, index out of range, NaN, trailing bytes', () => {
+    const state: SharedState = { parameters: zeroSnapshot(sizes), level: 'high' };
+    state.parameters.expression[3] = 0.5;
+    const token = encodeStateToken(state);
+    expect(errorOf(() => decodeStateToken('hello', sizes)).message).toMatch(/not a body state/);
+    expect(errorOf(() => decodeStateToken(`2.${token.slice(2)}`, sizes)).message).toMatch(
+      /state version "2" is unknown; this app reads version 1/,
+    );
+    expect(errorOf(() => decodeStateToken(`1.${token.slice(2, 10)}*${token.slice(11)}`, sizes)).message).toMatch(
+      /character "\*" at 8 is not base64url/,
+    );
+    const other = { ...sizes, expression: 51 };
+    expect(errorOf(() => decodeStateToken(token, other)).message).toMatch(/another model/);
+    // The expression group's header sits after the level, the sizes and three empty groups.
+    const at = 1 + 8 + 3;
+    const header = fromBase64Url(token.slice(2))[at];
+    expect(header).toBe(2); // one entry, index list
+    const outOfRange = craft(token, (b) => {
+      const c = Uint8Array.from(b);
+      c[at + 1] = 60; // index gap 60: past the 52 expressions
+      return c;
+    });
+    expect(errorOf(() => decodeStateToken(outOfRange, sizes)).message).toMatch(/index 60 is out of range/);
+    const nan = craft(token, (b) => {
+      const c = Uint8Array.from(b);
+      new DataView(c.buffer).setUint32(at + 2, 0x7fc00000, true);
+      return c;
+    });
+    const nanError = errorOf(() => decodeStateToken(nan, sizes));
+    expect(nanError.field).toBe('expression[3]');
+    expect(nanError.message).toMatch(/NaN is not a finite number/);
+    const level = craft(token, (b) => Uint8Array.of(7, ...b.subarray(1)));
+    expect(errorOf(() => decodeStateToken(level, sizes)).message).toMatch(/level 7 is unknown/);
+    const longer = craft(token, (b) => Uint8Array.of(...b, 0));
+    expect(errorOf(() => decodeStateToken(longer, sizes)).message).toMatch(/1 bytes too many/);
+  });
+
+  it('applying a snapshot of the wrong size changes nothing', () => {
+    const params = new BodyParameters(meta);
+    params.setSurface(0, 1);
+    const before = takeSnapshot(params);
+    const bad: ParameterSnapshot = { ...zeroSnapshot(sizes), rotations: new Float32Array(3) };
+    expect(() => applySnapshot(params, bad)).toThrow(/rotations: 3 values, the model has 237/);
+    const nan = zeroSnapshot(sizes);
+    nan.skeleton[2] = Number.NaN;
+    expect(() => applySnapshot(params, nan)).toThrow(/not a finite number/);
+    expect(snapshotsEqual(takeSnapshot(params), before)).toBe(true);
+  });
+});
