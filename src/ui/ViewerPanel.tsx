@@ -4,6 +4,9 @@ import type { PhotoFitResult } from '../fit/PhotoFitter';
 import { Customizer } from './Customizer';
 import { FitPanel } from './FitPanel';
 import { DEFAULT_MODEL_URL, type ShownBody } from './showDefaultModel';
+import type { BodyStateController } from './state/BodyStateController';
+import { StateToolbar } from './state/StateToolbar';
+import { useBodyState } from './state/useBodyState';
 import { Viewer } from './Viewer';
 
 /** Props of {@link ViewerPanel}. */
@@ -30,10 +33,19 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
   const [status, setStatus] = useState({ text: 'Starting the renderer…', failed: false });
   // The mean body is shown while the bases load: no customizer yet, a notice in its place.
   const [waiting, setWaiting] = useState<string | null>(null);
-  // Remounts the customizer after a fit set the body's parameters, so that its sliders show them.
-  const [fitted, setFitted] = useState(0);
+  // Bumped whenever something replaced the body's parameters (a fit, undo/redo, a link, a file): what
+  // shows parameter values is keyed on it and remounts to show the new ones.
+  const [generation, setGeneration] = useState(0);
   const viewerRef = useRef<Viewer | null>(null);
-  const onFitApplied = useCallback(() => setFitted((n) => n + 1), []);
+  const stateRef = useRef<BodyStateController | null>(null);
+  // The one path after a change of the parameters from code: a history step, the link, the views.
+  const onParametersReplaced = useCallback(() => {
+    stateRef.current?.commit();
+    setGeneration((n) => n + 1);
+    if (shown) setStatus({ text: shown.describe(), failed: false });
+  }, [shown]);
+  const bodyState = useBodyState(shown?.body ?? null, onParametersReplaced);
+  stateRef.current = bodyState;
   const onViewFromPhoto = useCallback(
     (result: PhotoFitResult) => {
       const viewer = viewerRef.current;
@@ -138,14 +150,15 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
       )}
       {shown && (
         <div className="side-panel">
+          {bodyState && <StateToolbar controller={bodyState} />}
           <FitPanel
             body={shown.body}
             modelUrl={new URL(DEFAULT_MODEL_URL, globalThis.location.href).href}
-            onApplied={onFitApplied}
+            onApplied={onParametersReplaced}
             onViewFromPhoto={onViewFromPhoto}
           />
           <Customizer
-            key={fitted}
+            key={generation}
             body={shown.body}
             attributes={shown.body.model.meta.skeletalAttributes}
             onLevelChange={() => setStatus({ text: shown.describe(), failed: false })}
