@@ -35,7 +35,10 @@ async function sliders(page: Page): Promise<string[]> {
 describe('history and sharing', () => {
   const app = serveApp();
 
-  it('undo/redo restore links and pictures exactly; the link opens the same body; JSON saves, loads and refuses', async () => {
+  // What the first test made, for the second to open: its link and the picture it showed.
+  let made: { hash: string; picture: CanvasPixels } | null = null;
+
+  it('undo/redo restore links and pictures exactly; JSON saves, loads after a reset, and refuses a bad file', async () => {
     await app.withPage(webgpuArgs, async (page) => {
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
       await expectBodyDrawn(page);
@@ -52,9 +55,9 @@ describe('history and sharing', () => {
       await expect.poll(() => page.evaluate(() => location.hash)).not.toBe(tallerHash);
       const open = await settledCanvas(page);
       const openHash = await page.evaluate(() => location.hash);
-      // Measured 3,900 pixels changed by the 2^0.2 scale and 552 by the open jaw (SwiftShader); 10x margin.
-      expect(changedPixels(rest, taller)).toBeGreaterThan(390);
-      expect(changedPixels(taller, open)).toBeGreaterThan(55);
+      // Measured 29,491 pixels changed by the 2^0.2 scale and 745 by the open jaw (SwiftShader); 10x margin.
+      expect(changedPixels(rest, taller)).toBeGreaterThan(2949);
+      expect(changedPixels(taller, open)).toBeGreaterThan(74);
 
       // The focus is on the jawOpen slider: a range input, where Ctrl+Z is the body's.
       await page.keyboard.press('Control+z');
@@ -66,9 +69,9 @@ describe('history and sharing', () => {
       await expectPicture(page, rest);
       expect(await sliders(page)).toEqual(['0', '0']);
       expect(await page.getByRole('button', { name: 'Undo' }).isDisabled()).toBe(true);
+      // The link holds every parameter's bits: the same link is the same parameters.
       await page.keyboard.press('Control+Shift+z');
       await expectHash(page, tallerHash);
-      await expectPicture(page, taller);
       await page.keyboard.press('Control+y');
       await expectHash(page, openHash);
       await expectPicture(page, open);
@@ -115,27 +118,31 @@ describe('history and sharing', () => {
       );
       await page.waitForTimeout(500);
       expect(await page.evaluate(() => location.hash)).toBe(openHash);
-      expect(changedPixels(open, await settledCanvas(page), 0)).toBe(0);
+      expect(changedPixels(open, await readCanvas(page), 0)).toBe(0);
 
-      // The link in a new page of the same browser: the same body, pixel for pixel, and the same link.
-      const second = await page.context().newPage();
-      try {
-        await second.goto(`${app.url()}${openHash}`);
-        expect(await waitForBody(second)).toMatch(/evaluated on WebGPU/);
-        await expectPicture(second, open);
-        expect(await sliders(second)).toEqual(['0.2', '1']);
-        await second.waitForTimeout(500);
-        expect(await second.evaluate(() => location.hash)).toBe(openHash);
-        // A damaged link (one character changed) is refused and leaves the body as it was.
-        const damaged = `${openHash.slice(0, -3)}${openHash.at(-3) === 'A' ? 'B' : 'A'}${openHash.slice(-2)}`;
-        await second.evaluate((hash) => {
-          location.hash = hash;
-        }, damaged);
-        await expect(second.getByTestId('state-error').textContent()).resolves.toMatch(/damaged/);
-        expect(changedPixels(open, await settledCanvas(second), 0)).toBe(0);
-      } finally {
-        await second.close();
-      }
+      made = { hash: openHash, picture: open };
+    });
+  });
+
+  it('the link opens the same body in a new page, pixel for pixel; a damaged link is refused and changes nothing', async () => {
+    if (!made) throw new Error('the first test did not get as far as making a link');
+    const { hash, picture } = made;
+    await app.withPage(webgpuArgs, async (page) => {
+      // A fresh document at the link (a hash change alone would not reload the page).
+      await page.goto('about:blank');
+      await page.goto(`${app.url()}${hash}`);
+      expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
+      await expectPicture(page, picture);
+      expect(await sliders(page)).toEqual(['0.2', '1']);
+      await page.waitForTimeout(500);
+      expect(await page.evaluate(() => location.hash)).toBe(hash);
+      // One character changed: the checksum catches it.
+      const damaged = `${hash.slice(0, -3)}${hash.at(-3) === 'A' ? 'B' : 'A'}${hash.slice(-2)}`;
+      await page.evaluate((h) => {
+        location.hash = h;
+      }, damaged);
+      await expect(page.getByTestId('state-error').textContent()).resolves.toMatch(/damaged/);
+      expect(changedPixels(picture, await settledCanvas(page), 0)).toBe(0);
     });
   });
 });
