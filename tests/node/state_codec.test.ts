@@ -184,3 +184,33 @@ describe('share-link codec', () => {
     expect(snapshotsEqual(takeSnapshot(params), before)).toBe(true);
   });
 });
+
+describe('share-link length (the figures in docs/sharing.md)', () => {
+  const hashLength = (parameters: ParameterSnapshot) => `#s=${encodeStateToken({ parameters, level: 'base' })}`.length;
+
+  it('10 sliders moved, a body from the priors (as a fit gives), every value non-zero', () => {
+    const ten = zeroSnapshot(sizes);
+    const names = new BodyParameters(meta).names;
+    for (const [k, name] of ['scale.body', 'scale.head', 'length.upperleg.L', 'length.upperleg.R'].entries()) {
+      ten.attributeOffsets[names.attribute.indexOf(name)] = [0.2, -0.1, 0.03, 0.03][k];
+    }
+    ten.surface.set([1.25, -0.5, 0.75]);
+    ten.skeleton.set([0.8, -1.1]);
+    ten.expression[names.expression.indexOf('jawOpen')] = 0.35;
+    const prior = JSON.parse(
+      readFileSync(new URL('../fixtures/fit-renders/render-900.json', import.meta.url), 'utf8'),
+    ).parameters;
+    const sampled = zeroSnapshot(sizes);
+    sampled.surface.set(prior.surface);
+    sampled.skeleton.set(prior.skeleton.coefficients);
+    sampled.expression.set(prior.expression);
+    sampled.rotations.set(prior.pose.rotations);
+    sampled.translation.set(prior.pose.translation);
+    const full = zeroSnapshot(sizes);
+    for (const group of SNAPSHOT_GROUPS) full[group].fill(0.5);
+    const lengths = [hashLength(zeroSnapshot(sizes)), hashLength(ten), hashLength(sampled), hashLength(full)];
+    // Characters of `#s=1.…` (the rest body's link is never written: the hash is then empty). Exact: the
+    // encoding is deterministic, and docs/sharing.md quotes these.
+    expect(lengths).toEqual([31, 97, 1511, 2853]);
+  });
+});
