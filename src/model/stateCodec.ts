@@ -1,3 +1,5 @@
+import { ByteReader } from './ByteReader';
+import { ByteWriter } from './ByteWriter';
 import { crc32 } from './crc32';
 import { LEVEL_NAMES, type LevelName } from './lod';
 import { type ParameterSnapshot, SNAPSHOT_GROUPS, type SnapshotSizes, zeroSnapshot } from './parameterSnapshot';
@@ -52,66 +54,6 @@ export function fromBase64Url(text: string): Uint8Array {
   if (value & ((1 << bits) - 1))
     throw new StateError('data', 'the last character has stray bits: the link was cut short or damaged');
   return bytes;
-}
-
-/** Appends bytes: unsigned LEB128 varints, little-endian float32 bit patterns. */
-class ByteWriter {
-  private bytes: number[] = [];
-
-  writeByte(b: number): void {
-    this.bytes.push(b & 0xff);
-  }
-
-  writeVarint(n: number): void {
-    let v = n;
-    while (v >= 0x80) {
-      this.bytes.push((v & 0x7f) | 0x80);
-      v = Math.floor(v / 128);
-    }
-    this.bytes.push(v);
-  }
-
-  writeBits(bits: number): void {
-    for (let k = 0; k < 4; k++) this.bytes.push((bits >>> (8 * k)) & 0xff);
-  }
-
-  finish(): Uint8Array {
-    return Uint8Array.from(this.bytes);
-  }
-}
-
-/** Reads what {@link ByteWriter} wrote; running past the end is a cut-short link. */
-class ByteReader {
-  at = 0;
-
-  constructor(private readonly bytes: Uint8Array) {}
-
-  get left(): number {
-    return this.bytes.length - this.at;
-  }
-
-  readByte(what: string): number {
-    if (this.at >= this.bytes.length) {
-      throw new StateError(what, 'the link ends here: it was cut short (copy all of it) or damaged');
-    }
-    return this.bytes[this.at++];
-  }
-
-  readVarint(what: string): number {
-    let value = 0;
-    for (let shift = 0; shift < 35; shift += 7) {
-      const b = this.readByte(what);
-      value += (b & 0x7f) * 2 ** shift;
-      if (b < 0x80) return value;
-    }
-    throw new StateError(what, 'a number runs on past 5 bytes: the link is damaged');
-  }
-
-  readBits(what: string): number {
-    let bits = 0;
-    for (let k = 0; k < 4; k++) bits |= this.readByte(what) << (8 * k);
-    return bits >>> 0;
-  }
 }
 
 const LIST = 0;
