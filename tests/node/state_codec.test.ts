@@ -89,6 +89,30 @@ describe('share-link codec', () => {
     }
   });
 
+  it('writes the bytes docs/sharing.md spells out, by hand: a sparse list and a dense bitmask', () => {
+    const state: SharedState = { parameters: zeroSnapshot(sizes), level: 'high' };
+    state.parameters.attributeOffsets[0] = 0.2; // scale.body
+    state.parameters.attributeOffsets[9] = -1;
+    state.parameters.translation.set([1, 2, 0]);
+    // biome-ignore format: one line per field, as the doc's table lists them
+    const body = [
+      0x01, // level 1: high
+      0x80, 0x01, 0x10, 0x4c, 0x34, 0xed, 0x01, 0x03, // sizes 128, 16, 76, 52, 237, 3 as LEB128
+      0x00, 0x00, // surface, skeleton: no entries
+      0x04, 0x00, 0x08, 0xcd, 0xcc, 0x4c, 0x3e, 0x00, 0x00, 0x80, 0xbf, // 2 listed: 0, then 9 (gap 8); 0.2f, -1f
+      0x00, 0x00, // expression, rotations
+      0x05, 0x03, 0x00, 0x00, 0x80, 0x3f, 0x00, 0x00, 0x00, 0x40, // 2 by mask 0b011 (1 byte for 3 entries): 1f, 2f
+    ];
+    const bytes = Uint8Array.from(body);
+    const crc = crc32(bytes);
+    const expected = Uint8Array.of(...body, crc & 0xff, (crc >>> 8) & 0xff, (crc >>> 16) & 0xff, crc >>> 24);
+    expect(fromBase64Url(encodeStateToken(state).slice(2))).toEqual(expected);
+    // The doc's example link.
+    const one: SharedState = { parameters: zeroSnapshot(sizes), level: 'base' };
+    one.parameters.attributeOffsets[0] = 0.2;
+    expect(encodeStateToken(one)).toBe('1.AIABEEw07QEDAAACAM3MTD4AAAD8pP3Y');
+  });
+
   it('round-trips 2,000 seeded random states bit for bit, through the token and through BodyParameters', () => {
     const random = makeRandom(14);
     const params = new BodyParameters(meta);
