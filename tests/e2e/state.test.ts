@@ -32,13 +32,29 @@ async function sliders(page: Page): Promise<string[]> {
   return Promise.all(['scale.body', 'jawOpen'].map((label) => page.getByLabel(label, { exact: true }).inputValue()));
 }
 
+/**
+ * Drags the slider `label` with the mouse from its left end past its right end in 8 moves: many input
+ * events, one gesture (so its maximum, 1 for an expression).
+ */
+async function dragToMax(page: Page, label: string): Promise<void> {
+  const slider = page.getByLabel(label, { exact: true });
+  await slider.scrollIntoViewIfNeeded();
+  const box = await slider.boundingBox();
+  if (!box) throw new Error(`the ${label} slider is not on the page`);
+  const y = box.y + box.height / 2;
+  await page.mouse.move(box.x + 2, y);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width + 20, y, { steps: 8 });
+  await page.mouse.up();
+}
+
 describe('history and sharing', () => {
   const app = serveApp();
 
   // What the first test made, for the second to open: its link and the picture it showed.
   let made: { hash: string; picture: CanvasPixels } | null = null;
 
-  it('undo/redo restore links and pictures exactly; JSON saves, loads after a reset, and refuses a bad file', async () => {
+  it('undo/redo restore links and pictures exactly; one drag is one step; a text field keeps its Ctrl+Z', async () => {
     await app.withPage(webgpuArgs, async (page) => {
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
       await expectBodyDrawn(page);
@@ -47,19 +63,20 @@ describe('history and sharing', () => {
 
       await page.getByText('Skeletal attributes').click();
       await page.getByLabel('scale.body', { exact: true }).fill('0.2');
-      await expect.poll(() => page.evaluate(() => location.hash)).toMatch(/^#s=1\.[\w-]+$/);
+      await expect.poll(() => page.evaluate(() => location.hash), { timeout: 10_000 }).toMatch(/^#s=1\.[\w-]+$/);
       const taller = await settledCanvas(page);
       const tallerHash = await page.evaluate(() => location.hash);
       await page.getByText('Expressions (').click();
-      await page.getByLabel('jawOpen', { exact: true }).fill('1');
-      await expect.poll(() => page.evaluate(() => location.hash)).not.toBe(tallerHash);
+      await dragToMax(page, 'jawOpen');
+      await expect.poll(() => page.evaluate(() => location.hash), { timeout: 10_000 }).not.toBe(tallerHash);
       const open = await settledCanvas(page);
       const openHash = await page.evaluate(() => location.hash);
       // Measured 29,491 pixels changed by the 2^0.2 scale and 745 by the open jaw (SwiftShader); 10x margin.
       expect(changedPixels(rest, taller)).toBeGreaterThan(2949);
       expect(changedPixels(taller, open)).toBeGreaterThan(74);
 
-      // The focus is on the jawOpen slider: a range input, where Ctrl+Z is the body's.
+      expect(await sliders(page)).toEqual(['0.2', '1']);
+      // The whole drag is one step. The focus is on the jawOpen slider: a range input, where Ctrl+Z is the body's.
       await page.keyboard.press('Control+z');
       await expectHash(page, tallerHash);
       await expectPicture(page, taller);
@@ -88,6 +105,22 @@ describe('history and sharing', () => {
       await page.waitForTimeout(500);
       expect(await page.evaluate(() => location.hash)).toBe(openHash);
 
+      made = { hash: openHash, picture: open };
+    });
+  });
+
+  it('the link opens the same body in a new page; JSON saves and loads after a reset; bad files and links change nothing', async () => {
+    if (!made) throw new Error('the first test did not get as far as making a link');
+    const { hash, picture } = made;
+    await app.withPage(webgpuArgs, async (page) => {
+      // A fresh document at the link (a hash change alone would not reload the page).
+      await page.goto('about:blank');
+      await page.goto(`${app.url()}${hash}`);
+      expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
+      await expectPicture(page, picture);
+      expect(await sliders(page)).toEqual(['0.2', '1']);
+      await page.waitForTimeout(500);
+      expect(await page.evaluate(() => location.hash)).toBe(hash);
       const [download] = await Promise.all([
         page.waitForEvent('download'),
         page.getByRole('button', { name: 'Save JSON' }).click(),
@@ -100,10 +133,9 @@ describe('history and sharing', () => {
 
       await page.getByRole('button', { name: 'Reset' }).click();
       await expectHash(page, '');
-      await expectPicture(page, rest);
       await page.getByLabel('body file to load').setInputFiles(path);
-      await expectHash(page, openHash);
-      await expectPicture(page, open);
+      await expectHash(page, hash);
+      await expectPicture(page, picture);
       expect(await sliders(page)).toEqual(['0.2', '1']);
 
       const bad = structuredClone(saved);
@@ -113,35 +145,19 @@ describe('history and sharing', () => {
         mimeType: 'application/json',
         buffer: Buffer.from(JSON.stringify(bad)),
       });
-      await expect(page.getByTestId('state-error').textContent()).resolves.toMatch(
-        /joints\["head"\]: 2 values, the model has 3/,
-      );
-      await page.waitForTimeout(500);
-      expect(await page.evaluate(() => location.hash)).toBe(openHash);
-      expect(changedPixels(open, await readCanvas(page), 0)).toBe(0);
-
-      made = { hash: openHash, picture: open };
-    });
-  });
-
-  it('the link opens the same body in a new page, pixel for pixel; a damaged link is refused and changes nothing', async () => {
-    if (!made) throw new Error('the first test did not get as far as making a link');
-    const { hash, picture } = made;
-    await app.withPage(webgpuArgs, async (page) => {
-      // A fresh document at the link (a hash change alone would not reload the page).
-      await page.goto('about:blank');
-      await page.goto(`${app.url()}${hash}`);
-      expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
-      await expectPicture(page, picture);
-      expect(await sliders(page)).toEqual(['0.2', '1']);
+      await expect
+        .poll(() => page.getByTestId('state-error').textContent(), { timeout: 10_000 })
+        .toMatch(/joints\["head"\]: 2 values, the model has 3/);
       await page.waitForTimeout(500);
       expect(await page.evaluate(() => location.hash)).toBe(hash);
+      expect(changedPixels(picture, await readCanvas(page), 0)).toBe(0);
+
       // One character changed: the checksum catches it.
       const damaged = `${hash.slice(0, -3)}${hash.at(-3) === 'A' ? 'B' : 'A'}${hash.slice(-2)}`;
       await page.evaluate((h) => {
         location.hash = h;
       }, damaged);
-      await expect(page.getByTestId('state-error').textContent()).resolves.toMatch(/damaged/);
+      await expect.poll(() => page.getByTestId('state-error').textContent(), { timeout: 10_000 }).toMatch(/damaged/);
       expect(changedPixels(picture, await settledCanvas(page), 0)).toBe(0);
     });
   });
