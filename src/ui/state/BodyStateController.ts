@@ -40,6 +40,7 @@ export class BodyStateController {
   private commitTimer: ReturnType<typeof setTimeout> | undefined;
   private urlTimer: ReturnType<typeof setTimeout> | undefined;
   private readonly detach: () => void;
+  private disposed = false;
 
   /**
    * Starts keeping `target`'s state: reads a share link in the page's hash (the body is left as it was
@@ -96,6 +97,8 @@ export class BodyStateController {
    * and schedules the link's update. Call it after changing the parameters from code (a fit, a preset).
    */
   commit(): void {
+    // A disposed controller's body is gone or another controller's: it must not write the link.
+    if (this.disposed) return;
     clearTimeout(this.commitTimer);
     if (this.history.commit(takeSnapshot(this.target.params))) this.changed();
     this.scheduleUrl();
@@ -157,6 +160,7 @@ export class BodyStateController {
   /** Stops listening and drops pending updates (the link is written once more first). */
   dispose(): void {
     if (this.urlTimer !== undefined) this.flushUrl();
+    this.disposed = true;
     clearTimeout(this.commitTimer);
     this.detach();
     this.listeners.clear();
@@ -210,6 +214,7 @@ export class BodyStateController {
 
   private scheduleUrl(): void {
     clearTimeout(this.urlTimer);
+    if (this.disposed) return;
     this.urlTimer = setTimeout(() => {
       this.urlTimer = undefined;
       this.flushUrl();
