@@ -13,12 +13,23 @@ const FULL_CHANGE = 0.25;
 const NEUTRAL = new Color(0xf2f2f2);
 const LONGER = new Color(0xe0352b);
 const SHORTER = new Color(0x2b6de0);
+/** While a slider is dragged: bones it does not move, dimmed so that the ones it moves stand out. */
+const UNMOVED = new Color(0x646a78);
+/** While a slider is dragged: a change of this much (relative) is drawn at full colour … */
+const DRAG_FULL_CHANGE = 0.05;
+/** … and any change above this (a hundredth of a percent, past float noise) at least half. */
+const DRAG_THRESHOLD = 1e-4;
 
 /**
  * A body's skeleton drawn over it: one line per bone (joint to parent) and a dot per joint, each bone
  * coloured by how the skeletal attributes changed its length against the template skeleton — red where
  * longer, blue where shorter, white where unchanged — as in the paper's figures. Drawn on top of the
  * body (no depth test) so it stays visible inside the mesh.
+ *
+ * While a slider is dragged ({@link SkeletonOverlay.beginHighlight}) it shows the bones that slider
+ * moves: each bone is coloured by its length change since the drag began — red longer, blue shorter,
+ * from half colour at the first visible change to full at ±5 % — and the bones it does not move are
+ * dimmed; it is drawn then even where it is otherwise hidden.
  */
 export class SkeletonOverlay extends LineSegments<BufferGeometry, LineBasicMaterial> {
   /** Marks this object as a skeleton overlay for code that walks a scene. */
@@ -26,6 +37,8 @@ export class SkeletonOverlay extends LineSegments<BufferGeometry, LineBasicMater
   private readonly parents: Int32Array;
   private readonly restLengths: Float32Array;
   private readonly joints: Points<BufferGeometry, PointsMaterial>;
+  private readonly current: Float32Array;
+  private highlight: { from: Float32Array; wasVisible: boolean } | null = null;
 
   /**
    * @param parents `[J]` parent per joint, −1 for the root
@@ -39,6 +52,7 @@ export class SkeletonOverlay extends LineSegments<BufferGeometry, LineBasicMater
     super(geometry, new LineBasicMaterial({ vertexColors: true, depthTest: false, transparent: true }));
     this.parents = parents;
     this.restLengths = new Float32Array(parents.length);
+    this.current = new Float32Array(restJointPositions.length);
     for (let j = 1; j < parents.length; j++) this.restLengths[j] = distance(restJointPositions, j, parents[j]);
     const points = new BufferGeometry();
     points.setAttribute('position', new BufferAttribute(new Float32Array(parents.length * 3), 3));
@@ -57,25 +71,42 @@ export class SkeletonOverlay extends LineSegments<BufferGeometry, LineBasicMater
 
   /** Moves the bones to `jointPositions` `[J,3]` (metres) and recolours them. */
   setJointPositions(jointPositions: Float32Array): void {
+    this.current.set(jointPositions);
     const position = this.geometry.getAttribute('position') as BufferAttribute;
-    const color = this.geometry.getAttribute('color') as BufferAttribute;
-    const c = new Color();
     for (let j = 1, b = 0; j < this.parents.length; j++, b++) {
       const p = this.parents[j];
       position.setXYZ(2 * b, jointPositions[p * 3], jointPositions[p * 3 + 1], jointPositions[p * 3 + 2]);
       position.setXYZ(2 * b + 1, jointPositions[j * 3], jointPositions[j * 3 + 1], jointPositions[j * 3 + 2]);
-      const rest = this.restLengths[j];
-      const change = rest > 1e-6 ? distance(jointPositions, j, p) / rest - 1 : 0;
-      const t = Math.min(1, Math.abs(change) / FULL_CHANGE);
-      c.copy(NEUTRAL).lerp(change >= 0 ? LONGER : SHORTER, t);
-      color.setXYZ(2 * b, c.r, c.g, c.b);
-      color.setXYZ(2 * b + 1, c.r, c.g, c.b);
     }
     position.needsUpdate = true;
-    color.needsUpdate = true;
+    this.recolour();
     const points = this.joints.geometry.getAttribute('position') as BufferAttribute;
     (points.array as Float32Array).set(jointPositions);
     points.needsUpdate = true;
+  }
+
+  /**
+   * Starts showing the bones a slider moves (see the class doc), from the joints as they are now; the
+   * overlay is drawn until {@link SkeletonOverlay.endHighlight}. A second call restarts from now.
+   */
+  beginHighlight(): void {
+    const wasVisible = this.highlight ? this.highlight.wasVisible : this.visible;
+    this.highlight = { from: this.current.slice(), wasVisible };
+    this.visible = true;
+    this.recolour();
+  }
+
+  /** Back to colouring by the change against the template, shown or hidden as before the highlight. */
+  endHighlight(): void {
+    if (!this.highlight) return;
+    this.visible = this.highlight.wasVisible;
+    this.highlight = null;
+    this.recolour();
+  }
+
+  /** Whether a highlight is on ({@link SkeletonOverlay.beginHighlight}). */
+  get highlighting(): boolean {
+    return this.highlight !== null;
   }
 
   /** `[J-1]` RGB of each bone (joint j's bone at j−1), for tests and legends. */
@@ -90,6 +121,28 @@ export class SkeletonOverlay extends LineSegments<BufferGeometry, LineBasicMater
     this.material.dispose();
     this.joints.geometry.dispose();
     this.joints.material.dispose();
+  }
+
+  private recolour(): void {
+    const color = this.geometry.getAttribute('color') as BufferAttribute;
+    const c = new Color();
+    const from = this.highlight?.from;
+    for (let j = 1, b = 0; j < this.parents.length; j++, b++) {
+      const p = this.parents[j];
+      const reference = from ? distance(from, j, p) : this.restLengths[j];
+      const change = reference > 1e-6 ? distance(this.current, j, p) / reference - 1 : 0;
+      if (!from) {
+        c.copy(NEUTRAL).lerp(change >= 0 ? LONGER : SHORTER, Math.min(1, Math.abs(change) / FULL_CHANGE));
+      } else if (Math.abs(change) <= DRAG_THRESHOLD) {
+        c.copy(UNMOVED);
+      } else {
+        const t = 0.5 + 0.5 * Math.min(1, Math.abs(change) / DRAG_FULL_CHANGE);
+        c.copy(NEUTRAL).lerp(change > 0 ? LONGER : SHORTER, t);
+      }
+      color.setXYZ(2 * b, c.r, c.g, c.b);
+      color.setXYZ(2 * b + 1, c.r, c.g, c.b);
+    }
+    color.needsUpdate = true;
   }
 }
 

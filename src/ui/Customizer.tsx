@@ -1,33 +1,87 @@
-import { useState } from 'react';
+import { useCallback, useMemo, useState } from 'react';
 import type { LevelName } from '../model/lod';
 import type { Body } from '../scene/Body';
-import { ParameterSlider } from './ParameterSlider';
+import {
+  buildControls,
+  type Control,
+  groupControls,
+  matchesSearch,
+  readControl,
+  SHOWN_SURFACE_COMPONENTS,
+  writeControl,
+} from './controls/buildControls';
+import { ControlGroup } from './controls/ControlGroup';
+import { ControlSlider } from './controls/ControlSlider';
+import type { GroupId } from './controls/describeAttribute';
+import { componentNamesOf } from './controls/modelComponentNames';
+import './controls/customizer.css';
 import { PoseControls } from './PoseControls';
 
 /** Props of {@link Customizer}. */
 export interface CustomizerProps {
-  /** The body the sliders drive. */
+  /** The body the sliders drive; they show its parameters as they are when the panel mounts. */
   body: Body;
-  /** Skeletal attribute metadata, in the model's order. */
-  attributes: readonly { name: string; kind: 'scale' | 'boneLength'; min: number; max: number }[];
   /** Called after the body switched to another level of detail. */
   onLevelChange?: (level: LevelName) => void;
 }
 
-const PCA_RANGE = 3;
-
 /**
- * The avatar customizer: a slider for every parameter of the body — skeleton PCA components, each of
- * the 76 skeletal attributes, surface components, expressions — plus the pose of any joint, the level
- * of detail and the skeleton overlay. Moves take effect on the next frame.
+ * The avatar customizer: sliders grouped by body part (whole body, torso and neck, arms, legs, hands,
+ * each finger, head and face) with human labels and units, a search over labels and the model's
+ * names, a Reset per group, left/right linked editing, the bones a slider moves highlighted while it
+ * is dragged; plus the pose of any joint, the level of detail and the skeleton overlay. It reads every
+ * value from `body.params` when it renders, so a remount shows parameters changed elsewhere.
  */
-export function Customizer({ body, attributes, onLevelChange }: CustomizerProps) {
+export function Customizer({ body, onLevelChange }: CustomizerProps) {
   const [generation, setGeneration] = useState(0);
+  // Bumped by every edit so that the sliders re-read body.params.
+  const [, setEdits] = useState(0);
   const [level, setLevel] = useState<LevelName>(body.level);
   const [skeleton, setSkeleton] = useState(body.skeleton.visible);
   const [error, setError] = useState<string | null>(null);
+  const [query, setQuery] = useState('');
+  const [linked, setLinked] = useState(true);
+  const [open, setOpen] = useState<ReadonlySet<GroupId>>(() => new Set(['body']));
+  const [moreSurface, setMoreSurface] = useState(false);
   const p = body.params;
-  const n = p.names;
+  const groups = useMemo(
+    () => groupControls(buildControls(body.model.meta, componentNamesOf(body.model))),
+    [body.model],
+  );
+  const change = useCallback(
+    (control: Control, value: number) => {
+      writeControl(body.params, control, value, linked);
+      setEdits((n) => n + 1);
+    },
+    [body, linked],
+  );
+  // The overlay shows the bones a skeleton slider moves while it is held, even where it is off.
+  const highlightStart = useCallback(
+    (c: Control) => {
+      if (c.movesSkeleton) body.skeleton.beginHighlight();
+    },
+    [body],
+  );
+  const highlightEnd = useCallback(
+    (c: Control) => {
+      if (c.movesSkeleton) body.skeleton.endHighlight();
+    },
+    [body],
+  );
+  const searching = query.trim() !== '';
+  const slider = (c: Control) => (
+    <ControlSlider
+      key={c.id}
+      control={c}
+      value={readControl(p, c)}
+      onChange={change}
+      onGestureStart={highlightStart}
+      onGestureEnd={highlightEnd}
+    />
+  );
+  const shown = groups
+    .map((g) => ({ ...g, controls: g.controls.filter((c) => matchesSearch(c, query)) }))
+    .filter((g) => g.controls.length > 0);
   return (
     <aside className="customizer" data-testid="customizer" key={generation}>
       <section className="customizer-view">
@@ -79,59 +133,76 @@ export function Customizer({ body, attributes, onLevelChange }: CustomizerProps)
           {error}
         </p>
       )}
-      <details open>
-        <summary>Skeleton components ({n.skeleton.length})</summary>
-        {n.skeleton.map((name, i) => (
-          <ParameterSlider
-            key={name}
-            label={`component ${i + 1}`}
-            min={-PCA_RANGE}
-            max={PCA_RANGE}
-            initial={p.skeleton[i]}
-            onChange={(v) => p.setSkeleton(i, v)}
-          />
-        ))}
-      </details>
-      <details>
-        <summary>Skeletal attributes ({attributes.length})</summary>
-        {attributes.map((a, i) => (
-          <ParameterSlider
-            key={a.name}
-            label={a.name}
-            min={a.min}
-            max={a.max}
-            units={a.kind === 'scale' ? 'log2' : 'm'}
-            initial={p.attributeOffsets[i]}
-            onChange={(v) => p.setAttributeOffset(i, v)}
-          />
-        ))}
-      </details>
-      <details>
-        <summary>Surface components ({n.surface.length})</summary>
-        {n.surface.map((name, i) => (
-          <ParameterSlider
-            key={name}
-            label={`component ${i + 1}`}
-            min={-PCA_RANGE}
-            max={PCA_RANGE}
-            initial={p.surface[i]}
-            onChange={(v) => p.setSurface(i, v)}
-          />
-        ))}
-      </details>
-      <details>
-        <summary>Expressions ({n.expression.length})</summary>
-        {n.expression.map((name, i) => (
-          <ParameterSlider
-            key={name}
-            label={name}
-            min={0}
-            max={1}
-            initial={p.expression[i]}
-            onChange={(v) => p.setExpression(i, v)}
-          />
-        ))}
-      </details>
+      <section className="customizer-find">
+        <input
+          type="search"
+          value={query}
+          placeholder="Search sliders: thigh, smile, scale.head…"
+          aria-label="search sliders"
+          onChange={(e) => setQuery(e.target.value)}
+        />
+        <label title="Moving a left or right slider moves its twin on the other side too">
+          <input type="checkbox" checked={linked} onChange={(e) => setLinked(e.target.checked)} /> link left and right
+        </label>
+      </section>
+      {searching && shown.length === 0 && <p className="customizer-empty">No slider matches “{query.trim()}”.</p>}
+      {shown.map((g) => {
+        const all = groups.find((x) => x.id === g.id)?.controls ?? [];
+        const part = (kind: Control['kind']) => g.controls.filter((c) => c.kind === kind);
+        const surface = part('surface');
+        const extra = surface.filter((c) => c.extra);
+        const others = g.controls.filter((c) => c.kind !== 'surface' && !(g.id === 'body' && c.kind === 'skeleton'));
+        return (
+          <ControlGroup
+            key={g.id}
+            title={g.title}
+            count={searching ? g.controls.length : all.length}
+            open={searching || open.has(g.id)}
+            onToggle={(now) =>
+              setOpen((was) => {
+                const next = new Set(was);
+                if (now) next.add(g.id);
+                else next.delete(g.id);
+                return next;
+              })
+            }
+            onReset={() => {
+              for (const c of all) writeControl(p, c, 0, false);
+              setEdits((n) => n + 1);
+            }}
+          >
+            {others.map(slider)}
+            {g.id === 'body' && part('skeleton').length > 0 && (
+              <>
+                <h4 className="control-subhead">Proportions: skeleton components</h4>
+                {part('skeleton').map(slider)}
+              </>
+            )}
+            {surface.length > 0 && (
+              <>
+                <h4 className="control-subhead">Shape: surface components</h4>
+                {surface.filter((c) => !c.extra).map(slider)}
+                {extra.length > 0 && (
+                  <details
+                    className="control-more"
+                    open={searching || moreSurface}
+                    onToggle={(e) => {
+                      const now = (e.currentTarget as HTMLDetailsElement).open;
+                      if (!searching && now !== moreSurface) setMoreSurface(now);
+                    }}
+                  >
+                    <summary>
+                      {searching ? extra.length : `${extra.length} more`} surface components (after the first{' '}
+                      {SHOWN_SURFACE_COMPONENTS})
+                    </summary>
+                    {extra.map(slider)}
+                  </details>
+                )}
+              </>
+            )}
+          </ControlGroup>
+        );
+      })}
       <details>
         <summary>Pose</summary>
         <PoseControls

@@ -147,7 +147,6 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
           <Customizer
             key={fitted}
             body={shown.body}
-            attributes={shown.body.model.meta.skeletalAttributes}
             onLevelChange={() => setStatus({ text: shown.describe(), failed: false })}
           />
         </div>
