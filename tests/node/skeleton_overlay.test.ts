@@ -8,6 +8,8 @@ import { SkeletonOverlay } from '../../src/scene/SkeletonOverlay';
 const WHITE = 0xf2f2f2;
 const RED = 0xe0352b;
 const BLUE = 0x2b6de0;
+// Bones a dragged slider does not move (#646a78).
+const UNMOVED = 0x646a78;
 
 describe('SkeletonOverlay', () => {
   // A chain root → 1 → 2, and a branch root → 3, one metre bones.
@@ -34,5 +36,30 @@ describe('SkeletonOverlay', () => {
     // Halfway in three.js's working (linear) colour space, as Color.lerp blends.
     expect(o.boneColor(2).getHex()).toBe(new Color(WHITE).lerp(new Color(RED), 0.5).getHex());
     expect(o.boneColor(3).getHex()).toBe(new Color(WHITE).lerp(new Color(BLUE), 0.5).getHex());
+  });
+
+  it('while highlighting, colours bones by their change since the drag began and dims the others; shown even if hidden', () => {
+    const o = new SkeletonOverlay(parents, rest);
+    // Already 25 % longer before the drag: red against the template.
+    const before = new Float32Array([0, 0, 0, 0, 1, 0, 0, 2.25, 0, 1, 0, 0]);
+    o.setJointPositions(before);
+    expect(o.boneColor(2).getHex()).toBe(RED);
+    o.visible = false;
+    o.beginHighlight();
+    expect(o.visible).toBe(true);
+    expect(o.highlighting).toBe(true);
+    // Nothing moved yet: every bone dimmed.
+    for (const j of [1, 2, 3]) expect(o.boneColor(j).getHex(), `bone ${j}`).toBe(UNMOVED);
+    // Bone 1 → 2 shrinks by 5 % of its 1.25 m, bone root → 3 grows by 1 %, root → 1 stays.
+    o.setJointPositions(new Float32Array([0, 0, 0, 0, 1, 0, 0, 2.1875, 0, 1.01, 0, 0]));
+    expect(o.boneColor(1).getHex()).toBe(UNMOVED);
+    expect(o.boneColor(2).getHex()).toBe(BLUE);
+    // 1 % of the 5 % full change: 0.5 + 0.5 · 0.2 = 60 % of the way from white to red.
+    expect(o.boneColor(3).getHex()).toBe(new Color(WHITE).lerp(new Color(RED), 0.6).getHex());
+    o.endHighlight();
+    expect(o.visible).toBe(false);
+    expect(o.highlighting).toBe(false);
+    // Back to the change against the template: bone 1 → 2 is 18.75 % longer.
+    expect(o.boneColor(2).getHex()).toBe(new Color(WHITE).lerp(new Color(RED), 0.75).getHex());
   });
 });
