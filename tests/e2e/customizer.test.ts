@@ -87,8 +87,8 @@ describe('the customizer on WebGPU', () => {
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
       await expectBodyDrawn(page);
       const rest = await settledCanvas(page);
-      await page.getByText('Expressions (').click();
-      await page.getByLabel('jawOpen', { exact: true }).fill('1');
+      await page.locator('summary', { hasText: 'Head and face' }).click();
+      await page.getByLabel('Jaw open', { exact: true }).fill('100');
       await expect
         .poll(async () => changedPixels(rest, await readCanvas(page)), { timeout: 20_000 })
         .toBeGreaterThan(0);
@@ -102,11 +102,11 @@ describe('the customizer on WebGPU', () => {
       // Measured 5,361 pixels changed by the raised arm; 10x margin.
       expect(changedPixels(jaw, arm)).toBeGreaterThan(536);
       expect(pictureProblem(arm)).toBe('');
-      await page.getByRole('button', { name: 'Reset' }).click();
+      await page.getByRole('button', { name: 'Reset', exact: true }).click();
       // Measured: not one pixel differs from the rest picture, at any level.
       await expect.poll(async () => changedPixels(rest, await readCanvas(page)), { timeout: 20_000 }).toBe(0);
       expect(changedPixels(rest, await settledCanvas(page))).toBe(0);
-      expect(await page.getByLabel('jawOpen', { exact: true }).inputValue()).toBe('0');
+      expect(await page.getByLabel('Jaw open', { exact: true }).inputValue()).toBe('0');
     });
   });
 

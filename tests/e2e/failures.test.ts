@@ -69,8 +69,7 @@ describe('failures the page explains instead of going blank', () => {
           throw new Error('toFixed broken by the test');
         };
       });
-      await page.getByText('Skeletal attributes').click();
-      await page.getByLabel('scale.body', { exact: true }).fill('0.2');
+      await page.locator('[data-parameter="scale.body"]').fill('110');
       const alert = page.getByRole('alert');
       await expect
         .poll(() => alert.textContent(), { timeout: 30_000 })

@@ -20,7 +20,7 @@ describe('fitting a photo in the app', () => {
         await input.waitFor({ state: 'attached', timeout: 120_000 });
         await expectBodyDrawn(page);
         const rest = await settledCanvas(page);
-        const component1 = page.getByLabel('component 1', { exact: true }).first();
+        const component1 = page.locator('[data-parameter="skeleton.0"]');
         expect(await component1.inputValue()).toBe('0');
         // Nothing of the fitter is fetched before the user starts a fit.
         expect(requests.filter((u) => u.includes('/models/perception/'))).toEqual([]);

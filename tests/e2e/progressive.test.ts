@@ -65,9 +65,7 @@ describe('progressive loading: the mean body first, the bases after', () => {
         // The whole body at rest is the mean body: the swap changes no pixel (measured 0; SwiftShader).
         expect(changedPixels(mean, whole)).toBe(0);
         // A surface component now moves the skin: the bases arrived and are used.
-        const surface = page.locator('details', { hasText: 'Surface components' });
-        await surface.locator('summary').click();
-        await surface.getByLabel('component 1', { exact: true }).fill('3');
+        await page.locator('[data-parameter="surface.0"]').fill('3');
         await expect
           .poll(async () => changedPixels(whole, await readCanvas(page)), { timeout: 30_000 })
           .toBeGreaterThan(200);

@@ -194,12 +194,12 @@ export function serveApp(): {
 }
 
 /**
- * Sets `scale.body` to 0.2 from the customizer and waits until the body is 2^0.2 taller than in
- * `rest`: its head more than 3 % of the canvas higher. Returns the picture then.
+ * Sets `scale.body` to 0.2 (log2; the slider shows 2^0.2 = 114.9 % of the template's size) from the
+ * customizer's "Whole body" group, open from the start, and waits until the body is 2^0.2 taller than
+ * in `rest`: its head more than 3 % of the canvas higher. Returns the picture then.
  */
 export async function expectTallerFromSlider(page: Page, rest: CanvasPixels): Promise<CanvasPixels> {
-  await page.getByText('Skeletal attributes').click();
-  await page.getByLabel('scale.body', { exact: true }).fill('0.2');
+  await page.locator('[data-parameter="scale.body"]').fill(String(100 * 2 ** 0.2));
   await expect
     .poll(async () => (await readCanvas(page)).topOfBody(), { timeout: 30_000 })
     .toBeLessThan(rest.topOfBody() - 0.03);

@@ -29,7 +29,8 @@ export function ControlSlider({ control, value, onChange, onGestureStart, onGest
   const unit = units[control.unit];
   const low = unit.toSlider(control.min);
   const high = unit.toSlider(control.max);
-  const shown = unit.toSlider(value);
+  // The parameters are float32: seven digits say all they hold, and a typed −5 cm reads back as −5.
+  const shown = Number(unit.toSlider(value).toPrecision(7));
   const text = unit.format(shown);
   const end = () => {
     if (!gesture.current) return;
