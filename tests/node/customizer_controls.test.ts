@@ -129,11 +129,13 @@ describe('left/right linking', () => {
     const p = new BodyParameters(meta);
     writeControl(p, byName('eyeBlinkLeft'), 0.7, true);
     expect(readControl(p, byName('eyeBlinkRight'))).toBeCloseTo(0.7, 7);
-    const before = p.getParams();
+    const before = Array.from(p.attributeOffsets);
     writeControl(p, byName('scale.body'), 0.1, true);
     expect(byName('scale.body').mirror).toBeNull();
-    const after = p.getParams();
-    expect(after.skeleton.attributeOffsets.filter((v, i) => v !== before.skeleton.attributeOffsets[i])).toHaveLength(1);
+    const moved = Array.from(p.attributeOffsets).flatMap((v, i) =>
+      v !== before[i] ? [meta.skeletalAttributes[i].name] : [],
+    );
+    expect(moved).toEqual(['scale.body']);
   });
 
   it('refuses a value that is not a number and changes nothing', () => {

@@ -1,4 +1,4 @@
-import { useRef, useState } from 'react';
+import { memo, useRef, useState } from 'react';
 import { type Control, units } from './buildControls';
 
 /** Props of {@link ControlSlider}. */
@@ -21,9 +21,15 @@ const VALUE_KEYS = new Set(['ArrowLeft', 'ArrowRight', 'ArrowUp', 'ArrowDown', '
 /**
  * One labelled `<input type=range>` for one control, in the units people read (cm, %, σ), controlled
  * by `value`. Its input, pointer and key events bubble, so that an undo history around the panel sees
- * each gesture.
+ * each gesture. Memoised: an edit re-renders only the sliders whose value (or callbacks) changed.
  */
-export function ControlSlider({ control, value, onChange, onGestureStart, onGestureEnd }: ControlSliderProps) {
+export const ControlSlider = memo(function ControlSlider({
+  control,
+  value,
+  onChange,
+  onGestureStart,
+  onGestureEnd,
+}: ControlSliderProps) {
   const [error, setError] = useState<string | null>(null);
   const gesture = useRef(false);
   const unit = units[control.unit];
@@ -78,4 +84,4 @@ export function ControlSlider({ control, value, onChange, onGestureStart, onGest
       <span className={error ? 'control-value control-error' : 'control-value'}>{error ? '!' : text}</span>
     </label>
   );
-}
+});
