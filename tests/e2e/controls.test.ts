@@ -59,48 +59,8 @@ async function visibleSliders(page: Page): Promise<{ label: string; parameter: s
 describe('the customizer controls on WebGPU', () => {
   const app = serveApp();
 
-  it("dragging the left lower-leg slider highlights the bone it shortens, then changes only the lower part of the body's left side", async () => {
-    await app.withPage(webgpuArgs, async (page) => {
-      expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
-      await expectBodyDrawn(page);
-      await page.getByLabel('link left and right').uncheck();
-      await openGroup(page, 'Legs and feet');
-      const left = slider(page, 'length.lowerleg.L');
-      await left.scrollIntoViewIfNeeded();
-      const rest = await settledCanvas(page);
-      const box = await left.boundingBox();
-      if (!box) throw new Error('the slider is not on the page');
-      await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
-      await page.mouse.down();
-      await page.mouse.move(box.x + box.width * 0.2, box.y + box.height / 2, { steps: 4 });
-      // While held, the overlay (off otherwise) draws the shortened bones blue. Measured 96 blue
-      // pixels (SwiftShader, default model, 448×564 canvas); a tenth of that as the bound.
-      const held = await settledCanvas(page);
-      expect(drawnOver(rest, held).filter(isBlue).length).toBeGreaterThan(9);
-      await page.mouse.up();
-      const after = await settledCanvas(page);
-      // Released, the overlay is gone again (measured 0 blue pixels).
-      expect(drawnOver(rest, after).filter(isBlue).length).toBe(0);
-      // Measured −7.3 cm for a drag from the middle to a fifth of the slider; linking off, the right stays.
-      expect(Number(await left.inputValue())).toBeLessThan(-3);
-      expect(await slider(page, 'length.lowerleg.R').inputValue()).toBe('0');
-      const body = bodyBox(rest);
-      const changed = changedAt(rest, after);
-      // Measured 1,253 pixels changed; a tenth as the bound.
-      expect(changed.length).toBeGreaterThan(125);
-      // The body's left is +X, the screen's right (the camera looks at its front). Measured: the
-      // highest change 0.72 of the body's height below its top (the knee), the leftmost 24.5 px right
-      // of the body's middle; bounds: below 0.6, and right of the middle.
-      const centre = (body.left + body.right) / 2;
-      const height = body.bottom - body.top;
-      for (const [x, y] of changed) {
-        expect((y - body.top) / height, `changed pixel at ${x},${y}`).toBeGreaterThan(0.6);
-        expect(x, `changed pixel at ${x},${y}`).toBeGreaterThan(centre);
-      }
-    });
-  });
-
-  it('search filters the sliders by label and model name; Reset of a group restores only its sliders', async () => {
+  // One page for the whole story: each app start costs tens of seconds on SwiftShader.
+  it("search filters by label and model name; dragging the left lower-leg slider highlights its bones and changes only the body's lower left; Reset of its group restores the picture", async () => {
     await app.withPage(webgpuArgs, async (page) => {
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
       const search = page.getByLabel('search sliders');
@@ -121,6 +81,7 @@ describe('the customizer controls on WebGPU', () => {
       await search.fill('');
       expect(await page.locator('[data-testid="customizer"] summary').count()).toBeGreaterThan(11);
 
+      // An open jaw first, so that Reset of the legs' group can be seen to leave other groups alone.
       await expectBodyDrawn(page);
       const rest = await settledCanvas(page);
       await openGroup(page, 'Head and face');
@@ -128,17 +89,50 @@ describe('the customizer controls on WebGPU', () => {
       await expect
         .poll(async () => changedPixels(rest, await readCanvas(page)), { timeout: 30_000 })
         .toBeGreaterThan(0);
-      const jaw = await settledCanvas(page);
+      await page.getByLabel('link left and right').uncheck();
       await openGroup(page, 'Legs and feet');
-      await slider(page, 'length.lowerleg.L').fill('-5');
-      // Linked (the default): the right lower leg follows.
+      const left = slider(page, 'length.lowerleg.L');
+      await left.scrollIntoViewIfNeeded();
+      const jaw = await settledCanvas(page);
+      const box = await left.boundingBox();
+      if (!box) throw new Error('the slider is not on the page');
+      await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+      await page.mouse.down();
+      await page.mouse.move(box.x + box.width * 0.2, box.y + box.height / 2, { steps: 4 });
+      // While held, the overlay (off otherwise) draws the shortened bones blue. Measured 96 blue
+      // pixels (SwiftShader, default model, 448×564 canvas); a tenth of that as the bound.
+      const held = await settledCanvas(page);
+      expect(drawnOver(jaw, held).filter(isBlue).length).toBeGreaterThan(9);
+      await page.mouse.up();
+      const after = await settledCanvas(page);
+      // Released, the overlay is gone again (measured 0 blue pixels).
+      expect(drawnOver(jaw, after).filter(isBlue).length).toBe(0);
+      // Measured −7.3 cm for a drag from the middle to a fifth of the slider; linking off, the right stays.
+      expect(Number(await left.inputValue())).toBeLessThan(-3);
+      expect(await slider(page, 'length.lowerleg.R').inputValue()).toBe('0');
+      const body = bodyBox(jaw);
+      const changed = changedAt(jaw, after);
+      // Measured 1,253 pixels changed; a tenth as the bound.
+      expect(changed.length).toBeGreaterThan(125);
+      // The body's left is +X, the screen's right (the camera looks at its front). Measured: the
+      // highest change 0.72 of the body's height below its top (the knee), the leftmost 24.5 px right
+      // of the body's middle; bounds: below 0.6, and right of the middle.
+      const centre = (body.left + body.right) / 2;
+      const height = body.bottom - body.top;
+      for (const [x, y] of changed) {
+        expect((y - body.top) / height, `changed pixel at ${x},${y}`).toBeGreaterThan(0.6);
+        expect(x, `changed pixel at ${x},${y}`).toBeGreaterThan(centre);
+      }
+
+      // Linked again, the right lower leg follows the left.
+      await page.getByLabel('link left and right').check();
+      await left.fill('-5');
       expect(await slider(page, 'length.lowerleg.R').inputValue()).toBe('-5');
-      await expect.poll(async () => changedPixels(jaw, await readCanvas(page)), { timeout: 30_000 }).toBeGreaterThan(0);
       await page.getByRole('button', { name: 'Reset legs and feet' }).click();
-      // Measured: not one pixel differs from the jaw-only picture; the jaw stays open.
+      // Measured: not one pixel differs from the picture with only the jaw open; the jaw stays open.
       await expect.poll(async () => changedPixels(jaw, await readCanvas(page)), { timeout: 30_000 }).toBe(0);
       expect(changedPixels(jaw, await settledCanvas(page))).toBe(0);
-      expect(await slider(page, 'length.lowerleg.L').inputValue()).toBe('0');
+      expect(await left.inputValue()).toBe('0');
       expect(await slider(page, 'length.lowerleg.R').inputValue()).toBe('0');
       expect(await page.getByLabel('Jaw open', { exact: true }).inputValue()).toBe('100');
     });
