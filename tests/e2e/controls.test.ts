@@ -60,7 +60,7 @@ describe('the customizer controls on WebGPU', () => {
   const app = serveApp();
 
   // One page for the whole story: each app start costs tens of seconds on SwiftShader.
-  it("search filters by label and model name; dragging the left lower-leg slider highlights its bones and changes only the body's lower left; Reset of its group restores the picture", async () => {
+  it("search filters by label and model name; dragging the left lower-leg slider highlights its bones and changes only the body's lower left; Reset of its group restores the picture; arrow keys and Tab work", async () => {
     await app.withPage(webgpuArgs, async (page) => {
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
       const search = page.getByLabel('search sliders');
@@ -135,6 +135,19 @@ describe('the customizer controls on WebGPU', () => {
       expect(await left.inputValue()).toBe('0');
       expect(await slider(page, 'length.lowerleg.R').inputValue()).toBe('0');
       expect(await page.getByLabel('Jaw open', { exact: true }).inputValue()).toBe('100');
+
+      // Keyboard: an arrow key moves a focused slider by a hundredth of its range (±9.95 cm here:
+      // 0.199 cm), its twin with it; Tab moves on, and the focused slider shows the focus ring.
+      await left.focus();
+      await page.keyboard.press('ArrowRight');
+      expect(Number(await left.inputValue())).toBeCloseTo(0.199, 3);
+      expect(Number(await slider(page, 'length.lowerleg.R').inputValue())).toBeCloseTo(0.199, 3);
+      await page.keyboard.press('Tab');
+      const focused = await page.evaluate(() => {
+        const e = document.activeElement as HTMLElement;
+        return { parameter: e.dataset.parameter, outline: getComputedStyle(e).outlineStyle };
+      });
+      expect(focused).toEqual({ parameter: 'length.foot.L', outline: 'solid' });
     });
   });
 });
