@@ -171,7 +171,6 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
           <Customizer
             key={generation}
             body={shown.body}
-            attributes={shown.body.model.meta.skeletalAttributes}
             onLevelChange={() => setStatus({ text: shown.describe(), failed: false })}
           />
         </div>
