@@ -102,6 +102,7 @@ export class BodyParameters {
   /** Bumped by every change, per stage. */
   readonly revisions: ParameterRevisions = { surface: 0, expression: 0, skeleton: 0, pose: 0, translation: 0 };
   private readonly index: Record<keyof ParameterNames, (key: string | number) => number>;
+  private readonly listeners = new Set<() => void>();
 
   /** Zero parameters (the template) for the model that `meta` describes. */
   constructor(meta: ModelMeta) {
@@ -131,28 +132,28 @@ export class BodyParameters {
   setSurface(key: string | number, value: number): void {
     const i = this.index.surface(key);
     this.surface[i] = finite(`surface component ${this.names.surface[i]}`, value);
-    this.revisions.surface++;
+    this.markChanged('surface');
   }
 
   /** Sets skeleton PCA component `key` (index or `skeleton.N`) of β^k. */
   setSkeleton(key: string | number, value: number): void {
     const i = this.index.skeleton(key);
     this.skeleton[i] = finite(`skeleton component ${this.names.skeleton[i]}`, value);
-    this.revisions.skeleton++;
+    this.markChanged('skeleton');
   }
 
   /** Sets the offset δℓ of the skeletal attribute `key` (name or index): log2 scale or metres. */
   setAttributeOffset(key: string | number, value: number): void {
     const i = this.index.attribute(key);
     this.attributeOffsets[i] = finite(`attribute ${this.names.attribute[i]}`, value);
-    this.revisions.skeleton++;
+    this.markChanged('skeleton');
   }
 
   /** Sets expression `key` (ARKit name or index) of β^f. */
   setExpression(key: string | number, value: number): void {
     const i = this.index.expression(key);
     this.expression[i] = finite(`expression ${this.names.expression[i]}`, value);
-    this.revisions.expression++;
+    this.markChanged('expression');
   }
 
   /** Sets joint `key`'s (name or index) XYZ Euler angles `[3]`, radians. */
@@ -162,14 +163,14 @@ export class BodyParameters {
     if (euler.length !== 3) throw new ParameterError(what, `needs 3 angles, got ${euler.length}`);
     const v = [finite(what, euler[0]), finite(what, euler[1]), finite(what, euler[2])];
     this.rotations.set(v, j * 3);
-    this.revisions.pose++;
+    this.markChanged('pose');
   }
 
   /** Sets the root translation τ `[3]`, metres. */
   setTranslation(t: ArrayLike<number>): void {
     if (t.length !== 3) throw new ParameterError('translation', `needs 3 components, got ${t.length}`);
     this.translation.set([finite('translation', t[0]), finite('translation', t[1]), finite('translation', t[2])]);
-    this.revisions.translation++;
+    this.markChanged('translation');
   }
 
   /**
@@ -202,6 +203,7 @@ export class BodyParameters {
       target.set(values);
       this.revisions[rev]++;
     }
+    if (checked.length > 0) this.notify();
   }
 
   /** A copy of every group, as {@link BodyParameters.setParams} takes it. */
@@ -226,5 +228,30 @@ export class BodyParameters {
     ];
     for (const a of groups) a.fill(0);
     for (const group of Object.keys(this.revisions) as (keyof ParameterRevisions)[]) this.revisions[group]++;
+    this.notify();
+  }
+
+  /**
+   * Calls `listener` after every change (each setter, {@link BodyParameters.setParams},
+   * {@link BodyParameters.reset}, {@link BodyParameters.markChanged}), so that a viewer can draw only
+   * when something changed instead of every frame.
+   * @returns a function that removes the listener
+   */
+  onChange(listener: () => void): () => void {
+    this.listeners.add(listener);
+    return () => this.listeners.delete(listener);
+  }
+
+  /**
+   * Bumps `group`'s revision and tells the listeners: for code that wrote one of the arrays
+   * (e.g. {@link BodyParameters.rotations}) in place instead of through a setter.
+   */
+  markChanged(group: keyof ParameterRevisions): void {
+    this.revisions[group]++;
+    this.notify();
+  }
+
+  private notify(): void {
+    for (const listener of this.listeners) listener();
   }
 }

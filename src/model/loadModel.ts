@@ -2,8 +2,24 @@ import { AtlasModel } from './AtlasModel';
 import { type ModelMeta, parseModelMeta } from './modelMeta';
 import { ModelFormatError } from './safetensors';
 
-/** Reads one file of a model folder as bytes; replaceable for Node or for tests. */
-export type ModelFileReader = (url: URL) => Promise<ArrayBuffer>;
+/**
+ * Reads one file of a model folder as bytes; replaceable for Node or for tests. A reader that can
+ * calls `onBytes` with the bytes read so far as they arrive (one that does not is reported whole
+ * when it resolves).
+ */
+export type ModelFileReader = (url: URL, onBytes?: (loaded: number) => void) => Promise<ArrayBuffer>;
+
+/** How far a {@link loadModelProgressive} has come: bytes of the files of one step read so far. */
+export interface LoadProgress {
+  /** `core`: {@link CORE_FILE} (the mean body); `rest`: the bases and learned parts. */
+  step: 'core' | 'rest';
+  /** The file that reported last. */
+  file: string;
+  /** Bytes of the step's files read so far (as decoded: what `model.json` counts). */
+  loaded: number;
+  /** Bytes of the step's files, from `model.json`. */
+  total: number;
+}
 
 /** Options of {@link loadModel}. */
 export interface LoadModelOptions {
@@ -19,10 +35,29 @@ export interface LoadModelOptions {
   graphs?: boolean;
 }
 
-async function fetchBytes(url: URL): Promise<ArrayBuffer> {
+async function fetchBytes(url: URL, onBytes?: (loaded: number) => void): Promise<ArrayBuffer> {
   const response = await fetch(url);
   if (!response.ok) throw new Error(`HTTP ${response.status}`);
-  return response.arrayBuffer();
+  if (!onBytes || !response.body) return response.arrayBuffer();
+  // Streamed, to report progress: the decoded body's bytes, whatever the transfer's compression
+  // (Content-Length would count the compressed ones).
+  const reader = response.body.getReader();
+  const chunks: Uint8Array[] = [];
+  let loaded = 0;
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) break;
+    chunks.push(value);
+    loaded += value.byteLength;
+    onBytes(loaded);
+  }
+  const bytes = new Uint8Array(loaded);
+  let at = 0;
+  for (const chunk of chunks) {
+    bytes.set(chunk, at);
+    at += chunk.byteLength;
+  }
+  return bytes.buffer;
 }
 
 async function sha256(bytes: ArrayBuffer): Promise<string> {
@@ -41,6 +76,25 @@ export interface LoadModelProgressiveOptions extends LoadModelOptions {
    * the load.
    */
   onCore?: (core: AtlasModel) => void;
+  /** Called as the files arrive, with each step's bytes read so far and its total. */
+  onProgress?: (progress: LoadProgress) => void;
+}
+
+/** Sums the bytes read of a step's files for {@link LoadModelProgressiveOptions.onProgress}. */
+function progressOf(
+  step: LoadProgress['step'],
+  files: [string, { bytes: number }][],
+  report: ((progress: LoadProgress) => void) | undefined,
+): (name: string) => ((loaded: number) => void) | undefined {
+  if (!report) return () => undefined;
+  const total = files.reduce((sum, [, info]) => sum + info.bytes, 0);
+  const read = new Map<string, number>();
+  return (file) => (loaded) => {
+    read.set(file, Math.min(loaded, files.find(([name]) => name === file)?.[1].bytes ?? loaded));
+    let sum = 0;
+    for (const n of read.values()) sum += n;
+    report({ step, file, loaded: sum, total });
+  };
 }
 
 const failure = (file: string, error: unknown): never => {
@@ -68,9 +122,11 @@ async function readFile(
   name: string,
   info: { bytes: number; sha256: string },
   options: LoadModelOptions,
+  onBytes?: (loaded: number) => void,
 ): Promise<ArrayBuffer> {
   const read = options.read ?? fetchBytes;
-  const bytes = await read(new URL(name, modelJsonUrl)).catch((e) => failure(name, e));
+  const bytes = await read(new URL(name, modelJsonUrl), onBytes).catch((e) => failure(name, e));
+  onBytes?.(bytes.byteLength);
   if (bytes.byteLength !== info.bytes) {
     throw new ModelFormatError(
       name,
@@ -146,10 +202,15 @@ export async function loadModelProgressive(
   const { wanted, skipped } = filesToRead(meta, options);
   const coreInfo = meta.files[CORE_FILE];
   if (!coreInfo) throw new ModelFormatError('model.json', `files.${CORE_FILE}`, 'is missing');
-  const core = await readFile(modelJsonUrl, CORE_FILE, coreInfo, options);
-  const rest = wanted
-    .filter(([name]) => name !== CORE_FILE)
-    .map(async ([name, info]) => [name, await readFile(modelJsonUrl, name, info, options)] as const);
+  const coreProgress = progressOf('core', [[CORE_FILE, coreInfo]], options.onProgress);
+  coreProgress(CORE_FILE)?.(0);
+  const core = await readFile(modelJsonUrl, CORE_FILE, coreInfo, options, coreProgress(CORE_FILE));
+  const restFiles = wanted.filter(([name]) => name !== CORE_FILE);
+  const restProgress = progressOf('rest', restFiles, options.onProgress);
+  if (restFiles.length > 0) restProgress(restFiles[0][0])?.(0);
+  const rest = restFiles.map(
+    async ([name, info]) => [name, await readFile(modelJsonUrl, name, info, options, restProgress(name))] as const,
+  );
   // Settled before any await below, so that a failure of a later file is never unhandled.
   const later = Promise.all(rest);
   later.catch(() => {});

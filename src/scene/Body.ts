@@ -5,9 +5,10 @@ import type { Kinematics } from '../kinematics/Kinematics';
 import type { AtlasModel } from '../model/AtlasModel';
 import { BodyParameters } from '../model/BodyParameters';
 import type { LevelName } from '../model/lod';
-import type { ModelSource } from '../model/ModelSource';
+import type { MeshSource, ModelSource } from '../model/ModelSource';
 import type { BodyBackend, BodyBackendKind, CorrectiveRunner } from './BodyBackend';
 import { CpuBodyBackend } from './CpuBodyBackend';
+import { FloorContact } from './FloorContact';
 import { GpuBodyBackend } from './GpuBodyBackend';
 import { SkeletonOverlay } from './SkeletonOverlay';
 
@@ -43,6 +44,11 @@ export interface BodyEvents {
   error: { error: unknown };
   /** The body was re-evaluated: joints and bounds are current. */
   evaluated: object;
+  /**
+   * The next frame would show the body differently (a parameter, the level, the overlay, an
+   * asynchronous result of the backend): a viewer that draws on demand draws then.
+   */
+  changed: object;
 }
 
 /**
@@ -65,8 +71,11 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
   private readonly restMargin: { low: Vector3; high: Vector3 };
   private readonly bounds = new Box3();
   private readonly scaleAttributes: boolean[];
+  private readonly floorContact: FloorContact;
+  private grounded = false;
+  private readonly stopListening: () => void;
 
-  private constructor(model: AtlasModel, evaluator: BodyBackend) {
+  private constructor(model: AtlasModel, evaluator: BodyBackend, source: MeshSource) {
     super();
     this.name = 'body';
     this.model = model;
@@ -74,6 +83,10 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
     this.backend = evaluator.kind;
     this.scaleAttributes = model.meta.skeletalAttributes.map((a) => a.kind === 'scale');
     this.evaluator = evaluator;
+    this.floorContact = new FloorContact(source);
+    const changed = () => this.dispatchEvent({ type: 'changed' });
+    this.stopListening = this.params.onChange(changed);
+    evaluator.onAsyncChange = changed;
     this.add(evaluator.mesh);
     const restJoints = evaluator.restJointPositions;
     this.skeleton = new SkeletonOverlay(model.tensor('skeleton.parents') as Int32Array, restJoints);
@@ -91,13 +104,13 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
   /** A body evaluated on the GPU. */
   static createGpu(options: GpuBodyOptions): Body {
     const { model, gpuModel, renderer, kinematics, material, level = 'base' } = options;
-    return new Body(model, new GpuBodyBackend(gpuModel, renderer, kinematics, material, level));
+    return new Body(model, new GpuBodyBackend(gpuModel, renderer, kinematics, material, level), gpuModel.source);
   }
 
   /** A body evaluated on the CPU, for renderers without WebGPU. */
   static createCpu(options: CpuBodyOptions): Body {
     const { model, source, kinematics, material, level = 'base' } = options;
-    return new Body(model, new CpuBodyBackend(kinematics, source, material, level));
+    return new Body(model, new CpuBodyBackend(kinematics, source, material, level), source);
   }
 
   /** The level of detail drawn. */
@@ -113,6 +126,34 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
   /** Switches the level of detail; the next frame evaluates the parameters at it. */
   setLevel(level: LevelName): void {
     this.evaluator.setLevel(level);
+    this.dispatchEvent({ type: 'changed' });
+  }
+
+  /**
+   * Whether the body stands on the floor: after every evaluation its displayed root
+   * (`position.y`) is set so that its lowest point ({@link FloorContact}) is at y = 0, whatever its
+   * skeleton, pose and surface. The parameters, `translation` included, are not touched; the body's
+   * own frame (joints, bounds) stays as evaluated. Off by default: the body stays where its
+   * parameters put it.
+   */
+  get standsOnFloor(): boolean {
+    return this.grounded;
+  }
+
+  /** Turns {@link Body.standsOnFloor} on or off (off puts `position.y` back to 0). */
+  setStandsOnFloor(on: boolean): void {
+    this.grounded = on;
+    if (on) this.ground();
+    else this.position.y = 0;
+    this.dispatchEvent({ type: 'changed' });
+  }
+
+  /**
+   * The height of the body's lowest point in its own frame, metres (the base mesh's vertices skinned
+   * on the CPU, {@link FloorContact}), at the last evaluation.
+   */
+  lowestPoint(): number {
+    return this.floorContact.lowestPoint(this.evaluator.skinningTransforms, this.params.surface);
   }
 
   /** What runs the correctives' MLP now (`crate` until {@link Body.handCorrectivesToOrt}). */
@@ -131,6 +172,7 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
   /** Shows or hides the skeleton overlay. */
   showSkeleton(visible: boolean): void {
     this.skeleton.visible = visible;
+    this.dispatchEvent({ type: 'changed' });
   }
 
   /** `[J,3]` joint world positions after the last evaluation, metres (body-local). */
@@ -173,6 +215,8 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
 
   /** Frees the body's GPU or wasm buffers and its overlay. */
   override dispose(): void {
+    this.stopListening();
+    this.evaluator.onAsyncChange = null;
     this.evaluator.dispose();
     this.skeleton.dispose();
   }
@@ -190,5 +234,11 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
     this.bounds.min.addScaledVector(this.restMargin.low, -grow);
     this.bounds.max.addScaledVector(this.restMargin.high, grow);
     this.evaluator.setBounds(this.bounds);
+    if (this.grounded) this.ground();
+  }
+
+  private ground(): void {
+    const lowest = this.lowestPoint();
+    if (Number.isFinite(lowest)) this.position.y = -lowest;
   }
 }

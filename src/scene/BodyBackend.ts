@@ -30,6 +30,14 @@ export interface BodyBackend {
   readonly jointPositions: Float32Array;
   /** `[A]` the skeletal attributes ℓ used at the last update, after the PCA and clamping. */
   readonly attributes: Float32Array;
+  /** `[J,4,4]` skinning transforms G after the last update, column-major (what the mesh is skinned with). */
+  readonly skinningTransforms: Float32Array;
+  /**
+   * Called when the backend has something new to show outside {@link BodyBackend.update} (the GPU
+   * backend: onnxruntime-web's correctives for a pose arrived), so that a viewer drawing on demand
+   * draws again; `null` when nobody listens.
+   */
+  onAsyncChange: (() => void) | null;
   /**
    * The stages the last update that changed something ran, in order (GPU: `BodyEvaluator.lastStages`'
    * labels; CPU: `rest` for X̃ at the base, `subdivide-<level>`, `skin`, `normals`).

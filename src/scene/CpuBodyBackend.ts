@@ -79,6 +79,14 @@ export class CpuBodyBackend implements BodyBackend {
     return this.evaluator.rig.attributes;
   }
 
+  /** `[J,4,4]` G after the last update, column-major (a view into wasm memory). */
+  get skinningTransforms(): Float32Array {
+    return this.evaluator.rig.skinningTransforms;
+  }
+
+  /** Never called: the CPU backend has no asynchronous stage. */
+  onAsyncChange: (() => void) | null = null;
+
   /** The stages the last update that changed something ran. */
   get lastStages(): readonly string[] {
     return this.stages;

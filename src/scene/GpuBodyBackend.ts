@@ -82,6 +82,14 @@ export class GpuBodyBackend implements BodyBackend {
     return this.rig.rig.attributes;
   }
 
+  /** `[J,4,4]` G after the last update, column-major (a view into wasm memory). */
+  get skinningTransforms(): Float32Array {
+    return this.rig.rig.skinningTransforms;
+  }
+
+  /** Called when onnxruntime-web's correctives for a pose arrived and the next frame shows them. */
+  onAsyncChange: (() => void) | null = null;
+
   /** The stages the last update that changed something recorded. */
   get lastStages(): readonly string[] {
     return this.stages;
@@ -164,10 +172,12 @@ export class GpuBodyBackend implements BodyBackend {
         if (ort.provider === 'wasm') this.mesh.setCorrectiveOutputs(ort.mlp.outputs);
         else this.mesh.correctiveOutputsWritten();
         this.releaseTransforms();
+        this.onAsyncChange?.();
       },
       () => {
         // onnxruntime-web failed (e.g. its device was lost): the crate's MLP takes over at this pose.
         if (this.ort === ort) this.dropOrt();
+        this.onAsyncChange?.();
       },
     );
   }

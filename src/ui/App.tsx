@@ -1,4 +1,5 @@
 import { useCallback, useEffect } from 'react';
+import type { LoadProgress } from '../model/loadModel';
 import { ErrorBoundary } from './ErrorBoundary';
 import { GpuUnavailable } from './GpuUnavailable';
 import { showDefaultModel } from './showDefaultModel';
@@ -16,7 +17,10 @@ declare global {
 /** The ATLAS Web page: a WebGPU check, then the viewer; a lost device is replaced. */
 export function App() {
   const gpu = useGpuDevice();
-  const fill = useCallback((viewer: Viewer) => showDefaultModel(viewer), []);
+  const fill = useCallback(
+    (viewer: Viewer, onProgress: (progress: LoadProgress) => void) => showDefaultModel(viewer, onProgress),
+    [],
+  );
 
   useEffect(() => {
     if (!import.meta.env.DEV || gpu.status !== 'ready') return;

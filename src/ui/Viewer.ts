@@ -1,4 +1,3 @@
-import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import {
   Box3,
   CircleGeometry,
@@ -6,6 +5,7 @@ import {
   DirectionalLight,
   DirectRenderPipeline,
   HemisphereLight,
+  type Material,
   Mesh,
   MeshStandardNodeMaterial,
   type Object3D,
@@ -14,11 +14,31 @@ import {
   Vector3,
   WebGPURenderer,
 } from 'three/webgpu';
+import { Body } from '../scene/Body';
+import { CameraFraming } from './viewport/CameraFraming';
+
+/** What the viewer has drawn since it was made: for the fps readout, the benchmarks and the tests. */
+export interface ViewerStats {
+  /** Frames drawn. */
+  frames: number;
+  /** CPU time spent in those frames' draws (bodies' updates and three.js's render calls), ms. */
+  drawMs: number;
+  /** `performance.now()` at the end of the last frame drawn; 0 before the first. */
+  lastFrameAt: number;
+  /** CPU time of the last frame's draw, ms. */
+  lastDrawMs: number;
+}
 
 /**
  * A three.js scene drawn by `WebGPURenderer` on a device the app already holds, so compute passes
  * and drawing share buffers; or, where WebGPU is missing, by the same renderer's WebGL 2 backend
  * (bodies are then evaluated on the CPU). One per canvas.
+ *
+ * It draws on demand: a frame when the camera moves (a drag, the orbit's damping, a reframe glide),
+ * when the canvas is resized, when a {@link Body} in the scene changes (its `changed` event: its
+ * parameters, level, overlay, an asynchronous result), when an object is added or removed, and on
+ * {@link Viewer.invalidate}; an idle page draws nothing. Bodies that stand on the floor are placed
+ * before each draw, and the camera follows a body that leaves the frame ({@link CameraFraming}).
  */
 export class Viewer {
   /** The renderer, bound to the app's device. */
@@ -29,11 +49,17 @@ export class Viewer {
   readonly scene = new Scene();
   /** Perspective camera, metres. */
   readonly camera = new PerspectiveCamera(35, 1, 0.01, 100);
-  private readonly controls: OrbitControls;
+  /** What has been drawn so far. */
+  readonly stats: ViewerStats = { frames: 0, drawMs: 0, lastFrameAt: 0, lastDrawMs: 0 };
+  private readonly framing: CameraFraming;
   /** Draws on WebGPU with the colour-space conversion in the material shaders; `null` on WebGL. */
   private readonly pipeline: DirectRenderPipeline | null;
-  private readonly floor: Mesh;
   private readonly resizeObserver: ResizeObserver | null;
+  private running = false;
+  private frameRequested = 0;
+  private wireframe = false;
+  private readonly frameListeners = new Set<(stats: ViewerStats) => void>();
+  private readonly invalidateNow = () => this.invalidate();
 
   private constructor(renderer: WebGPURenderer, canvas: HTMLCanvasElement, device: GPUDevice | null) {
     this.renderer = renderer;
@@ -58,12 +84,18 @@ export class Viewer {
     );
     floor.rotation.x = -Math.PI / 2;
     floor.name = 'floor';
-    this.floor = floor;
     this.scene.add(floor);
-    this.camera.position.set(0, 1.0, 3.2);
-    this.controls = new OrbitControls(this.camera, canvas);
-    this.controls.target.set(0, 0.9, 0);
-    this.controls.update();
+    this.framing = new CameraFraming(this.camera, canvas, this.invalidateNow);
+    this.framing.lookFrom(new Vector3(0, 1.0, 3.2), new Vector3(0, 0.9, 0));
+    this.scene.addEventListener('childadded', ({ child }) => {
+      if (child instanceof Body) child.addEventListener('changed', this.invalidateNow);
+      if (this.wireframe) setWireframe(child, true);
+      this.invalidate();
+    });
+    this.scene.addEventListener('childremoved', ({ child }) => {
+      if (child instanceof Body) child.removeEventListener('changed', this.invalidateNow);
+      this.invalidate();
+    });
     this.resizeObserver = typeof ResizeObserver === 'undefined' ? null : new ResizeObserver(() => this.resize());
     this.resizeObserver?.observe(canvas);
     this.resize();
@@ -89,19 +121,48 @@ export class Viewer {
   }
 
   /**
-   * Points the camera at a box (or an object's bounding box) from the front (+Z) and puts the floor
-   * under it.
+   * Points the camera at a box (world; or an object's bounding box) from the front (+Z). The floor
+   * stays at y = 0, where bodies that stand on it ({@link Body.setStandsOnFloor}) are placed.
    */
   frameObject(object: Object3D | Box3): void {
     const box = object instanceof Box3 ? object : new Box3().setFromObject(object);
-    if (box.isEmpty()) return;
-    this.floor.position.y = box.min.y;
-    const center = box.getCenter(new Vector3());
-    const size = box.getSize(new Vector3());
-    const distance = (Math.max(size.y, size.x) * 0.5) / Math.tan((this.camera.fov * Math.PI) / 360) + size.z;
-    this.camera.position.set(center.x, center.y, center.z + distance * 1.15);
-    this.controls.target.copy(center);
-    this.controls.update();
+    this.framing.frame(box);
+  }
+
+  /** Frames every body in the scene again, from the front. */
+  frameBodies(): void {
+    this.placeBodies();
+    this.framing.frame(this.bodiesBox());
+  }
+
+  /** Whether the body's triangles are drawn as lines (every body in the scene, the floor excepted). */
+  get wireframeShown(): boolean {
+    return this.wireframe;
+  }
+
+  /** Draws the bodies as wireframes, or solid again. */
+  setWireframe(on: boolean): void {
+    this.wireframe = on;
+    for (const child of this.scene.children) setWireframe(child, on);
+    this.invalidate();
+  }
+
+  /**
+   * Asks for a frame: drawn at the next animation frame (once, however many ask), while the viewer
+   * runs. For anything that changes the picture behind the viewer's back: a clip's playback, a fit.
+   */
+  invalidate(): void {
+    if (!this.running || this.frameRequested) return;
+    this.frameRequested = requestAnimationFrame((now) => this.tick(now));
+  }
+
+  /**
+   * Calls `listener` after every frame drawn, with the totals so far.
+   * @returns a function that removes it
+   */
+  onFrame(listener: (stats: ViewerStats) => void): () => void {
+    this.frameListeners.add(listener);
+    return () => this.frameListeners.delete(listener);
   }
 
   /**
@@ -111,9 +172,7 @@ export class Viewer {
   viewFrom(position: Vector3, target: Vector3, fovYDegrees: number): void {
     this.camera.fov = fovYDegrees;
     this.camera.updateProjectionMatrix();
-    this.camera.position.copy(position);
-    this.controls.target.copy(target);
-    this.controls.update();
+    this.framing.lookFrom(position, target);
   }
 
   /** Matches the drawing buffer to the canvas's CSS size. */
@@ -125,11 +184,13 @@ export class Viewer {
     this.renderer.setSize(width, height, false);
     this.camera.aspect = width / height;
     this.camera.updateProjectionMatrix();
+    this.invalidate();
   }
 
-  /** Starts redrawing every animation frame. */
+  /** Starts drawing on demand (see the class's doc), with a first frame now. */
   start(): void {
-    this.renderer.setAnimationLoop(() => this.draw());
+    this.running = true;
+    this.invalidate();
   }
 
   /** Draws one frame now and waits until the GPU has finished it. */
@@ -138,18 +199,68 @@ export class Viewer {
     if (this.device) await this.device.queue.onSubmittedWorkDone();
   }
 
-  /** Draws the scene once, on the WebGPU backend without three.js's output pass. */
+  /**
+   * Draws the scene once, on the WebGPU backend without three.js's output pass: the bodies evaluate
+   * their changes and stand on the floor first, so that the frame places them where they now are.
+   */
   draw(): void {
+    const started = performance.now();
+    this.placeBodies();
     if (this.pipeline) this.pipeline.render(this.scene, this.camera);
     else this.renderer.render(this.scene, this.camera);
+    const ended = performance.now();
+    this.stats.frames++;
+    this.stats.drawMs += ended - started;
+    this.stats.lastFrameAt = ended;
+    this.stats.lastDrawMs = ended - started;
+    for (const listener of this.frameListeners) listener(this.stats);
   }
 
   /** Stops drawing and frees the renderer. */
   dispose(): void {
-    this.renderer.setAnimationLoop(null);
+    this.running = false;
+    if (this.frameRequested) cancelAnimationFrame(this.frameRequested);
     this.resizeObserver?.disconnect();
-    this.controls.dispose();
+    this.framing.dispose();
     this.pipeline?.dispose();
     this.renderer.dispose();
   }
+
+  private tick(now: number): void {
+    this.frameRequested = 0;
+    this.placeBodies();
+    // The camera first (a glide towards the bodies' new bounds, the damping), then the frame.
+    const moving = this.framing.step(this.bodiesBox(), now);
+    this.draw();
+    if (moving) this.invalidate();
+  }
+
+  /** Evaluates the bodies' changes (which places those that stand on the floor). */
+  private placeBodies(): void {
+    for (const child of this.scene.children) if (child instanceof Body) child.update();
+  }
+
+  /** The union of the bodies' bounds, world (empty without bodies). */
+  private bodiesBox(): Box3 {
+    const box = new Box3();
+    for (const child of this.scene.children) {
+      if (!(child instanceof Body) || !child.visible) continue;
+      child.updateMatrixWorld();
+      box.union(child.boundingBox.clone().applyMatrix4(child.matrixWorld));
+    }
+    return box;
+  }
+}
+
+/** Sets `wireframe` on the materials of every mesh under `object` but the floor. */
+function setWireframe(object: Object3D, on: boolean): void {
+  object.traverse((o) => {
+    if (!(o instanceof Mesh) || o.name === 'floor') return;
+    const materials: Material[] = Array.isArray(o.material) ? o.material : [o.material];
+    for (const m of materials) {
+      if (!('wireframe' in m) || m.wireframe === on) continue;
+      m.wireframe = on;
+      m.needsUpdate = true;
+    }
+  });
 }

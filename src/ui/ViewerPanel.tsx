@@ -1,17 +1,28 @@
 import { useCallback, useEffect, useRef, useState } from 'react';
 import { Vector3 } from 'three/webgpu';
 import type { PhotoFitResult } from '../fit/PhotoFitter';
+import type { LoadProgress } from '../model/loadModel';
+import type { Body } from '../scene/Body';
 import { Customizer } from './Customizer';
 import { FitPanel } from './FitPanel';
 import { DEFAULT_MODEL_URL, type ShownBody } from './showDefaultModel';
 import { Viewer } from './Viewer';
+import { LoadingProgress } from './viewport/LoadingProgress';
+import { ViewToolbar } from './viewport/ViewToolbar';
+
+declare global {
+  interface Window {
+    /** Development only: the page's viewer, for the e2e tests' frame counts and camera checks. */
+    atlasViewer?: Viewer;
+  }
+}
 
 /** Props of {@link ViewerPanel}. */
 export interface ViewerPanelProps {
   /** The app's WebGPU device, or `null` to draw with WebGL 2 and evaluate on the CPU. */
   device: GPUDevice | null;
-  /** Called once the viewer exists, to fill its scene with a body. */
-  onReady: (viewer: Viewer) => Promise<ShownBody>;
+  /** Called once the viewer exists, to fill its scene with a body, reporting the download's progress. */
+  onReady: (viewer: Viewer, onProgress: (progress: LoadProgress) => void) => Promise<ShownBody>;
 }
 
 const message = (error: unknown) => (error instanceof Error ? error.message : String(error));
@@ -33,6 +44,11 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
   // Remounts the customizer after a fit set the body's parameters, so that its sliders show them.
   const [fitted, setFitted] = useState(0);
   const viewerRef = useRef<Viewer | null>(null);
+  // The viewer and the body it draws (the mean body first), for the view toolbar.
+  const [viewerShown, setViewerShown] = useState<Viewer | null>(null);
+  const [drawn, setDrawn] = useState<Body | null>(null);
+  // The model's download: which step and how many bytes, until the whole body is in.
+  const [loading, setLoading] = useState<{ label: string; progress: LoadProgress | null } | null>(null);
   const onFitApplied = useCallback(() => setFitted((n) => n + 1), []);
   const onViewFromPhoto = useCallback(
     (result: PhotoFitResult) => {
@@ -42,7 +58,9 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
       // the viewer keeps the body where it stands, so the camera goes to the body's place minus that offset.
       const t = result.fit.parameters.pose.translation;
       const here = shown.body.params.getParams().pose.translation ?? [0, 0, 0];
-      const position = new Vector3(here[0] - t[0], here[1] - t[1], here[2] - t[2]);
+      // The body's displayed root also moved it onto the floor (Body.setStandsOnFloor).
+      const lift = shown.body.position;
+      const position = new Vector3(here[0] - t[0], here[1] - t[1], here[2] - t[2]).add(lift);
       const target = position.clone().add(new Vector3(0, 0, t[2]));
       viewer.viewFrom(position, target, result.fit.camera.fovYDegrees);
     },
@@ -56,6 +74,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
     let cancelled = false;
     const show = (result: ShownBody) => {
       current = result;
+      setDrawn(result.body);
       result.body.addEventListener('error', ({ error }) =>
         setStatus({
           text: `That change could not be shown (${message(error)}); the body keeps its last shape.`,
@@ -77,11 +96,23 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
         return;
       }
       viewer.start();
+      if (import.meta.env.DEV) window.atlasViewer = viewer;
+      setViewerShown(viewer);
+      setStatus({ text: 'Downloading the body model…', failed: false });
+      setLoading({ label: 'Downloading the body model', progress: null });
+      const onProgress = (progress: LoadProgress) => {
+        if (cancelled) return;
+        const label =
+          progress.step === 'core' ? 'Downloading the body model' : 'Loading the surface and expression bases';
+        setLoading({ label, progress });
+      };
       let result: ShownBody;
       try {
-        result = await onReady(viewer);
+        result = await onReady(viewer, onProgress);
       } catch (error) {
-        if (!cancelled) setStatus({ text: `The body model could not be loaded: ${message(error)}`, failed: true });
+        if (cancelled) return;
+        setLoading(null);
+        setStatus({ text: `The body model could not be loaded: ${message(error)}`, failed: true });
         return;
       }
       if (cancelled) {
@@ -90,6 +121,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
       }
       show(result);
       if (!result.next) {
+        setLoading(null);
         setShown(result);
         return;
       }
@@ -101,6 +133,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
           return;
         }
         show(whole);
+        setLoading(null);
         setWaiting(null);
         setShown(whole);
         // The status line names what runs the correctives' MLP once onnxruntime-web has taken it over.
@@ -111,6 +144,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
       } catch (error) {
         if (cancelled) return;
         const text = `The surface and expression bases could not be loaded: ${message(error)}. The mean body stays; reload to try again.`;
+        setLoading(null);
         setStatus({ text, failed: true });
         setWaiting(text);
       }
@@ -119,6 +153,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
     return () => {
       cancelled = true;
       viewerRef.current = null;
+      if (window.atlasViewer === viewer) window.atlasViewer = undefined;
       (current as ShownBody | null)?.dispose();
       viewer?.dispose();
     };
@@ -127,6 +162,8 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
     <div className="workspace">
       <div className="viewer">
         <canvas ref={canvasRef} data-testid="viewer-canvas" />
+        {viewerShown && <ViewToolbar viewer={viewerShown} body={drawn} />}
+        {loading && <LoadingProgress {...loading} placement={drawn ? 'corner' : 'center'} />}
         <div className="status" data-testid="viewer-status" role={status.failed ? 'alert' : 'status'}>
           {status.text}
         </div>

@@ -3,7 +3,7 @@ import { BodyModelGpu } from '../gpu/BodyModelGpu';
 import { loadOrtCorrectives } from '../gpu/loadOrtCorrectives';
 import { Kinematics } from '../kinematics/Kinematics';
 import type { AtlasModel } from '../model/AtlasModel';
-import { loadModelProgressive } from '../model/loadModel';
+import { type LoadProgress, loadModelProgressive } from '../model/loadModel';
 import type { ModelSource } from '../model/ModelSource';
 import { toModelSource } from '../model/toModelSource';
 import { Body } from '../scene/Body';
@@ -94,9 +94,14 @@ async function moveCorrectivesToOrt(
  * Loads the embedded default model into `viewer`'s scene as a {@link Body} in its rest pose: on the
  * GPU where the viewer has WebGPU, else evaluated on the CPU. Resolves as soon as the mean body is
  * drawn from `model.json` and `model.safetensors` (~0.6 MB gzip); the returned `next` resolves with the
- * whole body once the bases and learned parts (the other ~13 MB) are in.
+ * whole body once the bases and learned parts (the other ~13 MB) are in. The bodies stand on the
+ * floor ({@link Body.setStandsOnFloor}).
+ * @param onProgress called as the model's files arrive (bytes read and their total, per step)
  */
-export async function showDefaultModel(viewer: Viewer): Promise<ShownBody> {
+export async function showDefaultModel(
+  viewer: Viewer,
+  onProgress?: (progress: LoadProgress) => void,
+): Promise<ShownBody> {
   const started = performance.now();
   let coreArrived: (core: AtlasModel) => void = () => {};
   const core = new Promise<AtlasModel>((resolve) => {
@@ -105,6 +110,7 @@ export async function showDefaultModel(viewer: Viewer): Promise<ShownBody> {
   const whole = loadModelProgressive(new URL(DEFAULT_MODEL_URL, globalThis.location.href), {
     graphs: false,
     onCore: (m) => coreArrived(m),
+    onProgress,
   });
   // Whichever settles first: the core model, or a failure before it (model.json, the core file).
   const [coreModel, masks, kinematics] = await Promise.all([
@@ -124,10 +130,12 @@ export async function showDefaultModel(viewer: Viewer): Promise<ShownBody> {
       `${coreModel.meta.name} model: the mean body, ${mean.vertexCount.toLocaleString('en')} vertices, drawn ` +
       `on ${where(mean)} after ${ms} ms; loading the surface and expression bases…`,
   };
+  mean.setStandsOnFloor(true);
   viewer.scene.add(mean);
-  viewer.frameObject(mean.boundingBox);
+  viewer.frameBodies();
   const next = whole.then((model) => {
     const { body, gpuModel, free: freeBody } = createBody(viewer, model, kinematics, materials);
+    body.setStandsOnFloor(true);
     // Added before the mean body goes, so that no frame is drawn without a body.
     viewer.scene.add(body);
     viewer.scene.remove(mean);
