@@ -20,8 +20,8 @@ export interface FramingGoal {
 /**
  * The distance at which a perspective camera looking at `box`'s centre sees all of it with
  * {@link FRAME_MARGIN} to spare, whatever direction it looks from horizontally: the box's half height
- * against the vertical half-angle, its half width and depth against the horizontal one, plus the half
- * depth (or width) in front of the centre.
+ * against the vertical half-angle and its half horizontal diagonal against the horizontal one, both
+ * measured from the nearest the box comes to the camera (half that diagonal in front of the centre).
  * @param fovYDegrees the camera's vertical field of view
  * @param aspect width / height of the view
  */
@@ -29,7 +29,8 @@ export function framingDistance(box: Box3, fovYDegrees: number, aspect: number):
   const size = box.getSize(new Vector3());
   const tanY = Math.tan((fovYDegrees * Math.PI) / 360);
   const tanX = tanY * aspect;
-  const across = Math.max(size.x, size.z);
+  // The box's horizontal diagonal: its widest extent seen from any azimuth.
+  const across = Math.hypot(size.x, size.z);
   const half = Math.max((size.y / 2) * FRAME_MARGIN * (1 / tanY), (across / 2) * FRAME_MARGIN * (1 / tanX));
   return half + across / 2;
 }
