@@ -11,6 +11,7 @@ import { gzipSync } from 'node:zlib';
 import { chromium } from 'playwright-core';
 import { build, createServer } from 'vite';
 import { baseArgs, chromeMissingHint, chromePath, hasChromium, webgpuArgs } from '../tests/support/chromium.mjs';
+import { benchViewer } from './viewerSuite.mjs';
 
 const root = new URL('..', import.meta.url).pathname;
 const hardware = process.argv.includes('--hardware-gpu');
@@ -39,6 +40,8 @@ for (const a of process.argv.slice(2)) {
   if (m) query.set(m[1], m[2]);
 }
 const url = `${server.resolvedUrls.local[0]}bench/index.html?${query}`;
+// --suites=… names the suites to run; without it, all of them.
+const wanted = query.get('suites')?.split(',');
 const profile = mkdtempSync(join(tmpdir(), 'atlas-bench-'));
 const context = await chromium.launchPersistentContext(profile, { executablePath: chromePath, headless: true, args });
 let outcome;
@@ -50,6 +53,10 @@ try {
   await page.goto(url);
   await page.waitForFunction(() => window.atlasBench !== undefined, null, { timeout: 20 * 60_000, polling: 500 });
   outcome = await page.evaluate(() => window.atlasBench);
+  // The app itself, on its own page (bench/viewerSuite.mjs).
+  if (outcome.ok && (!wanted || wanted.includes('viewer'))) {
+    outcome.result.suites.push(await benchViewer(context, server.resolvedUrls.local[0]));
+  }
 } finally {
   const browserVersion = context.browser()?.version() ?? 'unknown';
   await context.close();
@@ -80,95 +87,97 @@ if (suites.some((s) => s.name === 'kinematics')) {
 }
 // Everything the viewer downloads: the production build (code, wasm, styles) and public/ (model,
 // textures), as files and gzip-compressed as a server would send them.
-console.log('Measuring the download size of the production build (vite build)…');
-const dist = mkdtempSync(join(tmpdir(), 'atlas-dist-'));
-await build({
-  configFile: join(root, 'vite.config.ts'),
-  logLevel: 'error',
-  build: { outDir: dist, emptyOutDir: true },
-});
-// The viewer loads model.json and the safetensors; the ONNX graphs are for other runtimes and the fitter,
-// and onnxruntime-web's files (dist/ort/, the vite config's ortFiles plugin) for the correctives once
-// something turns onnxruntime-web on.
-const GRAPHS = 'model ONNX graphs (not loaded by the viewer)';
-const ORT = 'onnxruntime-web wasm + glue, dist/ort/ (not loaded by the viewer)';
-const sizes = { code: [0, 0], model: [0, 0], assets: [0, 0], [GRAPHS]: [0, 0], [ORT]: [0, 0] };
-// Per file of dist/ort/ and the corrective graph: [files, gzip] bytes.
-const ortBytes = new Map();
-const walk = (dir) => {
-  for (const name of readdirSync(dir)) {
-    const path = join(dir, name);
-    if (statSync(path).isDirectory()) {
-      walk(path);
-      continue;
+if (!wanted || wanted.includes('download')) {
+  console.log('Measuring the download size of the production build (vite build)…');
+  const dist = mkdtempSync(join(tmpdir(), 'atlas-dist-'));
+  await build({
+    configFile: join(root, 'vite.config.ts'),
+    logLevel: 'error',
+    build: { outDir: dist, emptyOutDir: true },
+  });
+  // The viewer loads model.json and the safetensors; the ONNX graphs are for other runtimes and the fitter,
+  // and onnxruntime-web's files (dist/ort/, the vite config's ortFiles plugin) for the correctives once
+  // something turns onnxruntime-web on.
+  const GRAPHS = 'model ONNX graphs (not loaded by the viewer)';
+  const ORT = 'onnxruntime-web wasm + glue, dist/ort/ (not loaded by the viewer)';
+  const sizes = { code: [0, 0], model: [0, 0], assets: [0, 0], [GRAPHS]: [0, 0], [ORT]: [0, 0] };
+  // Per file of dist/ort/ and the corrective graph: [files, gzip] bytes.
+  const ortBytes = new Map();
+  const walk = (dir) => {
+    for (const name of readdirSync(dir)) {
+      const path = join(dir, name);
+      if (statSync(path).isDirectory()) {
+        walk(path);
+        continue;
+      }
+      const bytes = readFileSync(path);
+      const pair = [bytes.length, gzipSync(bytes, { level: 6 }).length];
+      const kind = path.endsWith('.onnx')
+        ? GRAPHS
+        : path.slice(dist.length).startsWith('/ort/')
+          ? ORT
+          : path.includes('/models/')
+            ? 'model'
+            : path.includes('/assets/skin/')
+              ? 'assets'
+              : 'code';
+      if (kind === ORT || path.endsWith('pose_correctives.onnx')) ortBytes.set(name, pair);
+      sizes[kind][0] += pair[0];
+      sizes[kind][1] += pair[1];
     }
+  };
+  walk(dist);
+  rmSync(dist, { recursive: true, force: true });
+  const mib = (b) => b / 2 ** 20;
+  // What turning onnxruntime-web on for the correctives adds: its wasm and glue (as the build serves
+  // them), its JavaScript (the bundle `loadOrt` imports, minified already: measured from the package,
+  // since the viewer does not import it yet) and the corrective graph.
+  const ortDist = join(root, 'node_modules', 'onnxruntime-web', 'dist');
+  const fileBytes = (path) => {
     const bytes = readFileSync(path);
-    const pair = [bytes.length, gzipSync(bytes, { level: 6 }).length];
-    const kind = path.endsWith('.onnx')
-      ? GRAPHS
-      : path.slice(dist.length).startsWith('/ort/')
-        ? ORT
-        : path.includes('/models/')
-          ? 'model'
-          : path.includes('/assets/skin/')
-            ? 'assets'
-            : 'code';
-    if (kind === ORT || path.endsWith('pose_correctives.onnx')) ortBytes.set(name, pair);
-    sizes[kind][0] += pair[0];
-    sizes[kind][1] += pair[1];
-  }
-};
-walk(dist);
-rmSync(dist, { recursive: true, force: true });
-const mib = (b) => b / 2 ** 20;
-// What turning onnxruntime-web on for the correctives adds: its wasm and glue (as the build serves
-// them), its JavaScript (the bundle `loadOrt` imports, minified already: measured from the package,
-// since the viewer does not import it yet) and the corrective graph.
-const ortDist = join(root, 'node_modules', 'onnxruntime-web', 'dist');
-const fileBytes = (path) => {
-  const bytes = readFileSync(path);
-  return [bytes.length, gzipSync(bytes, { level: 6 }).length];
-};
-const added = {
-  'wasm EP': ['ort.wasm.bundle.min.mjs', 'ort-wasm-simd-threaded.wasm', 'ort-wasm-simd-threaded.mjs'],
-  'WebGPU EP (JSEP)': ['ort.bundle.min.mjs', 'ort-wasm-simd-threaded.jsep.wasm', 'ort-wasm-simd-threaded.jsep.mjs'],
-};
-const addedFacts = Object.entries(added).flatMap(([ep, names]) => {
-  const total = [0, 0];
-  for (const name of [...names, 'pose_correctives.onnx']) {
-    const pair = ortBytes.get(name) ?? (name.startsWith('ort.') ? fileBytes(join(ortDist, name)) : undefined);
-    if (!pair) throw new Error(`${name} is not in the build (dist/ort/ or the model)`);
-    total[0] += pair[0];
-    total[1] += pair[1];
-  }
-  return [
-    { label: `ORT correctives, ${ep}: JS + wasm + glue + graph, files`, value: mib(total[0]), unit: 'MiB' },
-    { label: `ORT correctives, ${ep}: JS + wasm + glue + graph, gzip`, value: mib(total[1]), unit: 'MiB' },
-  ];
-});
-suites.push({
-  name: 'download',
-  method:
-    'Files of `vite build` (index.html, JS, CSS, wasm, dist/ort/) and of public/ that it copies; gzip level 6 for the wire.',
-  rows: [],
-  facts: Object.entries(sizes)
-    .flatMap(([kind, [raw, gz]]) => [
-      { label: `${kind}, files`, value: mib(raw), unit: 'MiB' },
-      { label: `${kind}, gzip`, value: mib(gz), unit: 'MiB' },
-    ])
-    .concat(
-      ['files', 'gzip'].map((form, i) => ({
-        label: `viewer loads, ${form}`,
-        value: mib(
-          Object.entries(sizes)
-            .filter(([kind]) => !kind.includes('not loaded'))
-            .reduce((a, [, pair]) => a + pair[i], 0),
-        ),
-        unit: 'MiB',
-      })),
-    )
-    .concat(addedFacts),
-});
+    return [bytes.length, gzipSync(bytes, { level: 6 }).length];
+  };
+  const added = {
+    'wasm EP': ['ort.wasm.bundle.min.mjs', 'ort-wasm-simd-threaded.wasm', 'ort-wasm-simd-threaded.mjs'],
+    'WebGPU EP (JSEP)': ['ort.bundle.min.mjs', 'ort-wasm-simd-threaded.jsep.wasm', 'ort-wasm-simd-threaded.jsep.mjs'],
+  };
+  const addedFacts = Object.entries(added).flatMap(([ep, names]) => {
+    const total = [0, 0];
+    for (const name of [...names, 'pose_correctives.onnx']) {
+      const pair = ortBytes.get(name) ?? (name.startsWith('ort.') ? fileBytes(join(ortDist, name)) : undefined);
+      if (!pair) throw new Error(`${name} is not in the build (dist/ort/ or the model)`);
+      total[0] += pair[0];
+      total[1] += pair[1];
+    }
+    return [
+      { label: `ORT correctives, ${ep}: JS + wasm + glue + graph, files`, value: mib(total[0]), unit: 'MiB' },
+      { label: `ORT correctives, ${ep}: JS + wasm + glue + graph, gzip`, value: mib(total[1]), unit: 'MiB' },
+    ];
+  });
+  suites.push({
+    name: 'download',
+    method:
+      'Files of `vite build` (index.html, JS, CSS, wasm, dist/ort/) and of public/ that it copies; gzip level 6 for the wire.',
+    rows: [],
+    facts: Object.entries(sizes)
+      .flatMap(([kind, [raw, gz]]) => [
+        { label: `${kind}, files`, value: mib(raw), unit: 'MiB' },
+        { label: `${kind}, gzip`, value: mib(gz), unit: 'MiB' },
+      ])
+      .concat(
+        ['files', 'gzip'].map((form, i) => ({
+          label: `viewer loads, ${form}`,
+          value: mib(
+            Object.entries(sizes)
+              .filter(([kind]) => !kind.includes('not loaded'))
+              .reduce((a, [, pair]) => a + pair[i], 0),
+          ),
+          unit: 'MiB',
+        })),
+      )
+      .concat(addedFacts),
+  });
+}
 const report = {
   date: new Date().toISOString(),
   machine: {

@@ -163,8 +163,9 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
       <div className="viewer">
         <canvas ref={canvasRef} data-testid="viewer-canvas" />
         {viewerShown && <ViewToolbar viewer={viewerShown} body={drawn} />}
-        {loading && <LoadingProgress {...loading} placement={drawn ? 'corner' : 'center'} />}
+        {loading && !drawn && <LoadingProgress {...loading} placement="center" />}
         <div className="status" data-testid="viewer-status" role={status.failed ? 'alert' : 'status'}>
+          {loading && drawn && <LoadingProgress {...loading} placement="inline" />}
           {status.text}
         </div>
       </div>

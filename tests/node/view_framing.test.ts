@@ -1,17 +1,18 @@
 /** The viewer's framing math: distances that fit a box, leaving the frame, the floor clamp. */
 import { Box3, PerspectiveCamera, Vector3 } from 'three/webgpu';
 import { describe, expect, it } from 'vitest';
+import { FrameRate } from '../../src/ui/viewport/FrameRate';
 import {
   CAMERA_MIN_HEIGHT,
   clampAboveFloor,
   ease,
   FRAME_MARGIN,
+  fitsView,
   floorPolarLimit,
   framingGoal,
   leavesFrame,
   needsReframe,
 } from '../../src/ui/viewport/framing';
-import { FrameRate } from '../../src/ui/viewport/FrameRate';
 
 /** A body-sized box standing on the floor: 0.6 m wide, 1.75 m tall, 0.3 m deep. */
 const body = () => new Box3(new Vector3(-0.3, 0, -0.15), new Vector3(0.3, 1.75, 0.15));
@@ -79,6 +80,10 @@ describe('framing', () => {
     slightly.max.y = 1.8;
     expect(leavesFrame(before, close)).toBe(true);
     expect(needsReframe(before, slightly, height, close)).toBe(false);
+    // Back to where it was: it fits the view framed for it; the 30 % taller one does not.
+    expect(fitsView(before, height, camera)).toBe(true);
+    expect(fitsView(taller, height, camera)).toBe(false);
+    expect(fitsView(aside, height, camera)).toBe(false);
     // A box behind the camera is out of the frame.
     expect(leavesFrame(before.clone().translate(new Vector3(0, 0, goal.distance + 1)), camera)).toBe(true);
   });

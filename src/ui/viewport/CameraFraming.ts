@@ -1,17 +1,25 @@
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { Box3, type PerspectiveCamera, Vector3 } from 'three/webgpu';
-import { clampAboveFloor, ease, type FramingGoal, floorPolarLimit, framingGoal, needsReframe } from './framing';
+import { clampAboveFloor, ease, fitsView, floorPolarLimit, framingGoal, needsReframe } from './framing';
 
 /** How long a reframe glides, ms. */
 const GLIDE_MS = 450;
 /** No reframe starts sooner than this after the user last moved the camera, ms (damping included). */
 const HANDS_OFF_MS = 600;
 
+/** A camera placement: where it is and what it looks at, metres, world. */
+interface Placement {
+  position: Vector3;
+  target: Vector3;
+}
+
 /**
  * The viewer's orbit camera: OrbitControls with damping, kept above the floor (target at or above it,
- * the camera at least `CAMERA_MIN_HEIGHT` over it), and kept on the body: when a change of the
- * body takes it out of the frame or changes its size a lot, the target and distance glide to frame it
- * again (the direction the user looks from stays). Never while the user drags, or just after.
+ * the camera at least `CAMERA_MIN_HEIGHT` over it), and kept on the body. The placement the user (or
+ * {@link CameraFraming.frame}) last chose is the anchor: when a change of the body takes it out of
+ * the frame or changes its size a lot, the camera glides to frame it (the direction it looks from
+ * stays); when the body fits the anchor's view again (a reset, an undo), it glides back there. Never
+ * while the user drags, or just after; a drag makes the camera where it ends the new anchor.
  */
 export class CameraFraming {
   /** The orbit controls on the canvas. */
@@ -20,7 +28,13 @@ export class CameraFraming {
   private readonly onChange: () => void;
   private dragging = false;
   private lastUserMove = Number.NEGATIVE_INFINITY;
-  private gliding: { from: FramingGoal; to: FramingGoal; start: number } | null = null;
+  private gliding: { from: Placement; to: Placement; start: number } | null = null;
+  /** The user's placement and the body's height then; `glidedAway` while a glide left it. */
+  private anchor: Placement & { height: number } = { position: new Vector3(), target: new Vector3(), height: 0 };
+  private glidedAway = false;
+  /** A drag or wheel ended: the camera, once its damping has settled, is the user's anchor. */
+  private userMoved = false;
+  /** The body's height when it was last framed (by the anchor or a glide). */
   private framedHeight = 0;
   private readonly seen = new Box3();
 
@@ -41,6 +55,7 @@ export class CameraFraming {
     this.controls.addEventListener('end', () => {
       this.dragging = false;
       this.lastUserMove = performance.now();
+      this.userMoved = true;
     });
     this.controls.addEventListener('change', () => this.changed());
   }
@@ -55,29 +70,23 @@ export class CameraFraming {
     return this.gliding !== null;
   }
 
-  /** Frames `box` at once, from the front (+Z). */
+  /** Frames `box` at once, from the front (+Z); that placement becomes the anchor. */
   frame(box: Box3): void {
     if (box.isEmpty()) return;
     const goal = framingGoal(box, this.camera.fov, this.camera.aspect);
-    this.gliding = null;
-    this.framedHeight = box.max.y - box.min.y;
     this.seen.copy(box);
-    this.controls.target.copy(goal.target);
-    this.camera.position.copy(goal.target).add(new Vector3(0, 0, goal.distance));
-    this.update();
+    this.place(goal.target.clone().add(new Vector3(0, 0, goal.distance)), goal.target, box.max.y - box.min.y);
   }
 
-  /** Looks from `position` at `target` (the orbit then turns about `target`). */
+  /** Looks from `position` at `target` (the orbit then turns about `target`); that becomes the anchor. */
   lookFrom(position: Vector3, target: Vector3): void {
-    this.gliding = null;
-    this.camera.position.copy(position);
-    this.controls.target.copy(target);
-    this.update();
+    this.place(position, target, this.seen.isEmpty() ? 0 : this.seen.max.y - this.seen.min.y);
   }
 
   /**
    * One drawn frame: given the bodies' world box, starts a glide where a change of the body calls
-   * for one (`needsReframe`), and moves the camera along a glide or the orbit's damping.
+   * for one (away to frame it, or back to the anchor), and moves the camera along a glide or the
+   * orbit's damping.
    * @param box the bodies' bounds, world, or an empty box
    * @param now `performance.now()`
    * @returns whether the camera is still moving (draw another frame)
@@ -85,38 +94,87 @@ export class CameraFraming {
   step(box: Box3, now: number): boolean {
     if (!box.isEmpty() && !box.equals(this.seen)) {
       const handsOff = !this.dragging && now - this.lastUserMove > HANDS_OFF_MS;
-      if (handsOff && this.framedHeight > 0 && needsReframe(this.seen, box, this.framedHeight, this.camera)) {
-        this.gliding = {
-          from: {
-            target: this.controls.target.clone(),
-            distance: this.camera.position.distanceTo(this.controls.target),
-          },
-          to: framingGoal(box, this.camera.fov, this.camera.aspect),
-          start: now,
-        };
-        this.framedHeight = box.max.y - box.min.y;
-      }
       if (this.framedHeight === 0) this.framedHeight = box.max.y - box.min.y;
+      if (this.anchor.height === 0) this.anchor.height = box.max.y - box.min.y;
+      if (handsOff) this.reframe(box, now);
       this.seen.copy(box);
     }
     if (this.gliding) {
       const { from, to, start } = this.gliding;
       const t = ease((now - start) / GLIDE_MS);
-      const direction = this.camera.position.clone().sub(this.controls.target).normalize();
       this.controls.target.lerpVectors(from.target, to.target, t);
-      const distance = from.distance + (to.distance - from.distance) * t;
-      this.camera.position.copy(this.controls.target).addScaledVector(direction, distance);
+      this.camera.position.lerpVectors(from.position, to.position, t);
       if (t >= 1) this.gliding = null;
       this.update();
       return true;
     }
     // The damping's tail: each update moves the camera less, until it stops ('change' stops too).
-    return this.update();
+    const moving = this.update();
+    if (!moving && this.userMoved && !this.dragging) {
+      this.userMoved = false;
+      this.setAnchor(this.seen.isEmpty() ? 0 : this.seen.max.y - this.seen.min.y);
+    }
+    return moving;
+  }
+
+  /** Glides back to the anchor where the body fits its view again, else away where it must. */
+  private reframe(box: Box3, now: number): void {
+    const from = { position: this.camera.position.clone(), target: this.controls.target.clone() };
+    if (this.glidedAway && fitsView(box, this.anchor.height, this.viewFrom(this.anchor))) {
+      this.gliding = {
+        from,
+        to: { position: this.anchor.position.clone(), target: this.anchor.target.clone() },
+        start: now,
+      };
+      this.glidedAway = false;
+      this.framedHeight = this.anchor.height;
+      return;
+    }
+    if (!needsReframe(this.seen, box, this.framedHeight, this.camera)) return;
+    const goal = framingGoal(box, this.camera.fov, this.camera.aspect);
+    const direction = from.position.clone().sub(from.target).normalize();
+    const position = goal.target.clone().addScaledVector(direction, goal.distance);
+    this.gliding = { from, to: { position, target: goal.target }, start: now };
+    this.glidedAway = true;
+    this.framedHeight = box.max.y - box.min.y;
+  }
+
+  /** A camera like the viewer's at `placement`, its matrices current. */
+  private viewFrom(placement: Placement): PerspectiveCamera {
+    const camera = this.camera.clone();
+    camera.position.copy(placement.position);
+    camera.lookAt(placement.target);
+    camera.updateMatrixWorld();
+    return camera;
+  }
+
+  /** Puts the camera at `position` looking at `target`, as the new anchor. */
+  private place(position: Vector3, target: Vector3, height: number): void {
+    this.stopDamping();
+    this.gliding = null;
+    this.camera.position.copy(position);
+    this.controls.target.copy(target);
+    this.update();
+    this.setAnchor(height);
+  }
+
+  private setAnchor(height: number): void {
+    this.anchor = { position: this.camera.position.clone(), target: this.controls.target.clone(), height };
+    this.glidedAway = false;
+    this.framedHeight = height;
   }
 
   /** Frees the controls' listeners. */
   dispose(): void {
     this.controls.dispose();
+  }
+
+  /** Ends the damping's tail of an earlier drag, so that it does not turn a camera just placed. */
+  private stopDamping(): void {
+    // Without damping, one update spends what is left of the drag's motion and zeroes it.
+    this.controls.enableDamping = false;
+    this.controls.update();
+    this.controls.enableDamping = true;
   }
 
   private update(): boolean {

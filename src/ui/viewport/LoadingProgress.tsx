@@ -7,8 +7,8 @@ export interface LoadingProgressProps {
   label: string;
   /** Bytes so far and their total, or `null` before the first report (an indeterminate bar). */
   progress: LoadProgress | null;
-  /** `center` over an empty viewer; `corner` above the status line, while a body is drawn. */
-  placement: 'center' | 'corner';
+  /** `center` over an empty viewer; `inline` in the status line, while a body is drawn. */
+  placement: 'center' | 'inline';
 }
 
 const MB = 1e6;

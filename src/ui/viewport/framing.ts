@@ -70,6 +70,15 @@ export function needsReframe(before: Box3, box: Box3, framedHeight: number, came
 }
 
 /**
+ * Whether a body bounded by `box` fits a view framed for a body `framedHeight` tall: inside the frame,
+ * and its height within {@link RESIZE_FACTOR} of that one (so that going back to that view is right).
+ */
+export function fitsView(box: Box3, framedHeight: number, camera: PerspectiveCamera): boolean {
+  const ratio = (box.max.y - box.min.y) / framedHeight;
+  return ratio < RESIZE_FACTOR && ratio > 1 / RESIZE_FACTOR && !leavesFrame(box, camera);
+}
+
+/**
  * Keeps an orbiting camera above the floor: the target at or above {@link TARGET_MIN_HEIGHT}, and the
  * camera at or above `minHeight`, keeping its distance from the target and its azimuth (it slides up
  * the sphere about the target). Changes `position` and `target` in place.
