@@ -41,13 +41,20 @@ export function framingGoal(box: Box3, fovYDegrees: number, aspect: number): Fra
 }
 
 /**
- * Whether some corner of `box` lies outside `camera`'s view (its matrices must be current), or behind
- * it: the body has left the frame.
+ * Whether `box` reaches outside `camera`'s view (its matrices must be current), or behind it: the body
+ * has left the frame. Tested on the box's two vertical mid-planes (the cross through its centre, x = cx
+ * and z = cz), which a standing body fills, rather than on its corners: `Body.boundingBox` is a
+ * generous box, and its empty front corners would send the camera back for a head still in view.
  */
 export function leavesFrame(box: Box3, camera: PerspectiveCamera): boolean {
+  const c = box.getCenter(new Vector3());
   const p = new Vector3();
   for (let i = 0; i < 8; i++) {
-    p.set(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z);
+    const a = i & 1 ? 'max' : 'min';
+    const y = i & 2 ? box.max.y : box.min.y;
+    // Points 0–3 span x on the plane z = cz, points 4–7 span z on the plane x = cx.
+    if (i < 4) p.set(box[a].x, y, c.z);
+    else p.set(c.x, y, box[a].z);
     p.applyMatrix4(camera.matrixWorldInverse);
     if (p.z >= -camera.near) return true;
     p.applyMatrix4(camera.projectionMatrix);
