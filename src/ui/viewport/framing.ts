@@ -4,6 +4,13 @@ import { type Box3, type PerspectiveCamera, Vector3 } from 'three/webgpu';
 export const FRAME_MARGIN = 1.15;
 /** A body whose box grew or shrank by more than this factor since it was framed is framed again. */
 export const RESIZE_FACTOR = 1.25;
+/**
+ * How far past the view's edge (in normalised device coordinates, the edge at 1) `Body.boundingBox`
+ * may reach before the body counts as out of the frame: the box is generous (the skin's reach at rest
+ * around the joints, grown with the scales), so a box just past the edge still has the whole body in
+ * view.
+ */
+export const EDGE_SLACK = 1.08;
 /** The lowest the camera goes, metres above the floor (y = 0). */
 export const CAMERA_MIN_HEIGHT = 0.05;
 /** The lowest the orbit's target goes: the floor. */
@@ -41,8 +48,8 @@ export function framingGoal(box: Box3, fovYDegrees: number, aspect: number): Fra
 }
 
 /**
- * Whether `box` reaches outside `camera`'s view (its matrices must be current), or behind it: the body
- * has left the frame. Tested on the box's two vertical mid-planes (the cross through its centre, x = cx
+ * Whether `box` reaches outside `camera`'s view by more than {@link EDGE_SLACK} (its matrices must be
+ * current), or behind it: the body has left the frame. Tested on the box's two vertical mid-planes (the cross through its centre, x = cx
  * and z = cz), which a standing body fills, rather than on its corners: `Body.boundingBox` is a
  * generous box, and its empty front corners would send the camera back for a head still in view.
  */
@@ -58,7 +65,7 @@ export function leavesFrame(box: Box3, camera: PerspectiveCamera): boolean {
     p.applyMatrix4(camera.matrixWorldInverse);
     if (p.z >= -camera.near) return true;
     p.applyMatrix4(camera.projectionMatrix);
-    if (Math.abs(p.x) > 1 || Math.abs(p.y) > 1) return true;
+    if (Math.abs(p.x) > EDGE_SLACK || Math.abs(p.y) > EDGE_SLACK) return true;
   }
   return false;
 }
