@@ -55,7 +55,7 @@ try {
   outcome = await page.evaluate(() => window.atlasBench);
   // The app itself, on its own page (bench/viewerSuite.mjs).
   if (outcome.ok && (!wanted || wanted.includes('viewer'))) {
-    outcome.result.suites.push(await benchViewer(context, server.resolvedUrls.local[0]));
+    outcome.result.suites.push(await benchViewer(context, server.resolvedUrls.local[0], profile));
   }
 } finally {
   const browserVersion = context.browser()?.version() ?? 'unknown';
