@@ -100,8 +100,10 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
       setViewerShown(viewer);
       setStatus({ text: 'Downloading the body model…', failed: false });
       setLoading({ label: 'Downloading the body model', progress: null });
+      // Files still arriving after the whole body settled (one failed, the others go on) report nothing.
+      let settled = false;
       const onProgress = (progress: LoadProgress) => {
-        if (cancelled) return;
+        if (cancelled || settled) return;
         const label =
           progress.step === 'core' ? 'Downloading the body model' : 'Loading the surface and expression bases';
         setLoading({ label, progress });
@@ -121,13 +123,16 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
       }
       show(result);
       if (!result.next) {
+        settled = true;
         setLoading(null);
         setShown(result);
         return;
       }
       setWaiting('Loading the surface and expression bases… The sliders appear when they have arrived.');
       try {
-        const whole = await result.next;
+        const whole = await result.next.finally(() => {
+          settled = true;
+        });
         if (cancelled) {
           whole.dispose();
           return;
