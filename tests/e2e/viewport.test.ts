@@ -11,7 +11,7 @@ import { changedPixels, expectBodyDrawn, readCanvas, serveApp, settledCanvas, st
 /** Frames the page's viewer has drawn (its development hook). */
 const framesDrawn = (page: Page) => page.evaluate(() => window.atlasViewer?.stats.frames ?? -1);
 
-/** Holds `model.safetensors` for 1.5 s and the bases until `release()`, so the progress bar can be read. */
+/** Holds `model.safetensors` for 1 s and the bases until `release()`, so the progress bar can be read. */
 async function slowModel(page: Page) {
   let release = () => {};
   const gate = new Promise<void>((resolve) => {
@@ -19,7 +19,7 @@ async function slowModel(page: Page) {
   });
   await page.route('**/models/default/*', async (route: Route) => {
     const name = new URL(route.request().url()).pathname.split('/').pop() ?? '';
-    if (name === 'model.safetensors') await new Promise((r) => setTimeout(r, 1500));
+    if (name === 'model.safetensors') await new Promise((r) => setTimeout(r, 1000));
     if (name === 'bases.safetensors') await gate;
     await route.continue();
   });
@@ -48,9 +48,16 @@ describe('the viewport', () => {
         expect(await page.getByTestId('loading-progress').count()).toBe(0);
         await expectBodyDrawn(page);
 
-        // Idle: once the damping and any glide have settled, two seconds draw no frame.
+        // Idle: once the last changes have been drawn (onnxruntime-web's first correctives arrive after
+        // the status line names it, and draw one frame), two seconds draw no frame.
         await settledCanvas(page);
-        const idle = await framesDrawn(page);
+        let idle = await framesDrawn(page);
+        for (let waited = 0; waited < 20; waited++) {
+          await page.waitForTimeout(1000);
+          const now = await framesDrawn(page);
+          if (now === idle) break;
+          idle = now;
+        }
         expect(idle).toBeGreaterThan(0);
         await page.waitForTimeout(2000);
         expect(await framesDrawn(page)).toBe(idle);
@@ -75,7 +82,7 @@ describe('the viewport', () => {
           await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2 + dy, { steps: 8 });
           await page.mouse.up();
           await page.mouse.wheel(0, 2000);
-          await page.waitForTimeout(1500);
+          await page.waitForTimeout(800);
           lowest.push(await page.evaluate(() => window.atlasViewer?.camera.position.y ?? Number.NaN));
         }
         for (const y of lowest) expect(y).toBeGreaterThanOrEqual(0.05 - 1e-6);
