@@ -121,11 +121,7 @@ export class CameraFraming {
   private reframe(box: Box3, now: number): void {
     const from = { position: this.camera.position.clone(), target: this.controls.target.clone() };
     if (this.glidedAway && fitsView(box, this.anchor.height, this.viewFrom(this.anchor))) {
-      this.gliding = {
-        from,
-        to: { position: this.anchor.position.clone(), target: this.anchor.target.clone() },
-        start: now,
-      };
+      this.glideTo({ position: this.anchor.position.clone(), target: this.anchor.target.clone() }, now);
       this.glidedAway = false;
       this.framedHeight = this.anchor.height;
       return;
@@ -134,9 +130,21 @@ export class CameraFraming {
     const goal = framingGoal(box, this.camera.fov, this.camera.aspect);
     const direction = from.position.clone().sub(from.target).normalize();
     const position = goal.target.clone().addScaledVector(direction, goal.distance);
-    this.gliding = { from, to: { position, target: goal.target }, start: now };
+    this.glideTo({ position, target: goal.target }, now);
     this.glidedAway = true;
     this.framedHeight = box.max.y - box.min.y;
+  }
+
+  /**
+   * Glides to `to`. A glide under way keeps its start and its clock and only changes where it ends,
+   * so that a slider dragged on (a new goal every frame) does not restart it each frame.
+   */
+  private glideTo(to: Placement, now: number): void {
+    const from = this.gliding?.from ?? {
+      position: this.camera.position.clone(),
+      target: this.controls.target.clone(),
+    };
+    this.gliding = { from, to, start: this.gliding?.start ?? now };
   }
 
   /** A camera like the viewer's at `placement`, its matrices current. */
