@@ -1,29 +1,9 @@
+import { type Expected, type ModelCounts, ModelValidator, type TensorValues } from './ModelValidator';
 import type { ModelMeta } from './modelMeta';
-import { ModelFormatError, parseSafetensors, type RawTensor, type TensorDtype, tensorValues } from './safetensors';
 
-/** Counts every tensor shape is checked against (`docs/model-format.md`, "Conventions"). */
-export interface ModelCounts {
-  /** Template vertices. */
-  V: number;
-  /** Quads. */
-  F: number;
-  /** Texture coordinates. */
-  NUV: number;
-  /** Joints. */
-  J: number;
-  /** Skeletal attributes. */
-  A: number;
-  /** Surface components. */
-  S: number;
-  /** Skeleton components. */
-  K: number;
-  /** Expressions. */
-  E: number;
-  /** Vertices the expressions move. */
-  Ve: number;
-  /** Bone-length entries (`attributes.lengthStart[A]`, the length of `attributes.lengthJoints`). */
-  Le: number;
-}
+export type { ModelCounts } from './ModelValidator';
+
+import { ModelFormatError, parseSafetensors, type RawTensor, type TensorDtype } from './safetensors';
 
 /** One keypoint set as a sparse matrix over `[J joints; V posed vertices]`. */
 export interface KeypointSet {
@@ -37,8 +17,6 @@ export interface KeypointSet {
   weights: Float32Array;
 }
 
-/** A tensor's expected element type: one dtype, or `float` for F32 or F16 (widened to F32 at load). */
-type Expected = TensorDtype | 'float';
 type Spec = { dtype: Expected; shape: (c: ModelCounts) => number[] };
 const F32 = 'F32';
 // Format version 2 stores these as F16 (docs/model-format.md, "Precision"); version 1 as F32.
@@ -75,7 +53,7 @@ export class AtlasModel {
   readonly meta: ModelMeta;
   /** Counts the tensors were checked against. */
   readonly counts: ModelCounts;
-  private readonly values = new Map<string, ReturnType<typeof tensorValues>>();
+  private readonly values = new Map<string, TensorValues>();
   private readonly others: Map<string, ArrayBuffer>;
 
   private constructor(meta: ModelMeta, counts: ModelCounts, others: Map<string, ArrayBuffer>) {
@@ -184,15 +162,19 @@ export class AtlasModel {
       Le: raw('attributes.lengthJoints').shape[0] ?? 0,
     };
     const model = new AtlasModel(meta, counts, others);
-    for (const [name, spec] of Object.entries(TENSORS)) model.check(name, raw(name), spec.dtype, spec.shape(counts));
+    const validator = new ModelValidator(meta, counts, model.values);
+    for (const [name, spec] of Object.entries(TENSORS))
+      validator.check(name, raw(name), spec.dtype, spec.shape(counts));
     for (const [set, k] of Object.entries(meta.keypoints)) {
-      const indptr = model.check(`keypoints.${set}.indptr`, raw(`keypoints.${set}.indptr`), 'I32', [k.count + 1]);
+      const indptr = validator.check(`keypoints.${set}.indptr`, raw(`keypoints.${set}.indptr`), 'I32', [k.count + 1]);
       const nnz = indptr[k.count];
-      model.check(`keypoints.${set}.indices`, raw(`keypoints.${set}.indices`), 'I32', [nnz]);
-      model.check(`keypoints.${set}.weights`, raw(`keypoints.${set}.weights`), F32, [nnz]);
+      validator.check(`keypoints.${set}.indices`, raw(`keypoints.${set}.indices`), 'I32', [nnz]);
+      validator.check(`keypoints.${set}.weights`, raw(`keypoints.${set}.weights`), 'F32', [nnz]);
     }
-    model.checkRanges();
-    model.checkLearned(raw);
+    validator.checkRanges();
+    validator.checkLearned(raw);
+    validator.checkValues();
+    validator.checkUnlisted(parsed);
     return model;
   }
 
@@ -209,7 +191,7 @@ export class AtlasModel {
   }
 
   /** A tensor's values, typed by its dtype (F16 widened to F32). */
-  tensor(name: string): ReturnType<typeof tensorValues> {
+  tensor(name: string): TensorValues {
     const v = this.values.get(name);
     if (!v) throw new Error(`AtlasModel: no tensor ${name}`);
     return v;
@@ -242,160 +224,5 @@ export class AtlasModel {
       indices: this.tensor(`keypoints.${name}.indices`) as Int32Array,
       weights: this.f32(`keypoints.${name}.weights`),
     };
-  }
-
-  private check(name: string, t: RawTensor, dtype: Expected, shape: number[]): ReturnType<typeof tensorValues> {
-    const file = this.meta.tensors[name]?.file ?? '?';
-    const ok = dtype === FLOAT ? t.dtype === 'F32' || t.dtype === 'F16' : t.dtype === dtype;
-    if (!ok)
-      throw new ModelFormatError(file, name, `dtype ${t.dtype}, expected ${dtype === FLOAT ? 'F32 or F16' : dtype}`);
-    if (t.shape.join(',') !== shape.join(',')) {
-      throw new ModelFormatError(file, name, `shape [${t.shape}], expected [${shape}] from the counts in model.json`);
-    }
-    const values = tensorValues(file, name, t);
-    if (values instanceof Float32Array) {
-      for (let i = 0; i < values.length; i++) {
-        if (!Number.isFinite(values[i])) throw new ModelFormatError(file, name, `element ${i} is ${values[i]}`);
-      }
-    }
-    this.values.set(name, values);
-    return values;
-  }
-
-  private below(name: string, limit: number, from = 0): void {
-    const v = this.tensor(name);
-    for (let i = 0; i < v.length; i++) {
-      if (v[i] < from || v[i] >= limit) {
-        throw new ModelFormatError(
-          this.meta.tensors[name]?.file ?? '?',
-          name,
-          `element ${i} = ${v[i]} is outside [${from}, ${limit})`,
-        );
-      }
-    }
-  }
-
-  /** A `[G+1]` start table: 0 first, non-decreasing, `total` last. */
-  private monotone(name: string, total: number): void {
-    const v = this.tensor(name);
-    for (let i = 0; i + 1 < v.length; i++) {
-      if (v[0] !== 0 || v[i + 1] < v[i] || v[v.length - 1] !== total) {
-        const file = this.meta.tensors[name]?.file ?? '?';
-        throw new ModelFormatError(file, name, `must rise from 0 to ${total} (entry ${i + 1} = ${v[i + 1]})`);
-      }
-    }
-  }
-
-  /** Shapes, dtypes, finite values and index ranges of the learned parts present in `model.json`. */
-  private checkLearned(raw: (name: string) => RawTensor): void {
-    const { V, J } = this.counts;
-    const { poseCorrectives: pc, jointLimits: jl, handPoseSpace: hp } = this.meta.learned;
-    if (pc) {
-      const { groups: G, hiddenWidth: H, outputWidth: C, neighbourEntries: N, vertexEntries: E } = pc;
-      const specs: [string, Expected, number[]][] = [
-        ['groupJointStart', 'U32', [G + 1]],
-        ['groupJoints', 'U32', [N]],
-        ['w1', F32, [H * 6 * N]],
-        ['b1', F32, [G, H]],
-        ['w2', F32, [G, C, H]],
-        ['b2', F32, [G, C]],
-        ['groupVertexStart', 'U32', [G + 1]],
-        ['groupVertices', 'U32', [E]],
-        ['P', FLOAT, [E, 3, C]],
-      ];
-      for (const [n, dtype, shape] of specs)
-        this.check(`poseCorrectives.${n}`, raw(`poseCorrectives.${n}`), dtype, shape);
-      this.below('poseCorrectives.groupJoints', J);
-      this.below('poseCorrectives.groupVertices', V);
-      this.monotone('poseCorrectives.groupJointStart', N);
-      this.monotone('poseCorrectives.groupVertexStart', E);
-      const start = this.tensor('poseCorrectives.groupJointStart');
-      const gj = this.tensor('poseCorrectives.groupJoints');
-      pc.joints.forEach((j, g) => {
-        if (start[g + 1] === start[g] || gj[start[g]] !== j) {
-          const file = this.meta.tensors['poseCorrectives.groupJoints']?.file ?? '?';
-          throw new ModelFormatError(file, 'poseCorrectives.groupJoints', `group ${g} must start with joint ${j}`);
-        }
-      });
-    }
-    if (jl) {
-      const lower = this.check(jl.lower, raw(jl.lower), F32, [J, 3]);
-      const upper = this.check(jl.upper, raw(jl.upper), F32, [J, 3]);
-      for (let i = 0; i < lower.length; i++) {
-        if (!(lower[i] <= upper[i])) {
-          const file = this.meta.tensors[jl.lower]?.file ?? '?';
-          throw new ModelFormatError(file, jl.lower, `element ${i} = ${lower[i]} is above the upper limit ${upper[i]}`);
-        }
-      }
-    }
-    if (hp) {
-      const n = 6 * hp.joints.length;
-      this.check('handPose.mean', raw('handPose.mean'), F32, [n]);
-      this.check('handPose.components', raw('handPose.components'), F32, [hp.components, n]);
-      this.check('handPose.std', raw('handPose.std'), F32, [hp.components]);
-    }
-  }
-
-  /** The length entries' CSR: rising from 0 to Le, none for a scale, some for a length, joints in 1..J. */
-  private checkLengthEntries(): void {
-    const { A, J, Le } = this.counts;
-    this.monotone('attributes.lengthStart', Le);
-    const start = this.tensor('attributes.lengthStart');
-    if (A === 0 && (start[0] !== 0 || Le !== 0)) {
-      throw new ModelFormatError('model.safetensors', 'attributes.lengthStart', 'must be [0] without attributes');
-    }
-    // The root's offset is in world space, not a parent's frame: no entry moves it.
-    this.below('attributes.lengthJoints', J, 1);
-    this.meta.skeletalAttributes.forEach((a, i) => {
-      const entries = start[i + 1] - start[i];
-      if ((a.kind === 'scale') !== (entries === 0)) {
-        const what = a.kind === 'scale' ? `a scale with ${entries} length entries` : 'a bone length without entries';
-        throw new ModelFormatError(
-          'model.safetensors',
-          'attributes.lengthStart',
-          `attribute ${i} (${a.name}) is ${what}`,
-        );
-      }
-    });
-  }
-
-  private checkRanges(): void {
-    const { V, J, NUV } = this.counts;
-    const below = (name: string, limit: number) => this.below(name, limit);
-    below('mesh.faces', V);
-    below('mesh.faceUvs', NUV);
-    below('mesh.mirror', V);
-    below('skin.indices', J);
-    below('attributes.joint', J);
-    below('expression.vertexIndices', V);
-    const parents = this.tensor('skeleton.parents');
-    this.meta.joints.forEach((j, i) => {
-      if (parents[i] !== j.parent) {
-        throw new ModelFormatError(
-          'model.safetensors',
-          'skeleton.parents',
-          `joint ${i} has parent ${parents[i]}, model.json says ${j.parent}`,
-        );
-      }
-    });
-    const attrJoint = this.tensor('attributes.joint');
-    this.meta.skeletalAttributes.forEach((a, i) => {
-      if (attrJoint[i] !== a.joint)
-        throw new ModelFormatError('model.safetensors', 'attributes.joint', `attribute ${i} disagrees with model.json`);
-    });
-    this.checkLengthEntries();
-    for (const set of Object.keys(this.meta.keypoints)) {
-      below(`keypoints.${set}.indices`, J + V);
-      const indptr = this.tensor(`keypoints.${set}.indptr`);
-      for (let r = 0; r + 1 < indptr.length; r++) {
-        if (indptr[r + 1] < indptr[r] || indptr[0] !== 0) {
-          throw new ModelFormatError(
-            'model.safetensors',
-            `keypoints.${set}.indptr`,
-            `row ${r} is not monotonic from 0`,
-          );
-        }
-      }
-    }
   }
 }

@@ -15,7 +15,7 @@ export interface BodyParams {
   expression?: ArrayLike<number>;
 }
 
-/** A parameter that was rejected: unknown name, wrong length or not a finite number. */
+/** A parameter that was rejected: unknown name or key, wrong length, not a finite number, or beyond its hard limits. */
 export class ParameterError extends Error {
   /** The parameter's group and name, e.g. `attribute "upperArm.L.length"`. */
   readonly parameter: string;
@@ -71,6 +71,26 @@ function indexer(group: string, names: readonly string[]): (key: string | number
   };
 }
 
+/**
+ * Hard limits per group, beyond which a value is refused rather than clamped: no body is there (the
+ * priors are unit Gaussians, the rig clamps ℓ to the attribute ranges and θ to the joint limits), so
+ * a value past them is a bug or garbage in the caller. Sliders span less (docs/body.md, "Parameters").
+ */
+export const PARAMETER_LIMITS = {
+  /** |β^s| ≤ 10 standard deviations. */
+  surface: 10,
+  /** |β^k| ≤ 10 standard deviations. */
+  skeleton: 10,
+  /** δℓ within its attribute's [min − w, max + w], w = max − min: past that ℓ is clamped whatever β^k. */
+  attributeSpans: 1,
+  /** β^f in [0, 1], as ARKit defines its blend shapes. */
+  expression: [0, 1] as const,
+  /** |θ| ≤ 2π per angle, radians. */
+  rotation: 2 * Math.PI,
+  /** |τ| ≤ 1000 m per axis. */
+  translation: 1000,
+} as const;
+
 function finite(what: string, value: number): number {
   if (typeof value !== 'number' || !Number.isFinite(value)) {
     throw new ParameterError(what, `${String(value)} is not a finite number`);
@@ -78,11 +98,38 @@ function finite(what: string, value: number): number {
   return value;
 }
 
+function within(what: string, value: number, lower: number, upper: number): number {
+  if (!(finite(what, value) >= lower && value <= upper)) {
+    throw new ParameterError(what, `${value} is outside its hard limits [${lower}, ${upper}]`);
+  }
+  return value;
+}
+
+function knownKeys(what: string, value: object, keys: readonly string[]): void {
+  for (const key of Object.keys(value)) {
+    if (!keys.includes(key)) {
+      throw new ParameterError(`${what}${JSON.stringify(key)}`, `unknown key (expected ${keys.join(', ')})`);
+    }
+  }
+}
+
+/** What {@link BodyParameters} checks a value as. */
+type Group = 'surface' | 'skeleton' | 'attribute' | 'expression' | 'rotation' | 'translation';
+
+const REVISION: Record<Group, keyof ParameterRevisions> = {
+  surface: 'surface',
+  skeleton: 'skeleton',
+  attribute: 'skeleton',
+  expression: 'expression',
+  rotation: 'pose',
+  translation: 'translation',
+};
+
 /**
  * One body's parameters by name, grouped the MHR way (surface, skeleton, pose, expression), with
  * revision counters so that evaluators redo only the stages a change reaches. Every setter checks its
  * input and throws {@link ParameterError} before changing anything: a NaN slider never reaches the
- * body. Skeletal attributes outside their `[min, max]` are clamped by the rig (docs/kinematics.md).
+ * body, nor a value past {@link PARAMETER_LIMITS}. Skeletal attributes outside their `[min, max]` are clamped by the rig (docs/kinematics.md).
  */
 export class BodyParameters {
   /** Names of every parameter, per group. */
@@ -102,6 +149,8 @@ export class BodyParameters {
   /** Bumped by every change, per stage. */
   readonly revisions: ParameterRevisions = { surface: 0, expression: 0, skeleton: 0, pose: 0, translation: 0 };
   private readonly index: Record<keyof ParameterNames, (key: string | number) => number>;
+  /** `[A,2]` per attribute the hard limits of δℓ (`PARAMETER_LIMITS.attributeSpans`). */
+  private readonly attributeLimits: Float64Array;
 
   /** Zero parameters (the template) for the model that `meta` describes. */
   constructor(meta: ModelMeta) {
@@ -118,6 +167,12 @@ export class BodyParameters {
     this.attributeOffsets = new Float32Array(meta.skeletalAttributes.length);
     this.expression = new Float32Array(meta.expressions.length);
     this.rotations = new Float32Array(meta.joints.length * 3);
+    this.attributeLimits = new Float64Array(meta.skeletalAttributes.length * 2);
+    meta.skeletalAttributes.forEach((a, i) => {
+      const w = (a.max - a.min) * PARAMETER_LIMITS.attributeSpans;
+      this.attributeLimits[i * 2] = a.min - w;
+      this.attributeLimits[i * 2 + 1] = a.max + w;
+    });
     this.index = {
       surface: indexer('surface component', this.names.surface),
       skeleton: indexer('skeleton component', this.names.skeleton),
@@ -127,80 +182,112 @@ export class BodyParameters {
     };
   }
 
-  /** Sets surface component `key` (index or `surface.N`) of β^s. */
+  /** Sets surface component `key` (index or `surface.N`) of β^s, within `PARAMETER_LIMITS.surface`. */
   setSurface(key: string | number, value: number): void {
     const i = this.index.surface(key);
-    this.surface[i] = finite(`surface component ${this.names.surface[i]}`, value);
+    this.surface[i] = this.checkValue('surface', i, value);
     this.revisions.surface++;
   }
 
-  /** Sets skeleton PCA component `key` (index or `skeleton.N`) of β^k. */
+  /** Sets skeleton PCA component `key` (index or `skeleton.N`) of β^k, within `PARAMETER_LIMITS.skeleton`. */
   setSkeleton(key: string | number, value: number): void {
     const i = this.index.skeleton(key);
-    this.skeleton[i] = finite(`skeleton component ${this.names.skeleton[i]}`, value);
+    this.skeleton[i] = this.checkValue('skeleton', i, value);
     this.revisions.skeleton++;
   }
 
-  /** Sets the offset δℓ of the skeletal attribute `key` (name or index): log2 scale or metres. */
+  /**
+   * Sets the offset δℓ of the skeletal attribute `key` (name or index): log2 scale or metres, within
+   * `PARAMETER_LIMITS.attributeSpans`.
+   */
   setAttributeOffset(key: string | number, value: number): void {
     const i = this.index.attribute(key);
-    this.attributeOffsets[i] = finite(`attribute ${this.names.attribute[i]}`, value);
+    this.attributeOffsets[i] = this.checkValue('attribute', i, value);
     this.revisions.skeleton++;
   }
 
-  /** Sets expression `key` (ARKit name or index) of β^f. */
+  /** Sets expression `key` (ARKit name or index) of β^f, within `PARAMETER_LIMITS.expression`. */
   setExpression(key: string | number, value: number): void {
     const i = this.index.expression(key);
-    this.expression[i] = finite(`expression ${this.names.expression[i]}`, value);
+    this.expression[i] = this.checkValue('expression', i, value);
     this.revisions.expression++;
   }
 
-  /** Sets joint `key`'s (name or index) XYZ Euler angles `[3]`, radians. */
+  /** Sets joint `key`'s (name or index) XYZ Euler angles `[3]`, radians, within `PARAMETER_LIMITS.rotation`. */
   setJointRotation(key: string | number, euler: ArrayLike<number>): void {
     const j = this.index.joint(key);
-    const what = `rotation of joint ${this.names.joint[j]}`;
-    if (euler.length !== 3) throw new ParameterError(what, `needs 3 angles, got ${euler.length}`);
-    const v = [finite(what, euler[0]), finite(what, euler[1]), finite(what, euler[2])];
+    if (euler?.length !== 3) {
+      throw new ParameterError(`rotation of joint ${this.names.joint[j]}`, `needs 3 angles, got ${euler?.length}`);
+    }
+    const v = [0, 1, 2].map((k) => this.checkValue('rotation', j * 3 + k, euler[k]));
     this.rotations.set(v, j * 3);
     this.revisions.pose++;
   }
 
-  /** Sets the root translation τ `[3]`, metres. */
+  /** Sets the root translation τ `[3]`, metres, within `PARAMETER_LIMITS.translation`. */
   setTranslation(t: ArrayLike<number>): void {
-    if (t.length !== 3) throw new ParameterError('translation', `needs 3 components, got ${t.length}`);
-    this.translation.set([finite('translation', t[0]), finite('translation', t[1]), finite('translation', t[2])]);
+    if (t?.length !== 3) throw new ParameterError('translation', `needs 3 components, got ${t?.length}`);
+    const v = [0, 1, 2].map((k) => this.checkValue('translation', k, t[k]));
+    this.translation.set(v);
     this.revisions.translation++;
   }
 
   /**
    * Sets whole groups at once; arrays may be shorter than the model's sizes (the rest become zero) and
-   * omitted groups keep their values. Checks every group before changing any.
+   * omitted groups keep their values. Checks every group, every value against its hard limits and
+   * every key (an unknown one, a typo, is refused) before changing any.
    */
   setParams(p: BodyParams): void {
-    const checked: [Float32Array, ArrayLike<number>, string, keyof ParameterRevisions][] = [];
-    const take = (
-      target: Float32Array,
-      values: ArrayLike<number> | undefined,
-      what: string,
-      rev: keyof ParameterRevisions,
-    ) => {
-      if (!values) return;
+    if (p === null || typeof p !== 'object') throw new ParameterError('parameters', 'must be an object');
+    knownKeys('', p, ['surface', 'skeleton', 'pose', 'expression']);
+    if (p.skeleton) knownKeys('skeleton.', p.skeleton, ['coefficients', 'attributeOffsets']);
+    if (p.pose) knownKeys('pose.', p.pose, ['rotations', 'translation']);
+    const checked: [Float32Array, ArrayLike<number>, keyof ParameterRevisions][] = [];
+    const take = (target: Float32Array, values: ArrayLike<number> | undefined, group: Group, what: string) => {
+      if (values === undefined) return;
+      if (values === null || typeof values !== 'object' || typeof values.length !== 'number') {
+        throw new ParameterError(what, 'must be an array of numbers');
+      }
       if (values.length > target.length) {
         throw new ParameterError(what, `${values.length} values, the model has ${target.length}`);
       }
-      for (let i = 0; i < values.length; i++) finite(`${what}[${i}]`, values[i]);
-      checked.push([target, values, what, rev]);
+      for (let i = 0; i < values.length; i++) this.checkValue(group, i, values[i], `${what}[${i}]`);
+      checked.push([target, values, REVISION[group]]);
     };
-    take(this.surface, p.surface, 'surface coefficients', 'surface');
-    take(this.skeleton, p.skeleton?.coefficients, 'skeleton coefficients', 'skeleton');
-    take(this.attributeOffsets, p.skeleton?.attributeOffsets, 'attribute offsets', 'skeleton');
-    take(this.rotations, p.pose?.rotations, 'rotations', 'pose');
+    take(this.surface, p.surface, 'surface', 'surface coefficients');
+    take(this.skeleton, p.skeleton?.coefficients, 'skeleton', 'skeleton coefficients');
+    take(this.attributeOffsets, p.skeleton?.attributeOffsets, 'attribute', 'attribute offsets');
+    take(this.rotations, p.pose?.rotations, 'rotation', 'rotations');
     take(this.translation, p.pose?.translation, 'translation', 'translation');
-    take(this.expression, p.expression, 'expression coefficients', 'expression');
-    for (const [target, values, , rev] of checked) {
+    take(this.expression, p.expression, 'expression', 'expression coefficients');
+    for (const [target, values, rev] of checked) {
       target.fill(0);
       target.set(values);
       this.revisions[rev]++;
+    }
+  }
+
+  /** Value `i` of `group` if it is finite and inside its hard limits; a {@link ParameterError} naming it if not. */
+  private checkValue(group: Group, i: number, value: number, label?: string): number {
+    const L = PARAMETER_LIMITS;
+    const n = this.names;
+    switch (group) {
+      case 'surface':
+        return within(label ?? `surface component ${n.surface[i]}`, value, -L.surface, L.surface);
+      case 'skeleton':
+        return within(label ?? `skeleton component ${n.skeleton[i]}`, value, -L.skeleton, L.skeleton);
+      case 'attribute': {
+        const [lower, upper] = [this.attributeLimits[i * 2], this.attributeLimits[i * 2 + 1]];
+        return within(label ?? `attribute ${n.attribute[i]}`, value, lower, upper);
+      }
+      case 'expression':
+        return within(label ?? `expression ${n.expression[i]}`, value, L.expression[0], L.expression[1]);
+      case 'rotation': {
+        const what = label ?? `rotation of joint ${n.joint[Math.floor(i / 3)]}`;
+        return within(what, value, -L.rotation, L.rotation);
+      }
+      case 'translation':
+        return within(label ?? `translation[${i}]`, value, -L.translation, L.translation);
     }
   }
 

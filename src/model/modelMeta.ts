@@ -1,4 +1,14 @@
+import { arr, int, type Json, listedFile, num, obj, str, unique } from './jsonFields';
+import { type LearnedMeta, parseLearned } from './learnedMeta';
 import { ModelFormatError } from './safetensors';
+
+export type {
+  HandPoseSpaceMeta,
+  JointLimitsMeta,
+  LearnedMeta,
+  PoseCorrectivesMeta,
+  PosePriorMeta,
+} from './learnedMeta';
 
 /** A joint of `model.json`. */
 export interface JointMeta {
@@ -40,68 +50,6 @@ export interface MeshPart {
   faceStart: number;
   /** Face count. */
   faceCount: number;
-}
-
-/** `learned.poseCorrectives`: sizes of the sparse non-linear correctives (paper §3.3). */
-export interface PoseCorrectivesMeta {
-  /** Hidden layer activation. */
-  activation: 'relu' | 'tanh';
-  /** G groups, one per joint with correctives. */
-  groups: number;
-  /** H hidden units per group. */
-  hiddenWidth: number;
-  /** C outputs per group (columns of P). */
-  outputWidth: number;
-  /** Σ n_g neighbour-joint entries (length of `poseCorrectives.groupJoints`). */
-  neighbourEntries: number;
-  /** Σ V_g vertex entries (rows of `poseCorrectives.P`). */
-  vertexEntries: number;
-  /** `[G]` the joint of each group (its first neighbour). */
-  joints: number[];
-  /** File of the MLP stage as ONNX (`poseFeatures` [N,J,6] → `h` [N,G,C]). */
-  mlp: string;
-}
-
-/** `learned.posePrior`: the VAE over body pose features (paper §3.4). */
-export interface PosePriorMeta {
-  /** Latent size (32). */
-  latent: number;
-  /** `[B]` the joints whose features R_6d(θ) − R_6d(0) it covers, in input order. */
-  joints: number[];
-  /** ONNX file: `features` [N,6B] → `mean`, `logVariance` [N,latent]. */
-  encoder: string;
-  /** ONNX file: `latent` [N,latent] → `features` [N,6B], `rotations` [N,B,3,3]. */
-  decoder: string;
-}
-
-/** `learned.handPoseSpace`: PCA over one hand's pose features (the other hand mirrored). */
-export interface HandPoseSpaceMeta {
-  /** `[n]` the left hand's joints, in feature order. */
-  joints: number[];
-  /** `[n]` the right hand's twins of `joints`. */
-  mirrorJoints: number[];
-  /** K components (rows of `handPose.components`). */
-  components: number;
-}
-
-/** `learned.jointLimits`: names of the `[J,3]` lower and upper limit tensors (radians, XYZ Euler). */
-export interface JointLimitsMeta {
-  /** Tensor name of the lower limits. */
-  lower: string;
-  /** Tensor name of the upper limits. */
-  upper: string;
-}
-
-/** The learned parts; each `null` where the model has none. */
-export interface LearnedMeta {
-  /** Sparse non-linear pose correctives. */
-  poseCorrectives: PoseCorrectivesMeta | null;
-  /** VAE pose prior. */
-  posePrior: PosePriorMeta | null;
-  /** Hand pose PCA. */
-  handPoseSpace: HandPoseSpaceMeta | null;
-  /** Per-DoF joint limits. */
-  jointLimits: JointLimitsMeta | null;
 }
 
 /** The parsed, checked `model.json` (`docs/model-format.md`). */
@@ -155,112 +103,33 @@ export interface ModelMeta {
  */
 export const SUPPORTED_VERSIONS = [2];
 
-type Json = Record<string, unknown>;
+const DTYPES = new Set(['F32', 'F16', 'I32', 'U32', 'I16', 'U16', 'U8', 'I8']);
 
-function obj(file: string, field: string, v: unknown): Json {
-  if (v === null || typeof v !== 'object' || Array.isArray(v))
-    throw new ModelFormatError(file, field, 'must be an object');
-  return v as Json;
-}
-
-function int(file: string, field: string, v: unknown, min = 0): number {
-  if (typeof v !== 'number' || !Number.isInteger(v) || v < min) {
-    throw new ModelFormatError(file, field, `must be an integer ≥ ${min}, got ${JSON.stringify(v)}`);
-  }
-  return v;
-}
-
-function num(file: string, field: string, v: unknown): number {
-  if (typeof v !== 'number' || !Number.isFinite(v))
-    throw new ModelFormatError(file, field, `must be a finite number, got ${JSON.stringify(v)}`);
-  return v;
-}
-
-function str(file: string, field: string, v: unknown): string {
-  if (typeof v !== 'string') throw new ModelFormatError(file, field, `must be a string, got ${JSON.stringify(v)}`);
-  return v;
-}
-
-function arr(file: string, field: string, v: unknown): unknown[] {
-  if (!Array.isArray(v)) throw new ModelFormatError(file, field, 'must be an array');
-  return v;
-}
-
-function joints(file: string, field: string, v: unknown, J: number): number[] {
-  return arr(file, field, v).map((j, i) => {
-    const k = int(file, `${field}[${i}]`, j);
-    if (k >= J) throw new ModelFormatError(file, `${field}[${i}]`, `${k} is not a joint`);
-    return k;
+/** `tensors.<name>`: a listed file, a known dtype and a shape of non-negative integers. */
+function parseTensorEntry(file: string, name: string, t: unknown, files: Json): void {
+  const f = `tensors.${name}`;
+  const o = obj(file, f, t);
+  listedFile(file, `${f}.file`, o.file, files);
+  if (typeof o.dtype !== 'string' || !DTYPES.has(o.dtype))
+    throw new ModelFormatError(file, `${f}.dtype`, `unknown dtype ${JSON.stringify(o.dtype)}`);
+  arr(file, `${f}.shape`, o.shape).forEach((d, i) => {
+    int(file, `${f}.shape[${i}]`, d);
   });
 }
 
-function listedFile(file: string, field: string, v: unknown, files: Json): string {
-  const name = str(file, field, v);
-  if (!(name in files)) throw new ModelFormatError(file, field, `${name} is not listed in files`);
-  return name;
-}
-
-/**
- * Checks the `learned` section: sizes, joint indices, referenced files (tensor shapes are checked
- * against these by {@link AtlasModel}). Unknown keys are ignored; a missing or `null` part is absent.
- */
-function parseLearned(file: string, raw: unknown, J: number, files: Json): LearnedMeta {
-  const l = raw === undefined || raw === null ? {} : obj(file, 'learned', raw);
-  const part = (key: string) => (l[key] === undefined || l[key] === null ? null : obj(file, `learned.${key}`, l[key]));
-  const pc = part('poseCorrectives');
-  const pp = part('posePrior');
-  const hp = part('handPoseSpace');
-  const jl = part('jointLimits');
-  let poseCorrectives: PoseCorrectivesMeta | null = null;
-  if (pc) {
-    const f = 'learned.poseCorrectives';
-    if (pc.activation !== 'relu' && pc.activation !== 'tanh')
-      throw new ModelFormatError(
-        file,
-        `${f}.activation`,
-        `must be "relu" or "tanh", got ${JSON.stringify(pc.activation)}`,
-      );
-    const groups = int(file, `${f}.groups`, pc.groups, 1);
-    const groupJoints = joints(file, `${f}.joints`, pc.joints, J);
-    if (groupJoints.length !== groups)
-      throw new ModelFormatError(file, `${f}.joints`, `${groupJoints.length} entries for ${groups} groups`);
-    poseCorrectives = {
-      activation: pc.activation,
-      groups,
-      hiddenWidth: int(file, `${f}.hiddenWidth`, pc.hiddenWidth, 1),
-      outputWidth: int(file, `${f}.outputWidth`, pc.outputWidth, 1),
-      neighbourEntries: int(file, `${f}.neighbourEntries`, pc.neighbourEntries, groups),
-      vertexEntries: int(file, `${f}.vertexEntries`, pc.vertexEntries),
-      joints: groupJoints,
-      mlp: listedFile(file, `${f}.mlp`, pc.mlp, files),
-    };
-  }
-  let posePrior: PosePriorMeta | null = null;
-  if (pp) {
-    const f = 'learned.posePrior';
-    posePrior = {
-      latent: int(file, `${f}.latent`, pp.latent, 1),
-      joints: joints(file, `${f}.joints`, pp.joints, J),
-      encoder: listedFile(file, `${f}.encoder`, pp.encoder, files),
-      decoder: listedFile(file, `${f}.decoder`, pp.decoder, files),
-    };
-  }
-  let handPoseSpace: HandPoseSpaceMeta | null = null;
-  if (hp) {
-    const f = 'learned.handPoseSpace';
-    const left = joints(file, `${f}.joints`, hp.joints, J);
-    const right = joints(file, `${f}.mirrorJoints`, hp.mirrorJoints, J);
-    if (right.length !== left.length)
-      throw new ModelFormatError(file, `${f}.mirrorJoints`, `${right.length} entries, joints has ${left.length}`);
-    handPoseSpace = { joints: left, mirrorJoints: right, components: int(file, `${f}.components`, hp.components, 1) };
-  }
-  const jointLimits = jl
-    ? {
-        lower: str(file, 'learned.jointLimits.lower', jl.lower),
-        upper: str(file, 'learned.jointLimits.upper', jl.upper),
-      }
-    : null;
-  return { poseCorrectives, posePrior, handPoseSpace, jointLimits };
+/** `lods[i]`: a named level with its counts. */
+function parseLod(file: string, i: number, raw: unknown): ModelMeta['lods'][number] {
+  const f = `lods[${i}]`;
+  const o = obj(file, f, raw);
+  if (typeof o.stored !== 'boolean') throw new ModelFormatError(file, `${f}.stored`, 'must be true or false');
+  return {
+    name: str(file, `${f}.name`, o.name),
+    subdivisions: int(file, `${f}.subdivisions`, o.subdivisions),
+    vertices: int(file, `${f}.vertices`, o.vertices, 1),
+    faces: int(file, `${f}.faces`, o.faces, 1),
+    bodyVertices: int(file, `${f}.bodyVertices`, o.bodyVertices, 1),
+    stored: o.stored,
+  };
 }
 
 /**
@@ -314,7 +183,18 @@ export function parseModelMeta(file: string, raw: unknown): ModelMeta {
   if (J < 1 || J > 256) throw new ModelFormatError(file, 'joints', `${J} joints; 1..256 are supported`);
   joints.forEach((j, i) => {
     if (j.mirror >= J) throw new ModelFormatError(file, `joints[${i}].mirror`, `${j.mirror} is not a joint`);
+    if (joints[j.mirror].mirror !== i)
+      throw new ModelFormatError(
+        file,
+        `joints[${i}].mirror`,
+        `${j.mirror}'s twin is ${joints[j.mirror].mirror}, not ${i}`,
+      );
   });
+  unique(
+    file,
+    'joints',
+    joints.map((j) => j.name),
+  );
   const skeletalAttributes = arr(file, 'skeletalAttributes', m.skeletalAttributes).map((a, i) => {
     const f = `skeletalAttributes[${i}]`;
     const o = obj(file, f, a);
@@ -335,28 +215,41 @@ export function parseModelMeta(file: string, raw: unknown): ModelMeta {
     return attr;
   });
   skeletalAttributes.forEach((a, i) => {
-    if (a.mirror >= skeletalAttributes.length)
-      throw new ModelFormatError(file, `skeletalAttributes[${i}].mirror`, 'is not an attribute');
+    const f = `skeletalAttributes[${i}].mirror`;
+    if (a.mirror >= skeletalAttributes.length) throw new ModelFormatError(file, f, 'is not an attribute');
+    const twin = skeletalAttributes[a.mirror];
+    if (twin.mirror !== i || twin.kind !== a.kind)
+      throw new ModelFormatError(file, f, `${a.mirror} (${twin.name}) is not this attribute's twin`);
   });
+  unique(
+    file,
+    'skeletalAttributes',
+    skeletalAttributes.map((a) => a.name),
+  );
   if (m.maxInfluences !== 8)
     throw new ModelFormatError(file, 'maxInfluences', `${String(m.maxInfluences)}; this loader reads 8`);
   const tensors = obj(file, 'tensors', m.tensors);
   const files = obj(file, 'files', m.files);
-  for (const [name, t] of Object.entries(tensors)) {
-    const o = obj(file, `tensors.${name}`, t);
-    str(file, `tensors.${name}.file`, o.file);
-    if (!(String(o.file) in files))
-      throw new ModelFormatError(file, `tensors.${name}.file`, `${String(o.file)} is not listed in files`);
-  }
+  for (const [name, t] of Object.entries(tensors)) parseTensorEntry(file, name, t, files);
   for (const [name, f] of Object.entries(files)) {
-    int(file, `files.${name}.bytes`, obj(file, `files.${name}`, f).bytes, 8);
+    const o = obj(file, `files.${name}`, f);
+    int(file, `files.${name}.bytes`, o.bytes, 8);
+    if (typeof o.sha256 !== 'string' || !/^[0-9a-f]{64}$/.test(o.sha256))
+      throw new ModelFormatError(
+        file,
+        `files.${name}.sha256`,
+        `must be 64 hex digits, got ${JSON.stringify(o.sha256)}`,
+      );
     if (name.includes('/') || name.includes('..'))
       throw new ModelFormatError(file, `files.${name}`, 'must be a plain file name');
   }
   const keypoints = obj(file, 'keypoints', m.keypoints);
   for (const [set, k] of Object.entries(keypoints)) {
     const o = obj(file, `keypoints.${set}`, k);
-    const names = arr(file, `keypoints.${set}.names`, o.names);
+    const names = arr(file, `keypoints.${set}.names`, o.names).map((n, i) =>
+      str(file, `keypoints.${set}.names[${i}]`, n),
+    );
+    unique(file, `keypoints.${set}.names`, names);
     if (names.length !== int(file, `keypoints.${set}.count`, o.count)) {
       throw new ModelFormatError(file, `keypoints.${set}.count`, `${String(o.count)} but ${names.length} names`);
     }
@@ -382,9 +275,13 @@ export function parseModelMeta(file: string, raw: unknown): ModelMeta {
     skeletalAttributes,
     shapeComponents: int(file, 'shapeComponents', m.shapeComponents),
     skeletonComponents: int(file, 'skeletonComponents', m.skeletonComponents),
-    expressions: arr(file, 'expressions', m.expressions).map((e, i) => str(file, `expressions[${i}]`, e)),
+    expressions: unique(
+      file,
+      'expressions',
+      arr(file, 'expressions', m.expressions).map((e, i) => str(file, `expressions[${i}]`, e)),
+    ),
     maxInfluences: int(file, 'maxInfluences', m.maxInfluences, 1),
-    lods: arr(file, 'lods', m.lods) as ModelMeta['lods'],
+    lods: arr(file, 'lods', m.lods).map((l, i) => parseLod(file, i, l)),
     keypoints: keypoints as ModelMeta['keypoints'],
     faceMeshIndices,
     learned: parseLearned(file, m.learned, J, files),

@@ -59,8 +59,15 @@ export function parseSafetensors(file: string, buffer: ArrayBuffer): Map<string,
   const dataStart = 8 + headerLength;
   const dataLength = buffer.byteLength - dataStart;
   const tensors = new Map<string, RawTensor>();
+  const ranges: [number, number, string][] = [];
   for (const [name, entry] of Object.entries(header)) {
-    if (name === '__metadata__') continue;
+    if (name === '__metadata__') {
+      checkMetadata(file, entry);
+      continue;
+    }
+    if (entry === null || typeof entry !== 'object' || Array.isArray(entry)) {
+      throw new ModelFormatError(file, name, `header entry is ${JSON.stringify(entry)}, not an object`);
+    }
     const e = entry as { dtype?: unknown; shape?: unknown; data_offsets?: unknown };
     if (typeof e.dtype !== 'string' || !(e.dtype in DTYPE_BYTES)) {
       throw new ModelFormatError(file, name, `unsupported dtype ${JSON.stringify(e.dtype)}`);
@@ -70,6 +77,10 @@ export function parseSafetensors(file: string, buffer: ArrayBuffer): Map<string,
       throw new ModelFormatError(file, name, `bad shape ${JSON.stringify(e.shape)}`);
     }
     const shape = e.shape as number[];
+    // A product past 2^53 would lose integers and could match a short byte range by accident.
+    if (shape.reduce((a, b) => a * b, 1) > buffer.byteLength) {
+      throw new ModelFormatError(file, name, `shape [${shape}] has more elements than the file has bytes`);
+    }
     const offsets = e.data_offsets;
     if (!Array.isArray(offsets) || offsets.length !== 2 || !offsets.every((o) => Number.isInteger(o) && o >= 0)) {
       throw new ModelFormatError(file, name, `bad data_offsets ${JSON.stringify(offsets)}`);
@@ -87,8 +98,42 @@ export function parseSafetensors(file: string, buffer: ArrayBuffer): Map<string,
       throw new ModelFormatError(file, name, `data ends at byte ${end} beyond the file's ${dataLength} (truncated?)`);
     }
     tensors.set(name, { dtype, shape, bytes: new Uint8Array(buffer, dataStart + begin, want) });
+    ranges.push([begin, end, name]);
   }
+  checkCoverage(file, ranges, dataLength);
   return tensors;
+}
+
+/** `__metadata__`: a flat object of strings (the safetensors format's rule). */
+function checkMetadata(file: string, entry: unknown): void {
+  if (entry === null || typeof entry !== 'object' || Array.isArray(entry)) {
+    throw new ModelFormatError(file, '__metadata__', 'must be an object of strings');
+  }
+  for (const [key, value] of Object.entries(entry)) {
+    if (typeof value !== 'string') {
+      throw new ModelFormatError(file, `__metadata__.${key}`, `must be a string, got ${JSON.stringify(value)}`);
+    }
+  }
+}
+
+/**
+ * The data section must be indexed entirely and without holes or overlaps (the safetensors format's
+ * rule): two tensors sharing bytes would change together, and unindexed bytes are data nobody checked.
+ * @param ranges `[begin, end, name]` per tensor, bytes from the start of the data section
+ */
+function checkCoverage(file: string, ranges: [number, number, string][], dataLength: number): void {
+  ranges.sort((a, b) => a[0] - b[0] || a[1] - b[1]);
+  let at = 0;
+  let previous = '(start of data)';
+  for (const [begin, end, name] of ranges) {
+    if (begin < at) throw new ModelFormatError(file, name, `bytes ${begin}..${end} overlap ${previous}'s`);
+    if (begin > at) throw new ModelFormatError(file, name, `bytes ${at}..${begin} before it belong to no tensor`);
+    at = end;
+    previous = name;
+  }
+  if (at !== dataLength) {
+    throw new ModelFormatError(file, previous, `the data section has ${dataLength - at} bytes after it in no tensor`);
+  }
 }
 
 /** Converts IEEE half-precision bits (binary16: sign, 5 exponent bits, 10 fraction bits) to a float. */

@@ -65,3 +65,53 @@ describe('BodyParameters', async () => {
     expect(p.surface.every((v) => v === 0) && p.translation.every((v) => v === 0)).toBe(true);
   });
 });
+
+describe('BodyParameters hard limits and keys', async () => {
+  const meta: ModelMeta = (await loadDefaultModel()).meta;
+
+  it('refuses values past the hard limits of each group, naming the parameter, and changes nothing', () => {
+    const p = new BodyParameters(meta);
+    const before = JSON.stringify(p.getParams());
+    const a = meta.skeletalAttributes[5];
+    const w = a.max - a.min;
+    // The issue's cases: surface 1e308, translation 1e30, expression −3; and one past each limit.
+    expect(() => p.setSurface(0, 1e308)).toThrow(/surface component surface\.0: 1e\+308 is outside its hard limits/);
+    expect(() => p.setTranslation([0, 1e30, 0])).toThrow(/translation\[1\]: 1e\+30 is outside/);
+    expect(() => p.setExpression('jawOpen', -3)).toThrow(/expression jawOpen: -3 is outside its hard limits \[0, 1\]/);
+    expect(() => p.setSurface(1, -10.001)).toThrow(ParameterError);
+    expect(() => p.setSkeleton(0, 10.5)).toThrow(/skeleton component skeleton\.0/);
+    expect(() => p.setAttributeOffset(a.name, a.max + w * 1.01)).toThrow(
+      new RegExp(`attribute ${a.name.replace('.', '\\.')}`),
+    );
+    expect(() => p.setAttributeOffset(a.name, a.min - w * 1.01)).toThrow(ParameterError);
+    expect(() => p.setExpression(0, 1.0001)).toThrow(ParameterError);
+    expect(() => p.setJointRotation('head', [0, 7, 0])).toThrow(/rotation of joint head: 7 is outside/);
+    expect(() => p.setParams({ surface: [0, 0, 11] })).toThrow(/surface coefficients\[2\]: 11 is outside/);
+    expect(() => p.setParams({ pose: { rotations: [0, 0, -7] } })).toThrow(/rotations\[2\]/);
+    expect(JSON.stringify(p.getParams())).toBe(before);
+    // At the limits themselves: accepted.
+    p.setSurface(0, 10);
+    p.setSkeleton(0, -10);
+    p.setAttributeOffset(a.name, a.max + w);
+    p.setExpression(0, 1);
+    p.setTranslation([1000, -1000, 0]);
+    expect(p.surface[0]).toBe(10);
+  });
+
+  it('refuses unknown keys (typos) and non-arrays in setParams, naming them', () => {
+    const p = new BodyParameters(meta);
+    const before = JSON.stringify(p.getParams());
+    const typo = { surfce: [1] } as unknown as Parameters<BodyParameters['setParams']>[0];
+    expect(() => p.setParams(typo)).toThrow(/"surfce": unknown key \(expected surface, skeleton, pose, expression\)/);
+    const nested = { skeleton: { coefficient: [1] } } as unknown as Parameters<BodyParameters['setParams']>[0];
+    expect(() => p.setParams(nested)).toThrow(/skeleton\."coefficient": unknown key/);
+    const pose = { pose: { rotation: [1] } } as unknown as Parameters<BodyParameters['setParams']>[0];
+    expect(() => p.setParams(pose)).toThrow(/pose\."rotation": unknown key/);
+    const notArray = { surface: 3 } as unknown as Parameters<BodyParameters['setParams']>[0];
+    expect(() => p.setParams(notArray)).toThrow(/surface coefficients: must be an array of numbers/);
+    expect(() => p.setParams(null as unknown as Parameters<BodyParameters['setParams']>[0])).toThrow(
+      /must be an object/,
+    );
+    expect(JSON.stringify(p.getParams())).toBe(before);
+  });
+});

@@ -75,8 +75,9 @@ describe('BodyRig', async () => {
     const [x, z] = [elbow * 3, elbow * 3 + 2];
     const [a0, a1] = [model.meta.skeletalAttributes[0], model.meta.skeletalAttributes[1]];
     params.setJointRotation(elbow, [upper[x] + 0.5, 0, lower[z] - 0.5]);
-    params.setAttributeOffset(a0.name, a0.max + 1);
-    params.setAttributeOffset(a1.name, a1.min - 1);
+    // A quarter of each range beyond it: past the rig's clamp, inside BodyParameters' hard limits.
+    params.setAttributeOffset(a0.name, a0.max + (a0.max - a0.min) / 4);
+    params.setAttributeOffset(a1.name, a1.min - (a1.max - a1.min) / 4);
     rig.sync(params);
     expect(rig.clamped).toBe(4);
     // Clamped to the limits as stored (f32), exactly.
