@@ -71,6 +71,14 @@ export class Kinematics {
     return new Kinematics(exports);
   }
 
+  /**
+   * The module's memory size in bytes. A wasm memory grows and never shrinks, so a count that keeps rising
+   * over create/dispose cycles of rigs and meshes is a leak (tests/browser/memory.test.ts).
+   */
+  get memoryBytes(): number {
+    return this.exports.memory.buffer.byteLength;
+  }
+
   /** Allocates `length` floats in wasm memory. */
   allocF32(length: number): WasmBuffer<Float32Array> {
     return new WasmBuffer(this.exports.memory, Float32Array, this.alloc(length * 4), length);
