@@ -1,0 +1,361 @@
+import type { BodyParams } from '../model/BodyParameters';
+import type { LevelName } from '../model/lod';
+import { type CameraOrbit, DEFAULT_ORBIT, parseCameraOrbit } from './cameraOrbit';
+import { parseParamsAttribute } from './paramsAttribute';
+import { WidgetRuntime } from './WidgetRuntime';
+import { WidgetView } from './WidgetView';
+import { widgetStyles } from './widgetStyles';
+
+/** URL of the bundled default model on the page's origin (the app's `public/` folder, served at its base). */
+export const DEFAULT_SRC = `${import.meta.env.BASE_URL}models/default/model.json`;
+
+const LEVELS: readonly LevelName[] = ['base', 'high', 'ultra'];
+
+/** `detail` of the `progress` event: bytes of the model read so far and their total. */
+export interface AtlasBodyProgress {
+  /** Bytes read. */
+  loaded: number;
+  /** Bytes the model's files hold (`model.json`'s sizes). */
+  total: number;
+}
+
+/** `detail` of the `error` event. */
+export interface AtlasBodyErrorDetail {
+  /** What went wrong, as shown in the widget. */
+  message: string;
+  /** The error thrown. */
+  error: unknown;
+}
+
+const message = (error: unknown) => (error instanceof Error ? error.message : String(error));
+
+/**
+ * `<atlas-body>`: a body viewer any page can host with one tag. Attributes: `src` (model.json URL,
+ * default the bundled model), `params` (parameters as JSON, `BodyParameters.setParams` form), `level`
+ * (`base`, `high`, `ultra`), `controls` (orbit with the pointer), `auto-rotate`, `camera-orbit`
+ * (`"θ φ r"`, e.g. `"30deg 75deg 2.5m"`), `loading` (`lazy`, the default: nothing is allocated until the
+ * element nears the viewport; or `eager`), `poster` (an image shown until the first frame), `background`
+ * (a CSS colour; transparent by default). Events: `progress`, `load`, `error`, `change`. Every widget on
+ * a page shares one GPU device, renderer, wasm instance and copy of each model ({@link WidgetRuntime});
+ * each draws only when something changed.
+ */
+export class AtlasBodyElement extends HTMLElement {
+  /** Attributes whose changes the element follows. */
+  static readonly observedAttributes = [
+    'src',
+    'params',
+    'level',
+    'controls',
+    'auto-rotate',
+    'camera-orbit',
+    'loading',
+    'poster',
+    'background',
+  ];
+
+  private readonly canvas: HTMLCanvasElement;
+  private readonly poster: HTMLImageElement;
+  private readonly status: HTMLDivElement;
+  private view: WidgetView | null = null;
+  private starting: Promise<void> | null = null;
+  private pending: BodyParams | null = null;
+  private visible = false;
+  private frame = 0;
+  private intersection: IntersectionObserver | null = null;
+  private resize: ResizeObserver | null = null;
+  private stopDeviceWatch: (() => void) | null = null;
+  private loadedOnce = false;
+  private frames = 0;
+
+  constructor() {
+    super();
+    const root = this.attachShadow({ mode: 'open' });
+    root.adoptedStyleSheets = [widgetStyles()];
+    this.canvas = document.createElement('canvas');
+    this.canvas.setAttribute('part', 'canvas');
+    this.poster = document.createElement('img');
+    this.poster.setAttribute('part', 'poster');
+    this.poster.alt = '';
+    this.status = document.createElement('div');
+    this.status.setAttribute('part', 'status');
+    this.status.setAttribute('role', 'status');
+    root.append(this.canvas, this.poster, this.status);
+  }
+
+  /** Whether the body is loaded and drawn (after the `load` event). */
+  get loaded(): boolean {
+    return this.view !== null;
+  }
+
+  /** Frames this widget has drawn (it draws only when something changed: diagnostics, tests). */
+  get framesDrawn(): number {
+    return this.frames;
+  }
+
+  /** `webgpu` or `webgl` once loaded, else `null`. */
+  get backend(): 'webgpu' | 'webgl' | null {
+    return this.view?.backend ?? null;
+  }
+
+  /** What the page's widgets share and hold now (one renderer, one wasm instance, models by URL). */
+  static runtimeStats(): ReturnType<WidgetRuntime['stats']> {
+    return WidgetRuntime.shared().stats();
+  }
+
+  /** @internal custom element callback */
+  connectedCallback(): void {
+    this.updatePoster();
+    if (this.getAttribute('loading') === 'eager') this.visible = true;
+    this.intersection = new IntersectionObserver(
+      (entries) => {
+        this.visible = entries.some((e) => e.isIntersecting);
+        if (this.visible) this.start();
+        // A WebGL context is scarce (about 16 a page): one far from view gives its slot to one in view.
+        else if (this.view?.backend === 'webgl') this.teardown();
+        this.scheduleDraw();
+      },
+      { rootMargin: '200px' },
+    );
+    this.intersection.observe(this);
+    this.resize = new ResizeObserver(() => this.fit());
+    this.resize.observe(this);
+    this.stopDeviceWatch = WidgetRuntime.shared().onDeviceReplaced(() => this.rebuild());
+    if (this.visible) this.start();
+  }
+
+  /** @internal custom element callback: frees the body and this widget's renderer target; keeps the parameters. */
+  disconnectedCallback(): void {
+    this.intersection?.disconnect();
+    this.resize?.disconnect();
+    this.stopDeviceWatch?.();
+    cancelAnimationFrame(this.frame);
+    this.frame = 0;
+    this.teardown();
+  }
+
+  /** @internal custom element callback */
+  attributeChangedCallback(name: string, old: string | null, value: string | null): void {
+    if (old === value) return;
+    switch (name) {
+      case 'src':
+        if (this.view || this.starting) this.rebuild();
+        return;
+      case 'params':
+        if (value !== null) this.applyParams(value);
+        return;
+      case 'poster':
+        this.updatePoster();
+        return;
+      case 'loading':
+        if (value === 'eager' && this.isConnected) {
+          this.visible = true;
+          this.start();
+        }
+        return;
+      default:
+        this.applyView();
+    }
+  }
+
+  /**
+   * Sets the body's parameters (`BodyParameters.setParams` form: groups omitted keep their values) and
+   * fires `change`.
+   * @throws ParameterError naming the parameter, where one is unknown, not finite or past its hard limit
+   *   (nothing changes); before the body has loaded, the parameters wait and such an error fires `error`
+   */
+  setParameters(p: BodyParams): void {
+    if (this.view) {
+      this.view.body.params.setParams(p);
+      this.changed();
+    } else {
+      this.pending = { ...(this.pending ?? {}), ...p };
+    }
+  }
+
+  /** The body's parameters (`BodyParameters.getParams` form), or those waiting for it to load. */
+  getParameters(): BodyParams {
+    return this.view ? this.view.body.params.getParams() : structuredClone(this.pending ?? {});
+  }
+
+  /**
+   * The current frame as an image.
+   * @param type an image MIME type the browser encodes (`image/png` by default)
+   * @throws Error before the body has loaded
+   */
+  async toBlob(type = 'image/png', quality?: number): Promise<Blob> {
+    if (!this.view) throw new Error('atlas-body: toBlob before the body has loaded (wait for the load event)');
+    // Drawn and read in one task: a WebGPU canvas keeps its picture only until the task ends.
+    this.draw(this.view);
+    return new Promise((resolve, reject) =>
+      this.canvas.toBlob(
+        (b) => (b ? resolve(b) : reject(new Error('atlas-body: the canvas gave no image'))),
+        type,
+        quality,
+      ),
+    );
+  }
+
+  private start(): Promise<void> {
+    this.starting ??= this.build().finally(() => {
+      this.starting = null;
+    });
+    return this.starting;
+  }
+
+  private async build(): Promise<void> {
+    if (this.view) return;
+    const runtime = WidgetRuntime.shared();
+    const url = new URL(this.getAttribute('src') || DEFAULT_SRC, document.baseURI);
+    this.say('Loading the body…', false);
+    try {
+      const shared = await runtime.model(url, (loaded, total) => {
+        this.dispatchEvent(new CustomEvent<AtlasBodyProgress>('progress', { detail: { loaded, total } }));
+        if (!this.view)
+          this.say(`Loading the body… ${(loaded / 1e6).toFixed(1)} of ${(total / 1e6).toFixed(1)} MB`, false);
+      });
+      if (!this.gpuReady() && runtime.webglSlotsFull) this.say('Waiting for a free 3D view on this page…', false);
+      const view = await WidgetView.create(this.canvas, runtime, url, shared, this.level());
+      if (!this.isConnected) {
+        view.dispose();
+        return;
+      }
+      this.view = view;
+      view.controls.addEventListener('change', () => this.scheduleDraw());
+      const waiting = this.pending;
+      this.pending = null;
+      if (waiting) this.trySet(waiting);
+      const params = this.getAttribute('params');
+      if (params !== null && !waiting) this.applyParams(params, false);
+      this.fit();
+      this.applyView();
+      this.draw(view);
+      this.poster.hidden = true;
+      this.say('', false);
+      if (!this.loadedOnce) {
+        this.loadedOnce = true;
+        this.dispatchEvent(new CustomEvent('load'));
+      }
+    } catch (error) {
+      this.fail(`The body could not be shown: ${message(error)}`, error);
+    }
+  }
+
+  private gpuReady(): boolean {
+    return WidgetRuntime.shared().stats().renderers > 0;
+  }
+
+  private rebuild(): void {
+    const params = this.view?.body.params.getParams() ?? this.pending;
+    this.teardown();
+    this.pending = params;
+    if (this.visible && this.isConnected) this.start();
+  }
+
+  private teardown(): void {
+    if (this.view) {
+      this.pending = this.view.body.params.getParams();
+      this.view.dispose();
+      this.view = null;
+    }
+  }
+
+  private level(): LevelName {
+    const level = this.getAttribute('level') ?? 'base';
+    if ((LEVELS as readonly string[]).includes(level)) return level as LevelName;
+    this.fail(`level "${level}" is not one of ${LEVELS.join(', ')}; showing base`, new Error(level));
+    return 'base';
+  }
+
+  /** The view attributes: level, controls, auto-rotate, camera-orbit, background. */
+  private applyView(): void {
+    const view = this.view;
+    if (!view) return;
+    const level = this.level();
+    if (view.body.level !== level) view.body.setLevel(level);
+    view.controls.enabled = this.hasAttribute('controls');
+    view.controls.autoRotate = this.hasAttribute('auto-rotate');
+    view.setBackground(this.getAttribute('background'));
+    let orbit: CameraOrbit = DEFAULT_ORBIT;
+    const attr = this.getAttribute('camera-orbit');
+    if (attr) {
+      try {
+        orbit = parseCameraOrbit(attr);
+      } catch (error) {
+        this.fail(message(error), error);
+      }
+    }
+    view.setOrbit(orbit);
+    this.scheduleDraw();
+  }
+
+  private applyParams(value: string, announce = true): void {
+    let p: BodyParams;
+    try {
+      p = parseParamsAttribute(value);
+    } catch (error) {
+      this.fail(message(error), error);
+      return;
+    }
+    if (!this.view) {
+      this.pending = p;
+      return;
+    }
+    if (this.trySet(p) && announce) this.changed();
+  }
+
+  private trySet(p: BodyParams): boolean {
+    try {
+      this.view?.body.params.setParams(p);
+      return true;
+    } catch (error) {
+      this.fail(`params: ${message(error)}`, error);
+      return false;
+    }
+  }
+
+  private changed(): void {
+    this.scheduleDraw();
+    this.dispatchEvent(new CustomEvent('change', { detail: { parameters: this.getParameters() } }));
+  }
+
+  private fit(): void {
+    const r = this.getBoundingClientRect();
+    this.view?.resize(r.width, r.height, globalThis.devicePixelRatio ?? 1);
+    this.scheduleDraw();
+  }
+
+  /** Draws on the next animation frame where something changed, and keeps going while auto-rotating. */
+  private scheduleDraw(): void {
+    if (this.frame || !this.view || !this.visible) return;
+    this.frame = requestAnimationFrame(() => {
+      this.frame = 0;
+      const view = this.view;
+      if (!view || !this.visible) return;
+      if (view.controls.autoRotate) view.controls.update();
+      if (view.needsDraw()) this.draw(view);
+      if (view.controls.autoRotate) this.scheduleDraw();
+    });
+  }
+
+  private draw(view: WidgetView): void {
+    view.draw();
+    this.frames++;
+  }
+
+  private updatePoster(): void {
+    const poster = this.getAttribute('poster');
+    this.poster.hidden = !poster || this.view !== null;
+    if (poster) this.poster.src = new URL(poster, document.baseURI).href;
+  }
+
+  private say(text: string, failed: boolean): void {
+    this.status.textContent = text;
+    this.status.hidden = text === '';
+    this.status.setAttribute('role', failed ? 'alert' : 'status');
+  }
+
+  private fail(text: string, error: unknown): void {
+    this.say(text, true);
+    this.dispatchEvent(new CustomEvent<AtlasBodyErrorDetail>('error', { detail: { message: text, error } }));
+  }
+}
