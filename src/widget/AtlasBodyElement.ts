@@ -53,7 +53,7 @@ export class AtlasBodyElement extends HTMLElement {
     'background',
   ];
 
-  private readonly canvas: HTMLCanvasElement;
+  private canvas: HTMLCanvasElement;
   private readonly poster: HTMLImageElement;
   private readonly status: HTMLDivElement;
   private view: WidgetView | null = null;
@@ -235,6 +235,8 @@ export class AtlasBodyElement extends HTMLElement {
         this.loadedOnce = true;
         this.dispatchEvent(new CustomEvent('load'));
       }
+      // Scrolled away while it waited for a WebGL slot: the slot goes to a widget in view.
+      if (view.backend === 'webgl' && !this.visible) this.teardown();
     } catch (error) {
       this.fail(`The body could not be shown: ${message(error)}`, error);
     }
@@ -252,10 +254,17 @@ export class AtlasBodyElement extends HTMLElement {
   }
 
   private teardown(): void {
-    if (this.view) {
-      this.pending = this.view.body.params.getParams();
-      this.view.dispose();
-      this.view = null;
+    if (!this.view) return;
+    this.pending = this.view.body.params.getParams();
+    const webgl = this.view.backend === 'webgl';
+    this.view.dispose();
+    this.view = null;
+    if (webgl) {
+      // A canvas whose context was lost cannot have a new one: the next view draws on a fresh canvas.
+      const fresh = document.createElement('canvas');
+      fresh.setAttribute('part', 'canvas');
+      this.canvas.replaceWith(fresh);
+      this.canvas = fresh;
     }
   }
 

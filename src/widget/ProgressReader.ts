@@ -1,3 +1,4 @@
+import { describeFetchFailure } from '../model/fetchFailure';
 import type { ModelFileReader } from '../model/loadModel';
 
 /**
@@ -19,7 +20,9 @@ export class ProgressReader {
 
   /** Reads `url` with `fetch`, counting its bytes as they arrive. */
   readonly read: ModelFileReader = async (url) => {
-    const response = await fetch(url);
+    const response = await fetch(url).catch((error) => {
+      throw describeFetchFailure(url, error);
+    });
     if (!response.ok) throw new Error(`HTTP ${response.status} ${response.statusText}`.trim());
     const bytes = await this.collect(response);
     if (url.pathname.endsWith('.json')) this.readTotal(bytes);

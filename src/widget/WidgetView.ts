@@ -144,7 +144,10 @@ export class WidgetView {
       // three frees the target's textures on its dispose event (listened to since setCanvasTarget).
       this.output.target.dispose();
     } else {
+      // A page keeps about 16 WebGL contexts and drops the oldest: give this one back now, not at GC.
+      const gl = (this.output.renderer.backend as unknown as { gl?: WebGL2RenderingContext }).gl;
       this.output.renderer.dispose();
+      gl?.getExtension('WEBGL_lose_context')?.loseContext();
       this.output.release();
     }
   }
