@@ -175,6 +175,16 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
     this.dispatchEvent({ type: 'changed' });
   }
 
+  /**
+   * Starts or ends the overlay's highlight of the bones a slider moves
+   * ({@link SkeletonOverlay.beginHighlight}); a viewer that draws on demand is told either way.
+   */
+  highlightSkeleton(on: boolean): void {
+    if (on) this.skeleton.beginHighlight();
+    else this.skeleton.endHighlight();
+    this.dispatchEvent({ type: 'changed' });
+  }
+
   /** `[J,3]` joint world positions after the last evaluation, metres (body-local). */
   get jointPositions(): Float32Array {
     return this.evaluator.jointPositions;

@@ -58,13 +58,13 @@ export function Customizer({ body, onLevelChange }: CustomizerProps) {
   // The overlay shows the bones a skeleton slider moves while it is held, even where it is off.
   const highlightStart = useCallback(
     (c: Control) => {
-      if (c.movesSkeleton) body.skeleton.beginHighlight();
+      if (c.movesSkeleton) body.highlightSkeleton(true);
     },
     [body],
   );
   const highlightEnd = useCallback(
     (c: Control) => {
-      if (c.movesSkeleton) body.skeleton.endHighlight();
+      if (c.movesSkeleton) body.highlightSkeleton(false);
     },
     [body],
   );

@@ -27,20 +27,35 @@ async function expectPicture(page: Page, picture: CanvasPixels): Promise<void> {
   await expect.poll(async () => changedPixels(picture, await readCanvas(page), 0), { timeout: 30_000 }).toBe(0);
 }
 
+// The sliders show what people read: scale.body 0.2 (log2) as 114.8698 % of the template, rest 100 %;
+// jawOpen 1 as 100 %.
+const TALLER = '114.8698';
+const REST_SIZE = '100';
+const JAW_OPEN = '100';
+
+/** The customizer's slider of the model's parameter `name`. */
+const slider = (page: Page, name: string) => page.locator(`[data-parameter="${name}"]`);
+
 /** The slider values of `scale.body` and `jawOpen` as the customizer shows them. */
 async function sliders(page: Page): Promise<string[]> {
-  return Promise.all(['scale.body', 'jawOpen'].map((label) => page.getByLabel(label, { exact: true }).inputValue()));
+  return Promise.all(['scale.body', 'jawOpen'].map((name) => slider(page, name).inputValue()));
+}
+
+/** Opens the customizer's group `title` unless it is open. */
+async function openGroup(page: Page, title: string): Promise<void> {
+  const group = page.locator('details', { has: page.locator('summary', { hasText: title }) }).first();
+  if (!(await group.evaluate((d) => (d as HTMLDetailsElement).open))) await group.locator('summary').first().click();
 }
 
 /**
- * Drags the slider `label` with the mouse from its left end past its right end in 8 moves: many input
+ * Drags the slider of parameter `name` with the mouse from its left end past its right end in 8 moves: many input
  * events, one gesture (so its maximum, 1 for an expression).
  */
-async function dragToMax(page: Page, label: string): Promise<void> {
-  const slider = page.getByLabel(label, { exact: true });
-  await slider.scrollIntoViewIfNeeded();
-  const box = await slider.boundingBox();
-  if (!box) throw new Error(`the ${label} slider is not on the page`);
+async function dragToMax(page: Page, name: string): Promise<void> {
+  const input = slider(page, name);
+  await input.scrollIntoViewIfNeeded();
+  const box = await input.boundingBox();
+  if (!box) throw new Error(`the ${name} slider is not on the page`);
   const y = box.y + box.height / 2;
   await page.mouse.move(box.x + 2, y);
   await page.mouse.down();
@@ -61,12 +76,13 @@ describe('history and sharing', () => {
       const rest = await settledCanvas(page);
       expect(await page.evaluate(() => location.hash)).toBe('');
 
-      await page.getByText('Skeletal attributes').click();
-      await page.getByLabel('scale.body', { exact: true }).fill('0.2');
+      await openGroup(page, 'Whole body');
+      // 2^0.2 of the template's size, as the slider shows it (per cent).
+      await slider(page, 'scale.body').fill(String(100 * 2 ** 0.2));
       await expect.poll(() => page.evaluate(() => location.hash), { timeout: 10_000 }).toMatch(/^#s=1\.[\w-]+$/);
       const taller = await settledCanvas(page);
       const tallerHash = await page.evaluate(() => location.hash);
-      await page.getByText('Expressions (').click();
+      await openGroup(page, 'Head and face');
       await dragToMax(page, 'jawOpen');
       await expect.poll(() => page.evaluate(() => location.hash), { timeout: 10_000 }).not.toBe(tallerHash);
       const open = await settledCanvas(page);
@@ -75,16 +91,16 @@ describe('history and sharing', () => {
       expect(changedPixels(rest, taller)).toBeGreaterThan(2949);
       expect(changedPixels(taller, open)).toBeGreaterThan(74);
 
-      expect(await sliders(page)).toEqual(['0.2', '1']);
+      expect(await sliders(page)).toEqual([TALLER, JAW_OPEN]);
       // The whole drag is one step. The focus is on the jawOpen slider: a range input, where Ctrl+Z is the body's.
       await page.keyboard.press('Control+z');
       await expectHash(page, tallerHash);
       await expectPicture(page, taller);
-      expect(await sliders(page)).toEqual(['0.2', '0']);
+      expect(await sliders(page)).toEqual([TALLER, '0']);
       await page.getByRole('button', { name: 'Undo' }).click();
       await expectHash(page, '');
       await expectPicture(page, rest);
-      expect(await sliders(page)).toEqual(['0', '0']);
+      expect(await sliders(page)).toEqual([REST_SIZE, '0']);
       expect(await page.getByRole('button', { name: 'Undo' }).isDisabled()).toBe(true);
       // The link holds every parameter's bits: the same link is the same parameters.
       await page.keyboard.press('Control+Shift+z');
@@ -92,7 +108,7 @@ describe('history and sharing', () => {
       await page.keyboard.press('Control+y');
       await expectHash(page, openHash);
       await expectPicture(page, open);
-      expect(await sliders(page)).toEqual(['0.2', '1']);
+      expect(await sliders(page)).toEqual([TALLER, JAW_OPEN]);
 
       // In a text field Ctrl+Z is the field's own.
       await page.evaluate(() => {
@@ -118,7 +134,7 @@ describe('history and sharing', () => {
       await page.goto(`${app.url()}${hash}`);
       expect(await waitForBody(page)).toMatch(/evaluated on WebGPU/);
       await expectPicture(page, picture);
-      expect(await sliders(page)).toEqual(['0.2', '1']);
+      expect(await sliders(page)).toEqual([TALLER, JAW_OPEN]);
       await page.waitForTimeout(500);
       expect(await page.evaluate(() => location.hash)).toBe(hash);
       const [download] = await Promise.all([
@@ -131,12 +147,12 @@ describe('history and sharing', () => {
       expect(saved.attributes['scale.body']).toBe(Math.fround(0.2));
       expect(saved.expressions.jawOpen).toBe(1);
 
-      await page.getByRole('button', { name: 'Reset' }).click();
+      await page.getByRole('button', { name: 'Reset', exact: true }).click();
       await expectHash(page, '');
       await page.getByLabel('body file to load').setInputFiles(path);
       await expectHash(page, hash);
       await expectPicture(page, picture);
-      expect(await sliders(page)).toEqual(['0.2', '1']);
+      expect(await sliders(page)).toEqual([TALLER, JAW_OPEN]);
 
       const bad = structuredClone(saved);
       bad.joints.head = [0, 1];

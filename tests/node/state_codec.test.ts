@@ -4,7 +4,7 @@
  */
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { BodyParameters } from '../../src/model/BodyParameters';
+import { BodyParameters, PARAMETER_LIMITS, ParameterError } from '../../src/model/BodyParameters';
 import { crc32 } from '../../src/model/crc32';
 import { LEVEL_NAMES } from '../../src/model/lod';
 import type { ModelMeta } from '../../src/model/modelMeta';
@@ -55,6 +55,42 @@ function randomState(random: () => number): SharedState {
     }
   }
   return { parameters, level: LEVEL_NAMES[Math.floor(random() * LEVEL_NAMES.length)] };
+}
+
+/** Whether every value of `state` lies inside BodyParameters' hard limits (PARAMETER_LIMITS). */
+function withinLimits(state: SharedState): boolean {
+  const p = state.parameters;
+  const L = PARAMETER_LIMITS;
+  const all = (a: Float32Array, ok: (v: number, i: number) => boolean) => a.every(ok);
+  return (
+    all(p.surface, (v) => Math.abs(v) <= L.surface) &&
+    all(p.skeleton, (v) => Math.abs(v) <= L.skeleton) &&
+    all(p.attributeOffsets, (v, i) => {
+      const a = meta.skeletalAttributes[i];
+      const w = a.max - a.min;
+      return v >= a.min - w && v <= a.max + w;
+    }) &&
+    all(p.expression, (v) => v >= L.expression[0] && v <= L.expression[1]) &&
+    all(p.rotations, (v) => Math.abs(v) <= L.rotation) &&
+    all(p.translation, (v) => Math.abs(v) <= L.translation)
+  );
+}
+
+/** `state` with every value past a hard limit redrawn inside it: in [0, 1) (every group takes it) or an attribute's range. */
+function insideLimits(state: SharedState, random: () => number): SharedState {
+  const parameters = structuredClone(state.parameters);
+  const inside = { parameters, level: state.level };
+  for (const group of SNAPSHOT_GROUPS) {
+    const values = parameters[group];
+    for (let i = 0; i < values.length; i++) {
+      const probe = { parameters: zeroSnapshot(sizes), level: state.level };
+      probe.parameters[group][i] = values[i];
+      if (withinLimits(probe)) continue;
+      const a = meta.skeletalAttributes[i];
+      values[i] = Math.fround(group === 'attributeOffsets' ? a.min + random() * (a.max - a.min) : random());
+    }
+  }
+  return inside;
 }
 
 /** The token's bytes with a correct CRC-32 recomputed after `edit`: a crafted, undamaged link. */
@@ -116,15 +152,35 @@ describe('share-link codec', () => {
   it('round-trips 2,000 seeded random states bit for bit, through the token and through BodyParameters', () => {
     const random = makeRandom(14);
     const params = new BodyParameters(meta);
+    let applied = 0;
+    let refused = 0;
     for (let n = 0; n < 2000; n++) {
       const state = randomState(random);
       const token = encodeStateToken(state);
       const back = decodeStateToken(token, sizes);
       expect(back.level).toBe(state.level);
       expect(snapshotsEqual(back.parameters, state.parameters), `case ${n}: ${token}`).toBe(true);
-      applySnapshot(params, back.parameters);
-      expect(snapshotsEqual(takeSnapshot(params), state.parameters), `case ${n} in BodyParameters`).toBe(true);
+      // Random bit patterns pass the link (it carries any float32) but not BodyParameters' hard limits:
+      // such a state is refused whole and the parameters stay as they were; the same state with its
+      // out-of-limit values redrawn inside them goes through bit for bit.
+      const before = takeSnapshot(params);
+      if (withinLimits(state)) {
+        applySnapshot(params, back.parameters);
+        expect(snapshotsEqual(takeSnapshot(params), state.parameters), `case ${n} in BodyParameters`).toBe(true);
+        applied++;
+        continue;
+      }
+      expect(() => applySnapshot(params, back.parameters), `case ${n}`).toThrow(ParameterError);
+      expect(snapshotsEqual(takeSnapshot(params), before), `case ${n} changed the body`).toBe(true);
+      refused++;
+      const inside = insideLimits(state, random);
+      applySnapshot(params, decodeStateToken(encodeStateToken(inside), sizes).parameters);
+      expect(snapshotsEqual(takeSnapshot(params), inside.parameters), `case ${n} inside the limits`).toBe(true);
+      applied++;
     }
+    // Both paths ran many times (most random states hold some value past a limit).
+    expect(applied).toBeGreaterThan(1000);
+    expect(refused).toBeGreaterThan(500);
   });
 
   it('keeps -0 apart from 0 and zero groups cost one byte', () => {
