@@ -27,8 +27,9 @@ describe('the Measurements panel', () => {
       expect(await shown(page, 'chestGirth')).toBeCloseTo(template.chestGirth * 100, 1);
       const before = { inseam: await shown(page, 'inseam'), chest: await shown(page, 'chestGirth') };
 
-      await page.getByText('Skeletal attributes').click();
-      await page.getByLabel('length.lowerleg.L', { exact: true }).fill('0.09');
+      await page.locator('summary', { hasText: 'Legs and feet' }).click();
+      // 9 cm (the slider reads centimetres; left and right linked, as by default).
+      await page.locator('[data-parameter="length.lowerleg.L"]').fill('9');
       // The left shin 9 cm longer: the sole drops, the crotch stays, the torso is untouched.
       await expect.poll(() => shown(page, 'stature'), { timeout: 20_000 }).toBeGreaterThan(template.stature * 100 + 5);
       expect(await shown(page, 'inseam')).toBeGreaterThan(before.inseam + 5);

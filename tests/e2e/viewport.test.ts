@@ -64,8 +64,9 @@ describe('the viewport', () => {
 
         // A slider draws.
         const rest = await readCanvas(page);
-        await page.getByText('Skeletal attributes').click();
-        await page.getByLabel('length.lowerleg.L', { exact: true }).fill('0.09');
+        await page.locator('summary', { hasText: 'Legs and feet' }).click();
+        // 9 cm (the slider reads centimetres; left and right linked, as by default).
+        await page.locator('[data-parameter="length.lowerleg.L"]').fill('9');
         await expect.poll(() => framesDrawn(page), { timeout: 30_000 }).toBeGreaterThan(idle);
         await expect
           .poll(async () => changedPixels(rest, await readCanvas(page)), { timeout: 30_000 })
