@@ -1,3 +1,4 @@
+import { BodyExporter, type SkinnedExportOptions } from '../export/BodyExporter';
 import type { BodyParams } from '../model/BodyParameters';
 import type { LevelName } from '../model/lod';
 import { type CameraOrbit, DEFAULT_ORBIT, parseCameraOrbit } from './cameraOrbit';
@@ -193,6 +194,20 @@ export class AtlasBodyElement extends HTMLElement {
         quality,
       ),
     );
+  }
+
+  /**
+   * The body as it is now as a binary glTF (skinned, named joints, the 52 expressions as morph targets;
+   * docs/export.md), evaluated once on the CPU.
+   * @param options level, pose, 4 or 8 influences (default: the zero pose, 8 influences, base)
+   * @throws Error before the body has loaded
+   */
+  async exportGLB(options: SkinnedExportOptions = {}): Promise<Blob> {
+    const view = this.view;
+    if (!view) throw new Error('atlas-body: exportGLB before the body has loaded (wait for the load event)');
+    const kinematics = await WidgetRuntime.shared().kinematics();
+    const glb = new BodyExporter(kinematics, view.body.model).toGlb(view.body.params.getParams(), options);
+    return new Blob([glb as Uint8Array<ArrayBuffer>], { type: 'model/gltf-binary' });
   }
 
   private start(): Promise<void> {
