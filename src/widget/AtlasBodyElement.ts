@@ -1,14 +1,15 @@
 import { BodyExporter, type SkinnedExportOptions } from '../export/BodyExporter';
-import type { BodyParams } from '../model/BodyParameters';
+import type { BodyParams, ParameterNames } from '../model/BodyParameters';
 import type { LevelName } from '../model/lod';
+import { assetUrl } from './assets';
 import { type CameraOrbit, DEFAULT_ORBIT, parseCameraOrbit } from './cameraOrbit';
 import { parseParamsAttribute } from './paramsAttribute';
 import { WidgetRuntime } from './WidgetRuntime';
 import { WidgetView } from './WidgetView';
 import { widgetStyles } from './widgetStyles';
 
-/** URL of the bundled default model on the page's origin (the app's `public/` folder, served at its base). */
-export const DEFAULT_SRC = `${import.meta.env.BASE_URL}models/default/model.json`;
+/** The bundled default model, relative to the widget's asset base (`assets.ts`). */
+export const DEFAULT_SRC = 'models/default/model.json';
 
 const LEVELS: readonly LevelName[] = ['base', 'high', 'ultra'];
 
@@ -91,6 +92,11 @@ export class AtlasBodyElement extends HTMLElement {
   /** Frames this widget has drawn (it draws only when something changed: diagnostics, tests). */
   get framesDrawn(): number {
     return this.frames;
+  }
+
+  /** Every parameter's name per group, in the order `getParameters` lists them; `null` before the load. */
+  get parameterNames(): ParameterNames | null {
+    return this.view?.body.params.names ?? null;
   }
 
   /** `webgpu` or `webgl` once loaded, else `null`. */
@@ -220,7 +226,8 @@ export class AtlasBodyElement extends HTMLElement {
   private async build(): Promise<void> {
     if (this.view) return;
     const runtime = WidgetRuntime.shared();
-    const url = new URL(this.getAttribute('src') || DEFAULT_SRC, document.baseURI);
+    const src = this.getAttribute('src');
+    const url = src ? new URL(src, document.baseURI) : assetUrl(DEFAULT_SRC);
     this.say('Loading the body…', false);
     try {
       const shared = await runtime.model(url, (loaded, total) => {

@@ -8,6 +8,7 @@ import type { ModelSource } from '../model/ModelSource';
 import { toModelSource } from '../model/toModelSource';
 import { createEyeMaterial } from '../scene/eyeMaterial';
 import { createSkinMaterial, loadSkinMasks } from '../scene/skinMaterial';
+import { assetUrl, wasmUrl } from './assets';
 import { ProgressReader } from './ProgressReader';
 
 /** The page's WebGPU device and the one renderer every widget draws with (each into its own canvas). */
@@ -79,7 +80,7 @@ export class WidgetRuntime {
 
   /** The wasm kinematics module, instantiated once. */
   kinematics(): Promise<Kinematics> {
-    this.kinematicsPromise ??= Kinematics.load();
+    this.kinematicsPromise ??= Kinematics.load(wasmUrl());
     return this.kinematicsPromise;
   }
 
@@ -163,7 +164,7 @@ export class WidgetRuntime {
   }
 
   private materials(): Promise<Material[]> {
-    this.materialsPromise ??= loadSkinMasks().then((masks) => [
+    this.materialsPromise ??= loadSkinMasks(assetUrl('assets/skin/').href).then((masks) => [
       createSkinMaterial({ masks }).material,
       createEyeMaterial().material,
     ]);
