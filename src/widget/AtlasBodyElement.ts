@@ -1,13 +1,15 @@
-import type { BodyParams } from '../model/BodyParameters';
+import { BodyExporter, type SkinnedExportOptions } from '../export/BodyExporter';
+import type { BodyParams, ParameterNames } from '../model/BodyParameters';
 import type { LevelName } from '../model/lod';
+import { assetUrl } from './assets';
 import { type CameraOrbit, DEFAULT_ORBIT, parseCameraOrbit } from './cameraOrbit';
 import { parseParamsAttribute } from './paramsAttribute';
 import { WidgetRuntime } from './WidgetRuntime';
 import { WidgetView } from './WidgetView';
 import { widgetStyles } from './widgetStyles';
 
-/** URL of the bundled default model on the page's origin (the app's `public/` folder, served at its base). */
-export const DEFAULT_SRC = `${import.meta.env.BASE_URL}models/default/model.json`;
+/** The bundled default model, relative to the widget's asset base (`assets.ts`). */
+export const DEFAULT_SRC = 'models/default/model.json';
 
 const LEVELS: readonly LevelName[] = ['base', 'high', 'ultra'];
 
@@ -90,6 +92,11 @@ export class AtlasBodyElement extends HTMLElement {
   /** Frames this widget has drawn (it draws only when something changed: diagnostics, tests). */
   get framesDrawn(): number {
     return this.frames;
+  }
+
+  /** Every parameter's name per group, in the order `getParameters` lists them; `null` before the load. */
+  get parameterNames(): ParameterNames | null {
+    return this.view?.body.params.names ?? null;
   }
 
   /** `webgpu` or `webgl` once loaded, else `null`. */
@@ -195,6 +202,20 @@ export class AtlasBodyElement extends HTMLElement {
     );
   }
 
+  /**
+   * The body as it is now as a binary glTF (skinned, named joints, the 52 expressions as morph targets;
+   * docs/export.md), evaluated once on the CPU.
+   * @param options level, pose, 4 or 8 influences (default: the zero pose, 8 influences, base)
+   * @throws Error before the body has loaded
+   */
+  async exportGLB(options: SkinnedExportOptions = {}): Promise<Blob> {
+    const view = this.view;
+    if (!view) throw new Error('atlas-body: exportGLB before the body has loaded (wait for the load event)');
+    const kinematics = await WidgetRuntime.shared().kinematics();
+    const glb = new BodyExporter(kinematics, view.body.model).toGlb(view.body.params.getParams(), options);
+    return new Blob([glb as Uint8Array<ArrayBuffer>], { type: 'model/gltf-binary' });
+  }
+
   private start(): Promise<void> {
     this.starting ??= this.build().finally(() => {
       this.starting = null;
@@ -205,7 +226,8 @@ export class AtlasBodyElement extends HTMLElement {
   private async build(): Promise<void> {
     if (this.view) return;
     const runtime = WidgetRuntime.shared();
-    const url = new URL(this.getAttribute('src') || DEFAULT_SRC, document.baseURI);
+    const src = this.getAttribute('src');
+    const url = src ? new URL(src, document.baseURI) : assetUrl(DEFAULT_SRC);
     this.say('Loading the body…', false);
     try {
       const shared = await runtime.model(url, (loaded, total) => {
