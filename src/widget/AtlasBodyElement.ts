@@ -109,6 +109,11 @@ export class AtlasBodyElement extends HTMLElement {
     return WidgetRuntime.shared().stats();
   }
 
+  /** Destroys the page's shared GPU device as a driver reset would (diagnostics, tests): every widget recovers. */
+  static loseSharedDevice(): Promise<void> {
+    return WidgetRuntime.shared().loseDevice();
+  }
+
   /** @internal custom element callback */
   connectedCallback(): void {
     this.updatePoster();

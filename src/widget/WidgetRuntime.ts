@@ -144,6 +144,14 @@ export class WidgetRuntime {
     return () => this.replacedListeners.delete(listener);
   }
 
+  /**
+   * Destroys the shared device as a driver reset would lose it (diagnostics and tests): every widget then
+   * rebuilds on a new one with its parameters.
+   */
+  async loseDevice(): Promise<void> {
+    (await this.gpuPromise)?.device.destroy();
+  }
+
   /** What is allocated now. */
   stats(): RuntimeStats {
     return {

@@ -238,4 +238,38 @@ describe('<atlas-body> on a host page', () => {
     expect(errors).toEqual([]);
     await page.close();
   }, 400_000);
+
+  it('recovers every widget, with its parameters, when the shared device is lost', async () => {
+    const { page, errors } = await open('/examples/widgets.html?n=3');
+    await page.waitForFunction(() => document.querySelectorAll('atlas-body').length === 3, null, { timeout: 120_000 });
+    await expect.poll(() => loadedCount(page), { timeout: 180_000 }).toBe(3);
+    type El = { setParameters(p: unknown): void; getParameters(): { expression: number[] }; framesDrawn: number };
+    await page.evaluate(() => {
+      (document.querySelectorAll('atlas-body')[1] as unknown as El).setParameters({ expression: [0.5] });
+    });
+    const before = await page.evaluate(() =>
+      [...document.querySelectorAll('atlas-body')].map((e) => (e as unknown as El).framesDrawn),
+    );
+    await page.evaluate(() =>
+      (customElements.get('atlas-body') as unknown as { loseSharedDevice(): Promise<void> }).loseSharedDevice(),
+    );
+    await expect
+      .poll(
+        () =>
+          page.evaluate(() =>
+            [...document.querySelectorAll('atlas-body')].map((e) => (e as unknown as El).framesDrawn),
+          ),
+        { timeout: 120_000 },
+      )
+      .toSatisfy((frames: number[]) => frames.every((n, i) => n > before[i]));
+    await expect.poll(() => loadedCount(page), { timeout: 120_000 }).toBe(3);
+    const after = await page.evaluate(() =>
+      [...document.querySelectorAll('atlas-body')].map((e) => (e as unknown as El).getParameters().expression[0]),
+    );
+    expect(after).toEqual([0, 0.5, 0]);
+    // The new device holds one renderer and one upload of the model, as before.
+    expect(await stats(page)).toEqual({ renderers: 1, models: 1, gpuModels: 1, wasmInstances: 1, webglRenderers: 0 });
+    expect(errors).toEqual([]);
+    await page.close();
+  }, 400_000);
 });
