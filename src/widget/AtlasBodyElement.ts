@@ -3,7 +3,7 @@ import type { BodyParams, ParameterNames } from '../model/BodyParameters';
 import type { LevelName } from '../model/lod';
 import { assetUrl } from './assets';
 import { type CameraOrbit, DEFAULT_ORBIT, parseCameraOrbit } from './cameraOrbit';
-import { parseParamsAttribute } from './paramsAttribute';
+import { parseParamsAttribute, presetPose } from './paramsAttribute';
 import { WidgetRuntime } from './WidgetRuntime';
 import { WidgetView } from './WidgetView';
 import { widgetStyles } from './widgetStyles';
@@ -33,7 +33,8 @@ const message = (error: unknown) => (error instanceof Error ? error.message : St
 
 /**
  * `<atlas-body>`: a body viewer any page can host with one tag. Attributes: `src` (model.json URL,
- * default the bundled model), `params` (parameters as JSON, `BodyParameters.setParams` form), `level`
+ * default the bundled model), `params` (parameters as JSON, `BodyParameters.setParams` form), `pose` (a
+ * preset's id, e.g. `t-pose`), `level`
  * (`base`, `high`, `ultra`), `controls` (orbit with the pointer), `auto-rotate`, `camera-orbit`
  * (`"θ φ r"`, e.g. `"30deg 75deg 2.5m"`), `loading` (`lazy`, the default: nothing is allocated until the
  * element nears the viewport; or `eager`), `poster` (an image shown until the first frame), `background`
@@ -46,6 +47,7 @@ export class AtlasBodyElement extends HTMLElement {
   static readonly observedAttributes = [
     'src',
     'params',
+    'pose',
     'level',
     'controls',
     'auto-rotate',
@@ -155,6 +157,9 @@ export class AtlasBodyElement extends HTMLElement {
       case 'params':
         if (value !== null) this.applyParams(value);
         return;
+      case 'pose':
+        if (value !== null) this.applyPose(value);
+        return;
       case 'poster':
         this.updatePoster();
         return;
@@ -253,6 +258,8 @@ export class AtlasBodyElement extends HTMLElement {
       if (waiting) this.trySet(waiting);
       const params = this.getAttribute('params');
       if (params !== null && !waiting) this.applyParams(params, false);
+      const pose = this.getAttribute('pose');
+      if (pose !== null && !waiting) this.applyPose(pose, false);
       this.fit();
       this.applyView();
       this.draw(view);
@@ -337,6 +344,18 @@ export class AtlasBodyElement extends HTMLElement {
       return;
     }
     if (this.trySet(p) && announce) this.changed();
+  }
+
+  /** The `pose` attribute: a preset's id (docs/pose.md: `a-pose`, `t-pose`, `walking`, …). */
+  private applyPose(id: string, announce = true): void {
+    let p: BodyParams;
+    try {
+      p = presetPose(id, this.view?.body.params.names.joint ?? null);
+    } catch (error) {
+      this.fail(message(error), error);
+      return;
+    }
+    if (this.view && this.trySet(p) && announce) this.changed();
   }
 
   private trySet(p: BodyParams): boolean {

@@ -1,4 +1,6 @@
 import type { BodyParams } from '../model/BodyParameters';
+import { presetRotations } from '../model/poses/jointRotations';
+import { PRESETS } from '../model/poses/presetData';
 
 /**
  * Reads a `params` attribute: JSON in `BodyParameters.setParams` form, e.g.
@@ -17,4 +19,16 @@ export function parseParamsAttribute(value: string): BodyParams {
     throw new Error('params: must be a JSON object with surface, skeleton, pose or expression');
   }
   return parsed as BodyParams;
+}
+
+/**
+ * The pose of a `pose` attribute: a preset's id (`a-pose`, `t-pose`, `relaxed`, `sitting`, `walking`,
+ * `running`, `arms-crossed`, `hands-on-hips`; docs/pose.md).
+ * @param joints the model's joint names, or `null` before the body has loaded (the id is checked only)
+ * @throws Error naming the presets where `id` is none of them
+ */
+export function presetPose(id: string, joints: readonly string[] | null): BodyParams {
+  const preset = PRESETS.find((p) => p.id === id);
+  if (!preset) throw new Error(`pose "${id}" is not one of ${PRESETS.map((p) => p.id).join(', ')}`);
+  return joints ? { pose: { rotations: presetRotations(preset, joints) } } : {};
 }

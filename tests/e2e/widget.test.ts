@@ -152,12 +152,18 @@ describe('<atlas-body> on a host page', () => {
       } catch (error) {
         beyond = String(error);
       }
+      el.setAttribute('pose', 't-pose');
+      const posed = (el.getParameters() as unknown as { pose: { rotations: number[] } }).pose.rotations.filter(
+        (v) => v !== 0,
+      ).length;
+      el.setAttribute('pose', 'moonwalk');
       el.setAttribute('params', '{not json');
       el.setAttribute('camera-orbit', '30deg up 2m');
       const blob = await el.toBlob();
       const head = Array.from(new Uint8Array(await blob.slice(0, 4).arrayBuffer()));
       return {
         events,
+        posed,
         loadedExpression,
         offset: el.getParameters().skeleton.attributeOffsets[0],
         typo,
@@ -177,6 +183,9 @@ describe('<atlas-body> on a host page', () => {
     );
     expect(result.events.some((e) => /^error: camera-orbit: φ "up" is not an angle/.test(e))).toBe(true);
     expect(result.head).toEqual([0x89, 0x50, 0x4e, 0x47]);
+    // The T-pose preset turns the upper arms and bends the forearms: 10 non-zero angles.
+    expect(result.posed).toBeGreaterThan(5);
+    expect(result.events.some((e) => /^error: pose "moonwalk" is not one of a-pose, t-pose/.test(e))).toBe(true);
     expect(result.progress).toBeGreaterThan(1e6);
     expect(errors).toEqual([]);
     await page.close();
