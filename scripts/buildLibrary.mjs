@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // Builds the npm package of <atlas-body> (issue 15; docs/embedding.md, "From npm"): the ES module (vite
 // library mode, three.js left to the host as a peer dependency), its .d.ts types (tsc), the files it finds
-// beside itself at run time (the default model, the skin masks, the wasm module), a package.json, and
+// beside itself at run time (the default model, the skin masks, the motion clips, the wasm module), a package.json, and
 // the tarball `npm pack` makes of it.
 //
 //   node scripts/buildLibrary.mjs        → dist/lib/ and dist/atlas-body-<version>.tgz
@@ -25,6 +25,7 @@ for (const name of readdirSync(join(root, 'public', 'models', 'default'))) {
     cpSync(join(root, 'public', 'models', 'default', name), join(out, 'models', 'default', name));
 }
 cpSync(join(root, 'public', 'assets', 'skin'), join(out, 'assets', 'skin'), { recursive: true });
+cpSync(join(root, 'public', 'clips'), join(out, 'clips'), { recursive: true });
 
 const app = JSON.parse(readFileSync(join(root, 'package.json'), 'utf8'));
 const pkg = {
@@ -35,7 +36,7 @@ const pkg = {
   module: './atlas-body.js',
   types: './types/widget/library.d.ts',
   exports: { '.': { types: './types/widget/library.d.ts', import: './atlas-body.js' } },
-  files: ['*.js', '*.wasm', 'types', 'models', 'assets', 'LICENSE.md'],
+  files: ['*.js', '*.wasm', 'types', 'models', 'assets', 'clips', 'LICENSE.md'],
   sideEffects: true,
   peerDependencies: { three: `^${app.dependencies.three}` },
   license: 'SEE LICENSE IN LICENSE.md',

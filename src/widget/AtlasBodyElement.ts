@@ -1,12 +1,14 @@
-import { BodyExporter, type SkinnedExportOptions } from '../export/BodyExporter';
+import type { SkinnedExportOptions } from '../export/BodyExporter';
 import type { BodyParams, ParameterNames } from '../model/BodyParameters';
 import type { LevelName } from '../model/lod';
+import type { ClipPlayer } from '../scene/ClipPlayer';
 import { assetUrl } from './assets';
 import { type CameraOrbit, DEFAULT_ORBIT, parseCameraOrbit } from './cameraOrbit';
 import { parseParamsAttribute, presetPose } from './paramsAttribute';
+import { loadWidgetClip } from './WidgetClip';
+import { WidgetFrame } from './WidgetFrame';
 import { WidgetRuntime } from './WidgetRuntime';
 import { WidgetView } from './WidgetView';
-import { widgetStyles } from './widgetStyles';
 
 /** The bundled default model, relative to the widget's asset base (`assets.ts`). */
 export const DEFAULT_SRC = 'models/default/model.json';
@@ -34,7 +36,7 @@ const message = (error: unknown) => (error instanceof Error ? error.message : St
 /**
  * `<atlas-body>`: a body viewer any page can host with one tag. Attributes: `src` (model.json URL,
  * default the bundled model), `params` (parameters as JSON, `BodyParameters.setParams` form), `pose` (a
- * preset's id, e.g. `t-pose`), `level`
+ * preset's id, e.g. `t-pose`), `clip` (a shipped motion clip's id, e.g. `02_01`, played in a loop), `level`
  * (`base`, `high`, `ultra`), `controls` (orbit with the pointer), `auto-rotate`, `camera-orbit`
  * (`"θ φ r"`, e.g. `"30deg 75deg 2.5m"`), `loading` (`lazy`, the default: nothing is allocated until the
  * element nears the viewport; or `eager`), `poster` (an image shown until the first frame), `background`
@@ -48,6 +50,7 @@ export class AtlasBodyElement extends HTMLElement {
     'src',
     'params',
     'pose',
+    'clip',
     'level',
     'controls',
     'auto-rotate',
@@ -57,14 +60,14 @@ export class AtlasBodyElement extends HTMLElement {
     'background',
   ];
 
-  private canvas: HTMLCanvasElement;
-  private readonly poster: HTMLImageElement;
-  private readonly status: HTMLDivElement;
+  private readonly frame: WidgetFrame;
   private view: WidgetView | null = null;
   private starting: Promise<void> | null = null;
   private pending: BodyParams | null = null;
   private visible = false;
-  private frame = 0;
+  private animationFrame = 0;
+  private player: ClipPlayer | null = null;
+  private stopParams: (() => void) | null = null;
   private intersection: IntersectionObserver | null = null;
   private resize: ResizeObserver | null = null;
   private stopDeviceWatch: (() => void) | null = null;
@@ -73,17 +76,7 @@ export class AtlasBodyElement extends HTMLElement {
 
   constructor() {
     super();
-    const root = this.attachShadow({ mode: 'open' });
-    root.adoptedStyleSheets = [widgetStyles()];
-    this.canvas = document.createElement('canvas');
-    this.canvas.setAttribute('part', 'canvas');
-    this.poster = document.createElement('img');
-    this.poster.setAttribute('part', 'poster');
-    this.poster.alt = '';
-    this.status = document.createElement('div');
-    this.status.setAttribute('part', 'status');
-    this.status.setAttribute('role', 'status');
-    root.append(this.canvas, this.poster, this.status);
+    this.frame = new WidgetFrame(this.attachShadow({ mode: 'open' }));
   }
 
   /** Whether the body is loaded and drawn (after the `load` event). */
@@ -123,9 +116,14 @@ export class AtlasBodyElement extends HTMLElement {
     this.intersection = new IntersectionObserver(
       (entries) => {
         this.visible = entries.some((e) => e.isIntersecting);
-        if (this.visible) this.start();
-        // A WebGL context is scarce (about 16 a page): one far from view gives its slot to one in view.
-        else if (this.view?.backend === 'webgl') this.teardown();
+        if (this.visible) {
+          this.start();
+          this.player?.play();
+        } else {
+          this.player?.pause();
+          // A WebGL context is scarce (about 16 a page): one far from view gives its slot to one in view.
+          if (this.view?.backend === 'webgl') this.teardown();
+        }
         this.scheduleDraw();
       },
       { rootMargin: '200px' },
@@ -142,8 +140,8 @@ export class AtlasBodyElement extends HTMLElement {
     this.intersection?.disconnect();
     this.resize?.disconnect();
     this.stopDeviceWatch?.();
-    cancelAnimationFrame(this.frame);
-    this.frame = 0;
+    cancelAnimationFrame(this.animationFrame);
+    this.animationFrame = 0;
     this.teardown();
   }
 
@@ -159,6 +157,9 @@ export class AtlasBodyElement extends HTMLElement {
         return;
       case 'pose':
         if (value !== null) this.applyPose(value);
+        return;
+      case 'clip':
+        void this.applyClip(value);
         return;
       case 'poster':
         this.updatePoster();
@@ -203,13 +204,7 @@ export class AtlasBodyElement extends HTMLElement {
     if (!this.view) throw new Error('atlas-body: toBlob before the body has loaded (wait for the load event)');
     // Drawn and read in one task: a WebGPU canvas keeps its picture only until the task ends.
     this.draw(this.view);
-    return new Promise((resolve, reject) =>
-      this.canvas.toBlob(
-        (b) => (b ? resolve(b) : reject(new Error('atlas-body: the canvas gave no image'))),
-        type,
-        quality,
-      ),
-    );
+    return this.frame.toBlob(type, quality);
   }
 
   /**
@@ -221,9 +216,7 @@ export class AtlasBodyElement extends HTMLElement {
   async exportGLB(options: SkinnedExportOptions = {}): Promise<Blob> {
     const view = this.view;
     if (!view) throw new Error('atlas-body: exportGLB before the body has loaded (wait for the load event)');
-    const kinematics = await WidgetRuntime.shared().kinematics();
-    const glb = new BodyExporter(kinematics, view.body.model).toGlb(view.body.params.getParams(), options);
-    return new Blob([glb as Uint8Array<ArrayBuffer>], { type: 'model/gltf-binary' });
+    return view.exportGlb(await WidgetRuntime.shared().kinematics(), options);
   }
 
   private start(): Promise<void> {
@@ -246,13 +239,15 @@ export class AtlasBodyElement extends HTMLElement {
           this.say(`Loading the body… ${(loaded / 1e6).toFixed(1)} of ${(total / 1e6).toFixed(1)} MB`, false);
       });
       if (!this.gpuReady() && runtime.webglSlotsFull) this.say('Waiting for a free 3D view on this page…', false);
-      const view = await WidgetView.create(this.canvas, runtime, url, shared, this.level());
+      const view = await WidgetView.create(this.frame.canvas, runtime, url, shared, this.level());
       if (!this.isConnected) {
         view.dispose();
         return;
       }
       this.view = view;
       view.controls.addEventListener('change', () => this.scheduleDraw());
+      // A clip (or any code holding the parameters) changes them between frames: draw then too.
+      this.stopParams = view.body.params.onChange(() => this.scheduleDraw());
       const waiting = this.pending;
       this.pending = null;
       if (waiting) this.trySet(waiting);
@@ -260,10 +255,12 @@ export class AtlasBodyElement extends HTMLElement {
       if (params !== null && !waiting) this.applyParams(params, false);
       const pose = this.getAttribute('pose');
       if (pose !== null && !waiting) this.applyPose(pose, false);
+      const clip = this.getAttribute('clip');
+      if (clip) void this.applyClip(clip);
       this.fit();
       this.applyView();
       this.draw(view);
-      this.poster.hidden = true;
+      this.frame.hidePoster();
       this.say('', false);
       if (!this.loadedOnce) {
         this.loadedOnce = true;
@@ -288,18 +285,17 @@ export class AtlasBodyElement extends HTMLElement {
   }
 
   private teardown(): void {
+    this.player?.dispose();
+    this.player = null;
+    this.stopParams?.();
+    this.stopParams = null;
     if (!this.view) return;
     this.pending = this.view.body.params.getParams();
     const webgl = this.view.backend === 'webgl';
     this.view.dispose();
     this.view = null;
-    if (webgl) {
-      // A canvas whose context was lost cannot have a new one: the next view draws on a fresh canvas.
-      const fresh = document.createElement('canvas');
-      fresh.setAttribute('part', 'canvas');
-      this.canvas.replaceWith(fresh);
-      this.canvas = fresh;
-    }
+    // A canvas whose context was given back cannot have a new one: the next view draws on a fresh one.
+    if (webgl) this.frame.replaceCanvas();
   }
 
   private level(): LevelName {
@@ -358,6 +354,22 @@ export class AtlasBodyElement extends HTMLElement {
     if (this.view && this.trySet(p) && announce) this.changed();
   }
 
+  /** The `clip` attribute: a shipped clip's id (docs/pose.md), played in a loop while in view; none where `null`. */
+  private async applyClip(id: string | null): Promise<void> {
+    this.player?.dispose();
+    this.player = null;
+    const view = this.view;
+    if (!id || !view) return;
+    try {
+      const player = await loadWidgetClip(view.body, id);
+      if (this.view !== view || this.getAttribute('clip') !== id) return player.dispose();
+      this.player = player;
+      if (this.visible) player.play();
+    } catch (error) {
+      this.fail(`clip: ${message(error)}`, error);
+    }
+  }
+
   private trySet(p: BodyParams): boolean {
     try {
       this.view?.body.params.setParams(p);
@@ -381,9 +393,9 @@ export class AtlasBodyElement extends HTMLElement {
 
   /** Draws on the next animation frame where something changed, and keeps going while auto-rotating. */
   private scheduleDraw(): void {
-    if (this.frame || !this.view || !this.visible) return;
-    this.frame = requestAnimationFrame(() => {
-      this.frame = 0;
+    if (this.animationFrame || !this.view || !this.visible) return;
+    this.animationFrame = requestAnimationFrame(() => {
+      this.animationFrame = 0;
       const view = this.view;
       if (!view || !this.visible) return;
       if (view.controls.autoRotate) view.controls.update();
@@ -398,15 +410,11 @@ export class AtlasBodyElement extends HTMLElement {
   }
 
   private updatePoster(): void {
-    const poster = this.getAttribute('poster');
-    this.poster.hidden = !poster || this.view !== null;
-    if (poster) this.poster.src = new URL(poster, document.baseURI).href;
+    this.frame.showPoster(this.getAttribute('poster'), this.view !== null);
   }
 
   private say(text: string, failed: boolean): void {
-    this.status.textContent = text;
-    this.status.hidden = text === '';
-    this.status.setAttribute('role', failed ? 'alert' : 'status');
+    this.frame.say(text, failed);
   }
 
   private fail(text: string, error: unknown): void {

@@ -1,5 +1,7 @@
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { CanvasTarget, Color, PerspectiveCamera, Scene, Vector3, WebGPURenderer } from 'three/webgpu';
+import { BodyExporter, type SkinnedExportOptions } from '../export/BodyExporter';
+import type { Kinematics } from '../kinematics/Kinematics';
 import type { LevelName } from '../model/lod';
 import { Body } from '../scene/Body';
 import { createStudioLights } from '../scene/studioLights';
@@ -133,6 +135,12 @@ export class WidgetView {
       this.output.renderer.setClearColor(0x000000, 0);
       this.output.renderer.render(this.scene, this.camera);
     }
+  }
+
+  /** The body as it is now as a binary glTF (docs/export.md), evaluated once on the CPU. */
+  exportGlb(kinematics: Kinematics, options: SkinnedExportOptions): Blob {
+    const glb = new BodyExporter(kinematics, this.body.model).toGlb(this.body.params.getParams(), options);
+    return new Blob([glb as Uint8Array<ArrayBuffer>], { type: 'model/gltf-binary' });
   }
 
   /** Frees the body, the controls and this view's renderer or canvas target (not the shared ones). */

@@ -87,7 +87,7 @@ beforeAll(async () => {
     stdio: 'pipe',
   });
   const installed = join(scratch, 'node_modules', 'atlas-body');
-  for (const part of ['models', 'assets', 'atlas_kinematics.wasm'])
+  for (const part of ['models', 'assets', 'clips', 'atlas_kinematics.wasm'])
     cpSync(join(installed, part), join(scratch, 'public', 'atlas-body', part), { recursive: true });
   try {
     execFileSync(join(scratch, 'node_modules', '.bin', 'tsc'), ['-p', '.'], { cwd: scratch, stdio: 'pipe' });

@@ -132,9 +132,11 @@ describe('<atlas-body> on a host page', () => {
       });
       el.addEventListener('load', () => events.push('load'));
       el.addEventListener('change', () => events.push('change'));
-      el.addEventListener('error', (e) =>
-        events.push(`error: ${(e as unknown as CustomEvent<{ message: string }>).detail.message}`),
-      );
+      el.addEventListener('error', (e) => {
+        const text = `error: ${(e as unknown as CustomEvent<{ message: string }>).detail.message}`;
+        events.push(text);
+        if (text.includes('clip')) (window as unknown as { clipError?: string }).clipError = text;
+      });
       el.setAttribute('params', JSON.stringify({ expression: [0.25] }));
       document.body.append(el);
       await new Promise((resolve) => el.addEventListener('load', resolve, { once: true }));
@@ -157,6 +159,16 @@ describe('<atlas-body> on a host page', () => {
         (v) => v !== 0,
       ).length;
       el.setAttribute('pose', 'moonwalk');
+      // A clip plays in a loop: the pose moves between two looks a moment apart.
+      const rotations = () =>
+        (el.getParameters() as unknown as { pose: { rotations: number[] } }).pose.rotations.slice();
+      el.setAttribute('clip', '02_01');
+      await new Promise((r) => setTimeout(r, 3000));
+      const first = rotations();
+      await new Promise((r) => setTimeout(r, 1500));
+      const playing = rotations().some((v, i) => v !== first[i]);
+      el.removeAttribute('clip');
+      el.setAttribute('clip', 'no-such-clip');
       el.setAttribute('params', '{not json');
       el.setAttribute('camera-orbit', '30deg up 2m');
       const blob = await el.toBlob();
@@ -164,6 +176,7 @@ describe('<atlas-body> on a host page', () => {
       return {
         events,
         posed,
+        playing,
         loadedExpression,
         offset: el.getParameters().skeleton.attributeOffsets[0],
         typo,
@@ -185,7 +198,11 @@ describe('<atlas-body> on a host page', () => {
     expect(result.head).toEqual([0x89, 0x50, 0x4e, 0x47]);
     // The T-pose preset turns the upper arms and bends the forearms: 10 non-zero angles.
     expect(result.posed).toBeGreaterThan(5);
+    expect(result.playing).toBe(true);
     expect(result.events.some((e) => /^error: pose "moonwalk" is not one of a-pose, t-pose/.test(e))).toBe(true);
+    await expect
+      .poll(() => page.evaluate(() => (window as unknown as { clipError?: string }).clipError), { timeout: 20_000 })
+      .toMatch(/^error: clip: clip "no-such-clip" is not one of 02_01, /);
     expect(result.progress).toBeGreaterThan(1e6);
     expect(errors).toEqual([]);
     await page.close();

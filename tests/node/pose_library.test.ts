@@ -24,7 +24,7 @@ import { MotionClip } from '../../src/model/poses/MotionClip';
 import { PRESETS } from '../../src/model/poses/presetData';
 import { SeededRandom } from '../../src/model/poses/SeededRandom';
 import { toModelSource } from '../../src/model/toModelSource';
-import { ClipPlayer, type ClipPlayerClock } from '../../src/ui/pose/ClipPlayer';
+import { ClipPlayer, type ClipPlayerClock } from '../../src/scene/ClipPlayer';
 import { randomPriorPose } from '../../src/ui/pose/randomPriorPose';
 import { loadDefaultModel } from './kinematicsModel';
 

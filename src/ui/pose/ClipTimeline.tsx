@@ -2,7 +2,7 @@ import { useEffect, useMemo, useRef, useState } from 'react';
 import { type ClipManifest, parseClipManifest } from '../../model/poses/clipManifest';
 import { MotionClip } from '../../model/poses/MotionClip';
 import type { Body } from '../../scene/Body';
-import type { ClipPlayer } from './ClipPlayer';
+import type { ClipPlayer } from '../../scene/ClipPlayer';
 
 /** Props of {@link ClipTimeline}. */
 export interface ClipTimelineProps {

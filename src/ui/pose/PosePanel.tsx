@@ -5,8 +5,8 @@ import { mirrorRotations, presetRotations } from '../../model/poses/jointRotatio
 import { PRESETS } from '../../model/poses/presetData';
 import { SeededRandom } from '../../model/poses/SeededRandom';
 import type { Body } from '../../scene/Body';
+import { ClipPlayer } from '../../scene/ClipPlayer';
 import { PoseControls } from '../PoseControls';
-import { ClipPlayer } from './ClipPlayer';
 import { ClipTimeline } from './ClipTimeline';
 import { randomPriorPose } from './randomPriorPose';
 import './pose.css';

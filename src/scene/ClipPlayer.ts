@@ -1,5 +1,5 @@
-import type { BodyParameters } from '../../model/BodyParameters';
-import type { MotionClip } from '../../model/poses/MotionClip';
+import type { BodyParameters } from '../model/BodyParameters';
+import type { MotionClip } from '../model/poses/MotionClip';
 
 /** Schedules one call on the next display frame; returns a handle for {@link ClipPlayerClock.cancel}. */
 export interface ClipPlayerClock {
