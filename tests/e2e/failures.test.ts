@@ -69,7 +69,12 @@ describe('failures the page explains instead of going blank', () => {
           throw new Error('toFixed broken by the test');
         };
       });
-      await page.locator('[data-parameter="scale.body"]').fill('110');
+      // Any component that formats a number next throws: the slider's label, or one that re-renders on its
+      // own first (the measurements, a progress line); either way the boundary must show the message.
+      await page
+        .locator('[data-parameter="scale.body"]')
+        .fill('110', { timeout: 10_000 })
+        .catch(() => {});
       const alert = page.getByRole('alert');
       await expect
         .poll(() => alert.textContent(), { timeout: 30_000 })

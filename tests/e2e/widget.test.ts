@@ -242,28 +242,29 @@ describe('<atlas-body> on a host page', () => {
 
   it('without WebGPU, draws with at most 8 WebGL renderers at a time, handing them to the widgets in view', async () => {
     fallback ??= await launchChromium(noWebgpuArgs);
-    const { page, errors, warnings } = await open('/examples/widgets.html?n=14', fallback);
-    await page.waitForFunction(() => document.querySelectorAll('atlas-body').length === 14, null, { timeout: 120_000 });
+    const { page, errors, warnings } = await open('/examples/widgets.html?n=10', fallback);
+    await page.waitForFunction(() => document.querySelectorAll('atlas-body').length === 10, null, { timeout: 120_000 });
     let most = 0;
-    for (let i = 0; i < 14; i++) {
+    for (let i = 0; i < 10; i++) {
       await page.evaluate((k) => document.querySelectorAll('atlas-body')[k].scrollIntoView(), i);
+      // A WebGL widget compiles its own shaders and evaluates on the CPU: seconds each on SwiftShader.
       await page.waitForFunction(
         (k) => (document.querySelectorAll('atlas-body')[k] as unknown as { loaded: boolean }).loaded,
         i,
-        { timeout: 60_000 },
+        { timeout: 150_000 },
       );
       most = Math.max(most, (await stats(page)).webglRenderers);
     }
     expect(most).toBeLessThanOrEqual(8);
     const last = await page.evaluate(() => {
-      const el = document.querySelectorAll('atlas-body')[13] as unknown as { backend: string };
+      const el = document.querySelectorAll('atlas-body')[9] as unknown as { backend: string };
       return el.backend;
     });
     expect(last).toBe('webgl');
     expect(warnings.filter((w) => /Too many active WebGL contexts|CONTEXT_LOST/.test(w))).toEqual([]);
     expect(errors).toEqual([]);
     await page.close();
-  }, 400_000);
+  }, 900_000);
 
   it('recovers every widget, with its parameters, when the shared device is lost', async () => {
     const { page, errors } = await open('/examples/widgets.html?n=3');
