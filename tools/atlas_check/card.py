@@ -74,7 +74,7 @@ def _limits_row(chain, c):
 
 
 def capped_ranges(model_json=MODEL_JSON):
-    """The paragraph on the slider ranges the build capped where one attribute alone would fold ('' if none)."""
+    """The paragraph on the slider ranges the build capped where attributes, alone or together, would fold ('' if none)."""
     path = Path(model_json)
     if not path.exists():
         return ""
@@ -85,6 +85,10 @@ def capped_ranges(model_json=MODEL_JSON):
     attrs = {a["name"]: a for a in meta["skeletalAttributes"]}
     capped = [name for name, v in free.items() if v["capped"]]
     shown = ", ".join(f"`{n}` [{attrs[n]['min']:g}, {attrs[n]['max']:g}]" for n in capped)
+    combined = meta.get("statistics", {}).get("combinedFoldCaps", [])
+    together = (f", or where attributes edited together would (each family all at its minimum or maximum, each pair "
+                f"whose transition zones meet at its range's corners: {len(combined)} caps in "
+                f"`statistics.combinedFoldCaps`)" if combined else "")
     return (f"Slider ranges capped by the build where one attribute alone would fold a quad of the mean body at "
             f"`base` or `ultra` (to 0.8 of the fold-free interval; `statistics.foldFree` in model.json, "
-            f"`tools/atlas_build/ranges.py`): {len(capped)} of {len(free)}: {shown}.\n\n" if capped else "")
+            f"`tools/atlas_build/ranges.py`){together}: {len(capped)} of {len(free)}: {shown}.\n\n" if capped else "")

@@ -74,7 +74,8 @@ def test_every_attribute_alone_at_its_limits_folds_nothing(model, single_sets, l
 
 
 @pytest.mark.xfail(strict=True, reason="issue 11 item 2, open: every attribute at its minimum together still folds "
-                                       "the neck and shoulders (the ranges are capped per attribute; model card)")
+                                       "12 quads at base (98 at ultra) after the per-attribute and combined caps: a "
+                                       "box of ranges cannot forbid it without limits on sums along a chain (model card)")
 def test_all_attributes_at_their_minimum_fold_nothing(model):
     sets = {"extremes": folds.body_sets(model, 0)["extremes"]}
     counts = folds.count_sets(model, folds.levels(model, ("base",))["base"], sets)["extremes"][:, 0]
