@@ -69,6 +69,8 @@ export class AtlasBodyElement extends HTMLElement {
   private player: ClipPlayer | null = null;
   private stopParams: (() => void) | null = null;
   private intersection: IntersectionObserver | null = null;
+  private inViewObserver: IntersectionObserver | null = null;
+  private inView = false;
   private resize: ResizeObserver | null = null;
   private stopDeviceWatch: (() => void) | null = null;
   private loadedOnce = false;
@@ -121,14 +123,19 @@ export class AtlasBodyElement extends HTMLElement {
           this.player?.play();
         } else {
           this.player?.pause();
-          // A WebGL context is scarce (about 16 a page): one far from view gives its slot to one in view.
-          if (this.view?.backend === 'webgl') this.teardown();
         }
         this.scheduleDraw();
       },
       { rootMargin: '200px' },
     );
     this.intersection.observe(this);
+    // A WebGL context is scarce (about 16 a page): a widget out of view gives its slot to one in view.
+    this.inViewObserver = new IntersectionObserver((entries) => {
+      this.inView = entries.some((e) => e.isIntersecting);
+      if (!this.inView && this.view?.backend === 'webgl') this.teardown();
+      else if (this.inView && this.visible) this.start();
+    });
+    this.inViewObserver.observe(this);
     this.resize = new ResizeObserver(() => this.fit());
     this.resize.observe(this);
     this.stopDeviceWatch = WidgetRuntime.shared().onDeviceReplaced(() => this.rebuild());
@@ -138,6 +145,7 @@ export class AtlasBodyElement extends HTMLElement {
   /** @internal custom element callback: frees the body and this widget's renderer target; keeps the parameters. */
   disconnectedCallback(): void {
     this.intersection?.disconnect();
+    this.inViewObserver?.disconnect();
     this.resize?.disconnect();
     this.stopDeviceWatch?.();
     cancelAnimationFrame(this.animationFrame);
@@ -267,7 +275,7 @@ export class AtlasBodyElement extends HTMLElement {
         this.dispatchEvent(new CustomEvent('load'));
       }
       // Scrolled away while it waited for a WebGL slot: the slot goes to a widget in view.
-      if (view.backend === 'webgl' && !this.visible) this.teardown();
+      if (view.backend === 'webgl' && !this.inView) this.teardown();
     } catch (error) {
       this.fail(`The body could not be shown: ${message(error)}`, error);
     }

@@ -136,12 +136,16 @@ describe('the customizer controls on WebGPU', () => {
       expect(await slider(page, 'length.lowerleg.R').inputValue()).toBe('0');
       expect(await page.getByLabel('Jaw open', { exact: true }).inputValue()).toBe('100');
 
-      // Keyboard: an arrow key moves a focused slider by a hundredth of its range (±9.95 cm here:
-      // 0.199 cm), its twin with it; Tab moves on, and the focused slider shows the focus ring.
+      // Keyboard: an arrow key moves a focused slider by a hundredth of its range (−7.47 … 9.95 cm in
+      // the shipped model: 0.1742 cm), its twin with it; Tab moves on, and the focused slider shows the
+      // focus ring.
+      const range = await left.evaluate(
+        (e) => Number((e as HTMLInputElement).max) - Number((e as HTMLInputElement).min),
+      );
       await left.focus();
       await page.keyboard.press('ArrowRight');
-      expect(Number(await left.inputValue())).toBeCloseTo(0.199, 3);
-      expect(Number(await slider(page, 'length.lowerleg.R').inputValue())).toBeCloseTo(0.199, 3);
+      expect(Number(await left.inputValue())).toBeCloseTo(range / 100, 3);
+      expect(Number(await slider(page, 'length.lowerleg.R').inputValue())).toBeCloseTo(range / 100, 3);
       await page.keyboard.press('Tab');
       const focused = await page.evaluate(() => {
         const e = document.activeElement as HTMLElement;

@@ -52,10 +52,12 @@ describe('the viewport', () => {
         // the status line names it, and draw one frame), two seconds draw no frame.
         await settledCanvas(page);
         let idle = await framesDrawn(page);
-        for (let waited = 0; waited < 20; waited++) {
+        // Settled means 2 s in a row without a frame: a late asynchronous change (the first correctives
+        // from onnxruntime-web, a camera glide's end) may still draw once after a quiet second.
+        for (let waited = 0, quiet = 0; waited < 30 && quiet < 2; waited++) {
           await page.waitForTimeout(1000);
           const now = await framesDrawn(page);
-          if (now === idle) break;
+          quiet = now === idle ? quiet + 1 : 0;
           idle = now;
         }
         expect(idle).toBeGreaterThan(0);

@@ -243,6 +243,8 @@ describe('<atlas-body> on a host page', () => {
   it('without WebGPU, draws with at most 8 WebGL renderers at a time, handing them to the widgets in view', async () => {
     fallback ??= await launchChromium(noWebgpuArgs);
     const { page, errors, warnings } = await open('/examples/widgets.html?n=10', fallback);
+    // One column of widgets: a few in view at a time, the rest handing their contexts on.
+    await page.setViewportSize({ width: 400, height: 700 });
     await page.waitForFunction(() => document.querySelectorAll('atlas-body').length === 10, null, { timeout: 120_000 });
     let most = 0;
     for (let i = 0; i < 10; i++) {
