@@ -2,9 +2,7 @@ import {
   Box3,
   CircleGeometry,
   Color,
-  DirectionalLight,
   DirectRenderPipeline,
-  HemisphereLight,
   type Material,
   Mesh,
   MeshStandardNodeMaterial,
@@ -15,6 +13,7 @@ import {
   WebGPURenderer,
 } from 'three/webgpu';
 import { Body } from '../scene/Body';
+import { createStudioLights } from '../scene/studioLights';
 import { CameraFraming } from './viewport/CameraFraming';
 
 /** What the viewer has drawn since it was made: for the fps readout, the benchmarks and the tests. */
@@ -70,13 +69,7 @@ export class Viewer {
     // lose MSAA, so it keeps the default.
     this.pipeline = device ? new DirectRenderPipeline(renderer) : null;
     this.scene.background = new Color(0x1d2026);
-    this.scene.add(new HemisphereLight(0xf4f0ea, 0x3a3430, 1.4));
-    const key = new DirectionalLight(0xffffff, 2.2);
-    key.position.set(1.5, 3, 2.5);
-    this.scene.add(key);
-    const rim = new DirectionalLight(0x9fb7ff, 0.8);
-    rim.position.set(-2, 1.5, -2);
-    this.scene.add(rim);
+    this.scene.add(...createStudioLights());
     // A floor disc at y = 0 gives scale and shows which way is down.
     const floor = new Mesh(
       new CircleGeometry(1.2, 64),
