@@ -5,6 +5,7 @@ import type { LevelName } from '../model/lod';
 import type { ModelSource } from '../model/ModelSource';
 import { toModelSource } from '../model/toModelSource';
 import { bakeBody } from './bakeBody';
+import { bindAtPose } from './bindAtPose';
 import { buildGltf } from './buildGltf';
 import type { PoseClip } from './PoseClip';
 import { addVrm, standOnGround, tPoseRotations } from './vrm';
@@ -84,6 +85,7 @@ export class BodyExporter {
       clip: options.clip,
     });
     standOnGround(baked);
+    bindAtPose(baked);
     const doc = buildGltf(baked, {
       jointNames: meta.joints.map((j) => j.name),
       expressionNames: meta.expressions,
@@ -97,6 +99,7 @@ export class BodyExporter {
       meta.joints.map((j) => j.name),
       meta.expressions,
       meta.name,
+      meta.provenance,
     );
     return doc.writer.toGlb(doc.json);
   }

@@ -4,6 +4,7 @@ import type { BodyParams } from '../model/BodyParameters';
 import type { ModelSource } from '../model/ModelSource';
 import type { BakedBody } from './bakeBody';
 import type { GltfDocument } from './buildGltf';
+import { vrmMeta } from './vrmMeta';
 
 const SIDES = [
   ['left', 'L'],
@@ -13,7 +14,8 @@ const SIDES = [
 /** VRM 1.0 humanoid bone → the model's joint (MakeHuman's default rig names; `.L` is the body's left, +X). */
 export const HUMANOID_BONES: Record<string, string> = {
   hips: 'root',
-  spine: 'spine05',
+  // spine05's head is the root's own point: as VRM's spine it would be a bone of zero length.
+  spine: 'spine04',
   chest: 'spine03',
   upperChest: 'spine01',
   neck: 'neck01',
@@ -129,8 +131,30 @@ function rotationBetween(u: number[], d: number[]): number[] {
 }
 
 /**
- * `[J,3]` angles of a VRM T-pose for a body: zero, except that each upper arm, forearm and hand is
- * turned (by the least rotation) to point its bone along ±X, the body's left arm to +X.
+ * VRM T-pose's bone directions (the spec's tpose.md, definitions 1.4–1.8), parents first: `[joint, the
+ * joint its bone points to, the unit direction it must point]`. Arm, hand and the four fingers along
+ * ±X; the thumb halfway between ±X and +Z, level. The distal finger bones have no joint beyond them:
+ * they keep their rest angle to the bone before.
+ */
+function tPoseSegments(s: 'L' | 'R', x: number): [string, string, number[]][] {
+  const along = [x, 0, 0];
+  const thumb = [x * Math.SQRT1_2, 0, Math.SQRT1_2];
+  return [
+    [`upperarm01.${s}`, `lowerarm01.${s}`, along],
+    [`lowerarm01.${s}`, `wrist.${s}`, along],
+    [`wrist.${s}`, `finger3-1.${s}`, along],
+    [`finger1-1.${s}`, `finger1-2.${s}`, thumb],
+    [`finger1-2.${s}`, `finger1-3.${s}`, thumb],
+    ...[2, 3, 4, 5].flatMap((f): [string, string, number[]][] => [
+      [`finger${f}-1.${s}`, `finger${f}-2.${s}`, along],
+      [`finger${f}-2.${s}`, `finger${f}-3.${s}`, along],
+    ]),
+  ];
+}
+
+/**
+ * `[J,3]` angles of a VRM T-pose for a body: zero, except that each arm, hand and finger bone is
+ * turned (by the least rotation) to point along {@link tPoseSegments}' direction, the body's left arm to +X.
  * @param params the body's skeleton parameters (the pose in them is ignored)
  */
 export function tPoseRotations(
@@ -153,11 +177,7 @@ export function tPoseRotations(
     };
     for (const [, s] of SIDES) {
       const x = s === 'L' ? 1 : -1;
-      for (const [bone, tip] of [
-        [`upperarm01.${s}`, `lowerarm01.${s}`],
-        [`lowerarm01.${s}`, `wrist.${s}`],
-        [`wrist.${s}`, `finger3-1.${s}`],
-      ]) {
+      for (const [bone, tip, to] of tPoseSegments(s, x)) {
         rig.update();
         const [j, c] = [at(bone), at(tip)];
         const p = rig.jointPositions;
@@ -165,7 +185,7 @@ export function tPoseRotations(
         const len = Math.hypot(u[0], u[1], u[2]);
         const q = rotationBetween(
           u.map((v) => v / len),
-          [x, 0, 0],
+          to,
         );
         const w = rig.worldTransforms;
         const parent = parents[j] * 16;
@@ -203,7 +223,7 @@ export function standOnGround(baked: BakedBody): number {
 
 /**
  * Turns a glTF document of a body in a T-pose into VRM 1.0: `VRMC_vrm` with the humanoid bones,
- * meta (the model's CC0 terms), and the expression presets bound to the ARKit morph targets.
+ * meta (from the model's provenance: {@link vrmMeta}), and the expression presets bound to the ARKit morph targets.
  */
 export function addVrm(
   doc: GltfDocument,
@@ -211,6 +231,7 @@ export function addVrm(
   jointNames: readonly string[],
   expressionNames: readonly string[],
   name: string,
+  provenance: Record<string, unknown> = {},
 ): void {
   const humanBones: Record<string, { node: number }> = {};
   for (const [bone, joint] of Object.entries(HUMANOID_BONES)) {
@@ -242,23 +263,7 @@ export function addVrm(
     ...((json.extensions as Record<string, unknown> | undefined) ?? {}),
     VRMC_vrm: {
       specVersion: '1.0',
-      meta: {
-        name: `ATLAS Web body (${name})`,
-        version: '1',
-        authors: ['ATLAS Web (from MakeHuman / MPFB2 CC0 assets)'],
-        copyrightInformation: 'CC0 1.0 Universal: derived from MakeHuman / MPFB2 and Face Units CC0 assets',
-        licenseUrl: 'https://vrm.dev/licenses/1.0/',
-        otherLicenseUrl: 'https://creativecommons.org/publicdomain/zero/1.0/',
-        avatarPermission: 'everyone',
-        allowExcessivelyViolentUsage: true,
-        allowExcessivelySexualUsage: false,
-        commercialUsage: 'corporation',
-        allowPoliticalOrReligiousUsage: true,
-        allowAntisocialOrHateUsage: false,
-        creditNotation: 'unnecessary',
-        allowRedistribution: true,
-        modification: 'allowModificationRedistribution',
-      },
+      meta: vrmMeta(name, provenance),
       humanoid: { humanBones },
       expressions: { preset },
     },
