@@ -5,8 +5,22 @@ import { LEVEL_NAMES, type LevelName } from './lod';
 import { type ParameterSnapshot, SNAPSHOT_GROUPS, type SnapshotSizes, zeroSnapshot } from './parameterSnapshot';
 import { StateError } from './StateError';
 
-/** Version of the share-link format that {@link encodeStateToken} writes and {@link decodeStateToken} reads. */
-export const STATE_TOKEN_VERSION = 1;
+/**
+ * The newest share-link format, which {@link encodeStateToken} writes for a state with a camera:
+ * version 1 and an optional part (the camera). A state without one is written as version 1, byte for
+ * byte as before, and {@link decodeStateToken} reads both.
+ */
+export const STATE_TOKEN_VERSION = 2;
+/** The first share-link format: the parameters and the level, nothing optional. */
+const BODY_ONLY_VERSION = 1;
+
+/** Where the viewer's camera is and what it looks at. */
+export interface CameraView {
+  /** `[3]` the camera's position x, y, z, metres, world (+Y up, the body facing +Z). */
+  position: [number, number, number];
+  /** `[3]` the point it looks at and orbits about, metres, world. */
+  target: [number, number, number];
+}
 
 /** What a share link holds: every parameter and the view state worth keeping. */
 export interface SharedState {
@@ -14,6 +28,32 @@ export interface SharedState {
   parameters: ParameterSnapshot;
   /** The level of detail drawn. */
   level: LevelName;
+  /** The camera (float32, bit for bit), where the link holds one. */
+  camera?: CameraView;
+}
+
+/** Bit of the optional part's flags byte that says a camera follows. */
+const HAS_CAMERA = 1;
+/** No camera coordinate is farther than this from the origin, metres: a larger one is a damaged link. */
+const CAMERA_RANGE = 1000;
+
+/**
+ * Checks a camera read from a link or a file: finite, within {@link CAMERA_RANGE} and not looking at
+ * its own position.
+ * @throws StateError naming `field` and the coordinate
+ */
+export function checkCameraView(camera: CameraView, field = 'camera'): CameraView {
+  for (const key of ['position', 'target'] as const) {
+    camera[key].forEach((v, i) => {
+      if (!Number.isFinite(v) || Math.abs(v) > CAMERA_RANGE) {
+        throw new StateError(`${field}.${key}[${i}]`, `${v} is not a coordinate within ±${CAMERA_RANGE} m`);
+      }
+    });
+  }
+  if (camera.position.every((v, i) => v === camera.target[i])) {
+    throw new StateError(field, 'the camera is where it looks: no direction to look in');
+  }
+  return camera;
 }
 
 const BASE64URL = 'ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_';
@@ -65,6 +105,8 @@ const MASK = 1;
  * a varint gap from the last, mode 1 a bitmask of the group's size rounded up to whole bytes,
  * least-significant bit first; whichever is shorter; then the `count` float32 bit patterns, little-endian),
  * and a CRC-32 of all that (4 bytes, little-endian). An entry is non-zero when its bits are: `-0` is kept.
+ * With a camera the token is `2.`: the same, then before the CRC a flags byte (bit 0: a camera follows)
+ * and the camera's position and target as six float32 bit patterns (x, y, z each), little-endian.
  */
 export function encodeStateToken(state: SharedState): string {
   const out = new ByteWriter();
@@ -88,12 +130,17 @@ export function encodeStateToken(state: SharedState): string {
     }
     for (const i of indices) out.writeBits(bits[i]);
   }
+  if (state.camera) {
+    out.writeByte(HAS_CAMERA);
+    const xyz = new Float32Array([...state.camera.position, ...state.camera.target]);
+    for (const b of new Uint32Array(xyz.buffer)) out.writeBits(b);
+  }
   const body = out.finish();
   const sum = crc32(body);
   const whole = new Uint8Array(body.length + 4);
   whole.set(body);
   new DataView(whole.buffer).setUint32(body.length, sum, true);
-  return `${STATE_TOKEN_VERSION}.${toBase64Url(whole)}`;
+  return `${state.camera ? STATE_TOKEN_VERSION : BODY_ONLY_VERSION}.${toBase64Url(whole)}`;
 }
 
 /** Reads one group's non-zero entries into `target`; throws on an index past its end or a non-finite value. */
@@ -131,8 +178,20 @@ function readGroup(input: ByteReader, group: string, target: Float32Array): void
   }
 }
 
+/** Version 2's optional part: the flags byte and what it says follows. */
+function readOptional(input: ByteReader): Pick<SharedState, 'camera'> {
+  const flags = input.readByte('camera');
+  if (flags & ~HAS_CAMERA) throw new StateError('data', `optional parts ${flags} are unknown to this app`);
+  if (!(flags & HAS_CAMERA)) return {};
+  const bits = new Uint32Array(6);
+  for (let i = 0; i < 6; i++) bits[i] = input.readBits('camera');
+  const xyz = Array.from(new Float32Array(bits.buffer));
+  const camera: CameraView = { position: [xyz[0], xyz[1], xyz[2]], target: [xyz[3], xyz[4], xyz[5]] };
+  return { camera: checkCameraView(camera) };
+}
+
 /** The body of {@link decodeStateToken} once the version is known: every check but the checksum's. */
-function readState(input: ByteReader, sizes: SnapshotSizes): SharedState {
+function readState(input: ByteReader, sizes: SnapshotSizes, version: number): SharedState {
   const levelIndex = input.readByte('level');
   const level = LEVEL_NAMES[levelIndex];
   if (level === undefined) throw new StateError('level', `level ${levelIndex} is unknown (${LEVEL_NAMES.join(', ')})`);
@@ -147,10 +206,11 @@ function readState(input: ByteReader, sizes: SnapshotSizes): SharedState {
   }
   const parameters = zeroSnapshot(sizes);
   for (const group of SNAPSHOT_GROUPS) readGroup(input, group, parameters[group]);
+  const optional = version >= 2 ? readOptional(input) : {};
   if (input.left < 4)
     throw new StateError('checksum', 'the link ends here: it was cut short (copy all of it) or damaged');
   if (input.left > 4) throw new StateError('data', `${input.left - 4} bytes too many after the parameters`);
-  return { parameters, level };
+  return { parameters, level, ...optional };
 }
 
 /**
@@ -158,16 +218,16 @@ function readState(input: ByteReader, sizes: SnapshotSizes): SharedState {
  * was written. Checks everything before returning, so a rejected token changes nothing.
  * @throws StateError naming the problem: no or an unknown version, a character outside base64url, a
  * link cut short, a damaged one (the checksum), a model of other sizes, an index out of range, a
- * non-finite value
+ * non-finite value, a camera out of range or looking at itself
  */
 export function decodeStateToken(token: string, sizes: SnapshotSizes): SharedState {
   const dot = token.indexOf('.');
   if (dot < 0) throw new StateError('', 'not a body state (expected "<version>.<data>")');
   const version = token.slice(0, dot);
-  if (version !== String(STATE_TOKEN_VERSION)) {
+  if (version !== String(BODY_ONLY_VERSION) && version !== String(STATE_TOKEN_VERSION)) {
     throw new StateError(
       'version',
-      `state version ${JSON.stringify(version)} is unknown; this app reads version ${STATE_TOKEN_VERSION}`,
+      `state version ${JSON.stringify(version)} is unknown; this app reads versions ${BODY_ONLY_VERSION} and ${STATE_TOKEN_VERSION}`,
     );
   }
   const bytes = fromBase64Url(token.slice(dot + 1));
@@ -177,7 +237,7 @@ export function decodeStateToken(token: string, sizes: SnapshotSizes): SharedSta
     crc32(bytes.subarray(0, bytes.length - 4)) !== new DataView(bytes.buffer).getUint32(bytes.length - 4, true);
   let state: SharedState;
   try {
-    state = readState(input, sizes);
+    state = readState(input, sizes, Number(version));
   } catch (error) {
     // A changed character shows first as whatever it broke; say so only where the checksum confirms
     // that the token is intact (a crafted one), else call it damaged.

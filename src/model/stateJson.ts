@@ -2,7 +2,7 @@ import type { ParameterNames } from './BodyParameters';
 import { LEVEL_NAMES, type LevelName } from './lod';
 import { type SnapshotSizes, zeroSnapshot } from './parameterSnapshot';
 import { StateError } from './StateError';
-import type { SharedState } from './stateCodec';
+import { type CameraView, checkCameraView, type SharedState } from './stateCodec';
 
 /** `format` of a body state file. */
 export const STATE_JSON_FORMAT = 'atlas-web-body';
@@ -31,11 +31,14 @@ const KEYS = [
   'joints',
   'translation',
 ];
+/** Fields a body file may leave out. */
+const OPTIONAL_KEYS = ['camera'];
 
 /**
  * `state` as a body state file: `format`, `version`, the model's name, the level, `surface` `[S]` and
  * `skeleton` `[K]` (components have no names), `attributes` {name: δℓ}, `expressions` {ARKit name: β^f},
- * `joints` {name: `[3]` XYZ Euler radians}, `translation` `[3]` metres. Every value is written as the
+ * `joints` {name: `[3]` XYZ Euler radians}, `translation` `[3]` metres, and where the state has one
+ * `camera` {`position`: `[3]`, `target`: `[3]`} metres, world (optional: files without it still load). Every value is written as the
  * shortest decimal of its float32, so reading it back gives the same bits (but `-0` comes back as `0`).
  */
 export function toStateJson(state: SharedState, model: StateModel): string {
@@ -54,6 +57,14 @@ export function toStateJson(state: SharedState, model: StateModel): string {
     expressions: byName(n.expression, p.expression),
     joints: Object.fromEntries(n.joint.map((name, j) => [name, Array.from(p.rotations.subarray(j * 3, j * 3 + 3))])),
     translation: Array.from(p.translation),
+    ...(state.camera
+      ? {
+          camera: {
+            position: Array.from(Float32Array.from(state.camera.position)),
+            target: Array.from(Float32Array.from(state.camera.target)),
+          },
+        }
+      : {}),
   };
   return `${JSON.stringify(file, null, 1)}\n`;
 }
@@ -93,7 +104,9 @@ function readNamed(field: string, v: unknown, names: readonly string[], width: n
 /** A body state file's contents, checked against `model`. */
 function readBodyFile(file: Record<string, unknown>, model: StateModel, sizes: SnapshotSizes): SharedState {
   for (const key of Object.keys(file)) {
-    if (!KEYS.includes(key)) throw new StateError(key, `unknown field (a body file has ${KEYS.join(', ')})`);
+    if (!KEYS.includes(key) && !OPTIONAL_KEYS.includes(key)) {
+      throw new StateError(key, `unknown field (a body file has ${[...KEYS, ...OPTIONAL_KEYS].join(', ')})`);
+    }
   }
   for (const key of KEYS) if (!(key in file)) throw new StateError(key, 'missing');
   if (file.version !== STATE_JSON_VERSION) {
@@ -115,7 +128,22 @@ function readBodyFile(file: Record<string, unknown>, model: StateModel, sizes: S
   readNamed('expressions', file.expressions, model.names.expression, 1, p.expression);
   readNamed('joints', file.joints, model.names.joint, 3, p.rotations);
   readArray('translation', file.translation, p.translation, true);
-  return { parameters: p, level: file.level as LevelName };
+  const camera = file.camera === undefined ? undefined : readCamera(file.camera);
+  return { parameters: p, level: file.level as LevelName, ...(camera ? { camera } : {}) };
+}
+
+/** A body file's `camera`: `position` and `target`, `[3]` float32s each, checked as a link's camera is. */
+function readCamera(v: unknown): CameraView {
+  if (!isObject(v)) throw new StateError('camera', 'must be an object with position and target');
+  for (const key of Object.keys(v)) {
+    if (key !== 'position' && key !== 'target') throw new StateError(`camera.${key}`, 'unknown field');
+  }
+  const xyz = (key: 'position' | 'target'): [number, number, number] => {
+    const out = new Float32Array(3);
+    readArray(`camera.${key}`, v[key], out, true);
+    return [out[0], out[1], out[2]];
+  };
+  return checkCameraView({ position: xyz('position'), target: xyz('target') });
 }
 
 /**

@@ -12,6 +12,7 @@ import {
   Vector3,
   WebGPURenderer,
 } from 'three/webgpu';
+import type { CameraView } from '../model/stateCodec';
 import { Body } from '../scene/Body';
 import { createStudioLights } from '../scene/studioLights';
 import { CameraFraming } from './viewport/CameraFraming';
@@ -59,6 +60,7 @@ export class Viewer {
   private wireframe = false;
   private readonly frameListeners = new Set<(stats: ViewerStats) => void>();
   private readonly invalidateNow = () => this.invalidate();
+  private readonly cameraListeners = new Set<() => void>();
 
   private constructor(renderer: WebGPURenderer, canvas: HTMLCanvasElement, device: GPUDevice | null) {
     this.renderer = renderer;
@@ -78,7 +80,9 @@ export class Viewer {
     floor.rotation.x = -Math.PI / 2;
     floor.name = 'floor';
     this.scene.add(floor);
-    this.framing = new CameraFraming(this.camera, canvas, this.invalidateNow);
+    this.framing = new CameraFraming(this.camera, canvas, this.invalidateNow, () => {
+      for (const listener of this.cameraListeners) listener();
+    });
     this.framing.lookFrom(new Vector3(0, 1.0, 3.2), new Vector3(0, 0.9, 0));
     this.scene.addEventListener('childadded', ({ child }) => {
       if (child instanceof Body) child.addEventListener('changed', this.invalidateNow);
@@ -166,6 +170,25 @@ export class Viewer {
     this.camera.fov = fovYDegrees;
     this.camera.updateProjectionMatrix();
     this.framing.lookFrom(position, target);
+  }
+
+  /** The camera's placement, or `null` while it is where the automatic framing put it (a share link leaves that out). */
+  cameraView(): CameraView | null {
+    if (!this.framing.isChosen) return null;
+    const [p, t] = [this.camera.position, this.framing.target];
+    return { position: [p.x, p.y, p.z], target: [t.x, t.y, t.z] };
+  }
+
+  /** Puts the camera at `view` and keeps it there until the user's next input ({@link CameraFraming.pin}). */
+  setCameraView(view: CameraView): void {
+    this.framing.pin(new Vector3(...view.position), new Vector3(...view.target));
+    this.invalidate();
+  }
+
+  /** Calls `listener` whenever a camera move of the user's has come to rest; returns the unsubscribe. */
+  onCameraSettled(listener: () => void): () => void {
+    this.cameraListeners.add(listener);
+    return () => this.cameraListeners.delete(listener);
   }
 
   /** Matches the drawing buffer to the canvas's CSS size. */

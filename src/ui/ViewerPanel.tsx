@@ -63,7 +63,7 @@ export function ViewerPanel({ device, onReady }: ViewerPanelProps) {
     setGeneration((n) => n + 1);
     if (shown) setStatus({ text: shown.describe(), failed: false });
   }, [shown]);
-  const bodyState = useBodyState(shown?.body ?? null, onParametersReplaced);
+  const bodyState = useBodyState(shown?.body ?? null, onParametersReplaced, viewerShown);
   stateRef.current = bodyState;
   const onViewFromPhoto = useCallback(
     (result: PhotoFitResult) => {

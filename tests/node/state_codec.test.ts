@@ -220,8 +220,8 @@ describe('share-link codec', () => {
     state.parameters.expression[3] = 0.5;
     const token = encodeStateToken(state);
     expect(errorOf(() => decodeStateToken('hello', sizes)).message).toMatch(/not a body state/);
-    expect(errorOf(() => decodeStateToken(`2.${token.slice(2)}`, sizes)).message).toMatch(
-      /state version "2" is unknown; this app reads version 1/,
+    expect(errorOf(() => decodeStateToken(`3.${token.slice(2)}`, sizes)).message).toMatch(
+      /state version "3" is unknown; this app reads versions 1 and 2/,
     );
     expect(errorOf(() => decodeStateToken(`1.${token.slice(2, 10)}*${token.slice(11)}`, sizes)).message).toMatch(
       /character "\*" at 8 is not base64url/,

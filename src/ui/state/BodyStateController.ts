@@ -1,7 +1,7 @@
 import type { BodyParameters } from '../../model/BodyParameters';
 import type { LevelName } from '../../model/lod';
 import { applySnapshot, type ParameterSnapshot, snapshotSizes, takeSnapshot } from '../../model/parameterSnapshot';
-import { decodeStateToken, encodeStateToken, type SharedState } from '../../model/stateCodec';
+import { type CameraView, decodeStateToken, encodeStateToken, type SharedState } from '../../model/stateCodec';
 import { parseStateJson, type StateModel, toStateJson } from '../../model/stateJson';
 import { ParameterHistory } from './ParameterHistory';
 import { isTextEntry, readStateHash, writeStateHash } from './stateHash';
@@ -16,6 +16,16 @@ export interface StateTarget {
   setLevel(level: LevelName): void;
   /** The model, for its name in saved files. */
   readonly model: { readonly meta: { readonly name: string } };
+}
+
+/** The viewer's camera, as links and files keep it (`Viewer` is one). */
+export interface CameraHost {
+  /** Where the camera is, or `null` while the automatic framing placed it (then links leave it out). */
+  cameraView(): CameraView | null;
+  /** Puts the camera there and keeps it there against the automatic framing until the user's next input. */
+  setCameraView(view: CameraView): void;
+  /** Calls `listener` whenever the user's camera move has come to rest; returns the unsubscribe. */
+  onCameraSettled(listener: () => void): () => void;
 }
 
 /** How long after the last edit the address bar is updated, milliseconds. */
@@ -46,11 +56,15 @@ export class BodyStateController {
    * Starts keeping `target`'s state: reads a share link in the page's hash (the body is left as it was
    * where the link is bad, and {@link BodyStateController.error} says why), then listens on `root`'s
    * gestures and shortcuts: Ctrl+Z undoes, Ctrl+Shift+Z and Ctrl+Y redo, except while typing in a text field.
+   * With `camera`, links and files also hold the view (once the user or a link placed the camera), a
+   * link's or file's camera is shown, and the link is updated when the user's camera move comes to rest;
+   * undo and redo leave the camera alone.
    */
   constructor(
     private readonly target: StateTarget,
     private readonly onReplaced: () => void,
     root: Document = document,
+    private readonly camera: CameraHost | null = null,
   ) {
     this.model = { name: target.model.meta.name, names: target.params.names };
     this.readHash();
@@ -65,7 +79,9 @@ export class BodyStateController {
     root.addEventListener('input', edit);
     root.addEventListener('keydown', key);
     globalThis.addEventListener('hashchange', hash);
+    const stopCamera = camera?.onCameraSettled(() => this.scheduleUrl());
     this.detach = () => {
+      stopCamera?.();
       for (const type of GESTURE_ENDS) root.removeEventListener(type, gesture);
       root.removeEventListener('input', edit);
       root.removeEventListener('keydown', key);
@@ -148,7 +164,9 @@ export class BodyStateController {
     clearTimeout(this.urlTimer);
     const state = this.current();
     const rest =
-      state.level === 'base' && Object.values(state.parameters).every((a) => a.every((v: number) => Object.is(v, 0)));
+      state.level === 'base' &&
+      !state.camera &&
+      Object.values(state.parameters).every((a) => a.every((v: number) => Object.is(v, 0)));
     const hash = writeStateHash(globalThis.location.hash, rest ? null : encodeStateToken(state));
     if (hash !== globalThis.location.hash && !(hash === '' && globalThis.location.hash === '#')) {
       const { pathname, search } = globalThis.location;
@@ -167,7 +185,8 @@ export class BodyStateController {
   }
 
   private current(): SharedState {
-    return { parameters: takeSnapshot(this.target.params), level: this.target.level };
+    const camera = this.camera?.cameraView();
+    return { parameters: takeSnapshot(this.target.params), level: this.target.level, ...(camera ? { camera } : {}) };
   }
 
   /** Reads the page's share link, if any, into the body; returns whether it replaced the parameters. */
@@ -187,6 +206,7 @@ export class BodyStateController {
   private replace(state: SharedState): void {
     applySnapshot(this.target.params, state.parameters);
     if (state.level !== this.target.level) this.target.setLevel(state.level);
+    if (state.camera) this.camera?.setCameraView(state.camera);
     this.onReplaced();
   }
 

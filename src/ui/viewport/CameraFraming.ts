@@ -37,20 +37,31 @@ export class CameraFraming {
   /** The body's height when it was last framed (by the anchor or a glide). */
   private framedHeight = 0;
   private readonly seen = new Box3();
+  /** A placement from a share link holds: no reframe until the user's next input on the page. */
+  private pinned = false;
+  /** Whether the user (a drag, a wheel) or a link placed the camera, rather than {@link CameraFraming.frame}. */
+  private chosen = false;
+  private readonly page: Document;
+  private readonly onSettled: () => void;
+  private readonly unpin = () => this.release();
 
   /**
    * @param camera the camera the controls move
    * @param canvas the element that takes the pointer
    * @param onChange called after every camera move (a drag, damping, a glide): draw then
+   * @param onSettled called when a camera move of the user's has come to rest
    */
-  constructor(camera: PerspectiveCamera, canvas: HTMLElement, onChange: () => void) {
+  constructor(camera: PerspectiveCamera, canvas: HTMLElement, onChange: () => void, onSettled: () => void = () => {}) {
     this.camera = camera;
     this.onChange = onChange;
+    this.onSettled = onSettled;
+    this.page = canvas.ownerDocument;
     this.controls = new OrbitControls(camera, canvas);
     this.controls.enableDamping = true;
     this.controls.addEventListener('start', () => {
       this.dragging = true;
       this.gliding = null;
+      this.release();
     });
     this.controls.addEventListener('end', () => {
       this.dragging = false;
@@ -70,9 +81,29 @@ export class CameraFraming {
     return this.gliding !== null;
   }
 
+  /** Whether the user or {@link CameraFraming.pin} placed the camera (not the automatic framing). */
+  get isChosen(): boolean {
+    return this.chosen;
+  }
+
+  /**
+   * Looks from `position` at `target` and stays there, whatever the body does (a share link's camera:
+   * the link's body arrives frames later and must not reframe it), until the user's next pointer or
+   * key press on the page, after which the camera follows the body again from there.
+   */
+  pin(position: Vector3, target: Vector3): void {
+    this.lookFrom(position, target);
+    this.pinned = true;
+    this.chosen = true;
+    this.page.addEventListener('pointerdown', this.unpin, true);
+    this.page.addEventListener('keydown', this.unpin, true);
+  }
+
   /** Frames `box` at once, from the front (+Z); that placement becomes the anchor. */
   frame(box: Box3): void {
     if (box.isEmpty()) return;
+    this.release();
+    this.chosen = false;
     const goal = framingGoal(box, this.camera.fov, this.camera.aspect);
     this.seen.copy(box);
     this.place(goal.target.clone().add(new Vector3(0, 0, goal.distance)), goal.target, box.max.y - box.min.y);
@@ -96,7 +127,11 @@ export class CameraFraming {
       const handsOff = !this.dragging && now - this.lastUserMove > HANDS_OFF_MS;
       if (this.framedHeight === 0) this.framedHeight = box.max.y - box.min.y;
       if (this.anchor.height === 0) this.anchor.height = box.max.y - box.min.y;
-      if (handsOff) this.reframe(box, now);
+      if (this.pinned) {
+        // The pinned view is the anchor for the body as it is now.
+        this.anchor.height = box.max.y - box.min.y;
+        this.framedHeight = this.anchor.height;
+      } else if (handsOff) this.reframe(box, now);
       this.seen.copy(box);
     }
     if (this.gliding) {
@@ -113,6 +148,8 @@ export class CameraFraming {
     if (!moving && this.userMoved && !this.dragging) {
       this.userMoved = false;
       this.setAnchor(this.seen.isEmpty() ? 0 : this.seen.max.y - this.seen.min.y);
+      this.chosen = true;
+      this.onSettled();
     }
     return moving;
   }
@@ -172,9 +209,17 @@ export class CameraFraming {
     this.framedHeight = height;
   }
 
-  /** Frees the controls' listeners. */
+  /** Frees the controls' and the page's listeners. */
   dispose(): void {
+    this.release();
     this.controls.dispose();
+  }
+
+  /** Ends a {@link CameraFraming.pin}. */
+  private release(): void {
+    this.pinned = false;
+    this.page.removeEventListener('pointerdown', this.unpin, true);
+    this.page.removeEventListener('keydown', this.unpin, true);
   }
 
   /** Ends the damping's tail of an earlier drag, so that it does not turn a camera just placed. */
