@@ -185,8 +185,8 @@ export class Viewer {
     this.invalidate();
   }
 
-  /** Calls `listener` whenever a camera move of the user's has come to rest; returns the unsubscribe. */
-  onCameraSettled(listener: () => void): () => void {
+  /** Calls `listener` when a camera move of the user's ends and when it has come to rest; returns the unsubscribe. */
+  onCameraMoved(listener: () => void): () => void {
     this.cameraListeners.add(listener);
     return () => this.cameraListeners.delete(listener);
   }

@@ -24,8 +24,8 @@ export interface CameraHost {
   cameraView(): CameraView | null;
   /** Puts the camera there and keeps it there against the automatic framing until the user's next input. */
   setCameraView(view: CameraView): void;
-  /** Calls `listener` whenever the user's camera move has come to rest; returns the unsubscribe. */
-  onCameraSettled(listener: () => void): () => void;
+  /** Calls `listener` when the user's camera move ends and when it has come to rest; returns the unsubscribe. */
+  onCameraMoved(listener: () => void): () => void;
 }
 
 /** How long after the last edit the address bar is updated, milliseconds. */
@@ -57,7 +57,7 @@ export class BodyStateController {
    * where the link is bad, and {@link BodyStateController.error} says why), then listens on `root`'s
    * gestures and shortcuts: Ctrl+Z undoes, Ctrl+Shift+Z and Ctrl+Y redo, except while typing in a text field.
    * With `camera`, links and files also hold the view (once the user or a link placed the camera), a
-   * link's or file's camera is shown, and the link is updated when the user's camera move comes to rest;
+   * link's or file's camera is shown, and the link is updated when the user's camera move ends and when it comes to rest;
    * undo and redo leave the camera alone.
    */
   constructor(
@@ -79,7 +79,7 @@ export class BodyStateController {
     root.addEventListener('input', edit);
     root.addEventListener('keydown', key);
     globalThis.addEventListener('hashchange', hash);
-    const stopCamera = camera?.onCameraSettled(() => this.scheduleUrl());
+    const stopCamera = camera?.onCameraMoved(() => this.scheduleUrl());
     this.detach = () => {
       stopCamera?.();
       for (const type of GESTURE_ENDS) root.removeEventListener(type, gesture);

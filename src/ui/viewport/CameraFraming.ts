@@ -42,19 +42,25 @@ export class CameraFraming {
   /** Whether the user (a drag, a wheel) or a link placed the camera, rather than {@link CameraFraming.frame}. */
   private chosen = false;
   private readonly page: Document;
-  private readonly onSettled: () => void;
+  private readonly onUserMoved: () => void;
   private readonly unpin = () => this.release();
 
   /**
    * @param camera the camera the controls move
    * @param canvas the element that takes the pointer
    * @param onChange called after every camera move (a drag, damping, a glide): draw then
-   * @param onSettled called when a camera move of the user's has come to rest
+   * @param onUserMoved called when a camera move of the user's ends (the pointer let go, a wheel step) and
+   * again when its damping has come to rest
    */
-  constructor(camera: PerspectiveCamera, canvas: HTMLElement, onChange: () => void, onSettled: () => void = () => {}) {
+  constructor(
+    camera: PerspectiveCamera,
+    canvas: HTMLElement,
+    onChange: () => void,
+    onUserMoved: () => void = () => {},
+  ) {
     this.camera = camera;
     this.onChange = onChange;
-    this.onSettled = onSettled;
+    this.onUserMoved = onUserMoved;
     this.page = canvas.ownerDocument;
     this.controls = new OrbitControls(camera, canvas);
     this.controls.enableDamping = true;
@@ -67,6 +73,8 @@ export class CameraFraming {
       this.dragging = false;
       this.lastUserMove = performance.now();
       this.userMoved = true;
+      this.chosen = true;
+      this.onUserMoved();
     });
     this.controls.addEventListener('change', () => this.changed());
   }
@@ -148,8 +156,7 @@ export class CameraFraming {
     if (!moving && this.userMoved && !this.dragging) {
       this.userMoved = false;
       this.setAnchor(this.seen.isEmpty() ? 0 : this.seen.max.y - this.seen.min.y);
-      this.chosen = true;
-      this.onSettled();
+      this.onUserMoved();
     }
     return moving;
   }
