@@ -313,12 +313,12 @@ describe('VRM 1.0 export', () => {
     const skinned = skinnedPositions(f, world);
     let fileLow = Number.POSITIVE_INFINITY;
     for (let i = 1; i < skinned.length; i += 3) fileLow = Math.min(fileLow, skinned[i]);
-    expect(Math.abs(fileLow)).toBeLessThan(1e-6); // measured 2.3e-8
+    expect(Math.abs(fileLow)).toBeLessThan(1e-6); // measured 6.2e-9 (2.3e-8 bound to the template skeleton)
     const d = maxDistance(skinned, reference(tPose, true));
     console.log(
       `VRM rest vs the evaluator at the T-pose lifted ${(-low).toFixed(4)} m: ${d.toExponential(2)} m; lowest vertex ${fileLow.toExponential(2)} m`,
     );
-    expect(d).toBeLessThan(4e-6); // measured 3.7e-7
+    expect(d).toBeLessThan(4e-6); // measured 3.8e-7
   });
 });
 
