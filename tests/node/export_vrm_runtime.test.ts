@@ -9,12 +9,15 @@ import { type Object3D, PropertyBinding, SkinnedMesh, Vector3 } from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { beforeAll, describe, expect, it, vi } from 'vitest';
 import { BodyExporter } from '../../src/export/BodyExporter';
-import { EXPRESSION_PRESETS, HUMANOID_BONES, tPoseRotations } from '../../src/export/vrm';
+import { bakeBody } from '../../src/export/bakeBody';
+import { buildGltf } from '../../src/export/buildGltf';
+import { EXPRESSION_PRESETS, HUMANOID_BONES, standOnGround, tPoseRotations } from '../../src/export/vrm';
 import { CpuEvaluator } from '../../src/kinematics/CpuEvaluator';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import type { AtlasModel } from '../../src/model/AtlasModel';
 import type { BodyParams } from '../../src/model/BodyParameters';
 import { toModelSource } from '../../src/model/toModelSource';
+import { nodeMatrix, readAccessor, readGltf, skinnedPositions, worldMatrices } from './gltfFile';
 import { loadDefaultModel } from './kinematicsModel';
 
 let model: AtlasModel;
@@ -62,27 +65,39 @@ function threeVertices(vrm: VRM): Float64Array {
   return out;
 }
 
-/** `[R,3]` the CPU evaluator's body at VRM's T-pose with `expression` added, lifted onto Y = 0. */
-function reference(p: BodyParams, expression?: Float32Array): Float64Array {
-  const names = model.meta.joints.map((j) => j.name);
-  const rotations = tPoseRotations(kinematics, toModelSource(model), p, names);
+/** `[R,3]` the CPU evaluator's body at `rotations` (no joint limits), raised by `lift` metres (in double precision), per render vertex. */
+function evaluate(p: BodyParams, rotations: Float32Array, lift = 0): Float64Array {
   const evaluator = CpuEvaluator.create(kinematics, toModelSource(model), 'base');
   try {
     evaluator.rig.rotationMin.fill(Number.NEGATIVE_INFINITY);
     evaluator.rig.rotationMax.fill(Number.POSITIVE_INFINITY);
-    evaluator.setParams({ ...p, expression: expression ?? p.expression, pose: { rotations, translation: [0, 0, 0] } });
+    evaluator.setParams({ ...p, pose: { rotations, translation: [0, 0, 0] } });
     evaluator.evaluate();
     const map = evaluator.levels[0].render.renderVertices;
-    let low = Number.POSITIVE_INFINITY;
-    for (let i = 1; i < evaluator.positions.length; i += 3) low = Math.min(low, evaluator.positions[i]);
     const out = new Float64Array(map.length * 3);
     map.forEach((v, r) => {
-      for (let c = 0; c < 3; c++) out[r * 3 + c] = evaluator.positions[v * 3 + c] - (c === 1 ? low : 0);
+      for (let c = 0; c < 3; c++) out[r * 3 + c] = evaluator.positions[v * 3 + c] + (c === 1 ? lift : 0);
     });
     return out;
   } finally {
     evaluator.dispose();
   }
+}
+
+/** How far VRM lifts the body at its T-pose: minus its lowest vertex, metres. */
+function liftOf(p: BodyParams): number {
+  const names = model.meta.joints.map((j) => j.name);
+  const at = evaluate(p, tPoseRotations(kinematics, toModelSource(model), p, names));
+  let low = Number.POSITIVE_INFINITY;
+  for (let i = 1; i < at.length; i += 3) low = Math.min(low, at[i]);
+  return -low;
+}
+
+/** `[R,3]` the CPU evaluator's body at VRM's T-pose with `expression` instead of its own, lifted onto Y = 0. */
+function reference(p: BodyParams, expression?: Float32Array): Float64Array {
+  const names = model.meta.joints.map((j) => j.name);
+  const rotations = tPoseRotations(kinematics, toModelSource(model), p, names);
+  return evaluate({ ...p, expression: expression ?? p.expression }, rotations, liftOf(p));
 }
 
 function maxDistance(a: ArrayLike<number>, b: ArrayLike<number>): number {
@@ -297,5 +312,83 @@ describe('VRM export in three-vrm 3.5.5', () => {
     }
     expect(worst).toBeLessThan(3e-6); // measured 3.2e-7 m (surprised)
     expect(maxDistance(threeVertices(vrm), neutral)).toBe(0);
+  });
+});
+
+describe('VRM posed away from its T-pose', () => {
+  it('a clip [T-pose, pose]: its first key is the body exactly, the second off by what LBS from the T-pose costs', () => {
+    const names = model.meta.joints.map((j) => j.name);
+    const J = names.length;
+    const tPose = tPoseRotations(kinematics, toModelSource(model), params, names);
+    const posed = tPose.slice();
+    for (const [name, axis, angle] of [
+      ['spine03', 1, 0.3],
+      ['head', 0, 0.2],
+      ['lowerarm01.L', 1, -0.9],
+      ['upperleg01.R', 0, -0.5],
+      ['lowerleg01.R', 0, 0.8],
+    ] as const)
+      posed[names.indexOf(name) * 3 + axis] += angle;
+    const rotations = new Float32Array(2 * J * 3);
+    rotations.set(tPose);
+    rotations.set(posed, J * 3);
+    const clip = { name: 'bend', fps: 30, rotations };
+    // The same file bound to the template skeleton, as the GLB is and the VRM was: the comparison.
+    const baked = bakeBody(kinematics, toModelSource(model), params, {
+      pose: { rotations: tPose, translation: [0, 0, 0] },
+      bakeExpression: true,
+      unlimited: true,
+      clip,
+    });
+    standOnGround(baked);
+    const doc = buildGltf(baked, {
+      jointNames: names,
+      expressionNames: model.meta.expressions,
+      influences: 8,
+      name: 'template-bound',
+    });
+    const files = {
+      'bound at the T-pose': exporter.toVrm(params, { clip }),
+      'bound to the template': doc.writer.toGlb(doc.json),
+    };
+    const truth = evaluate(params, posed, liftOf(params));
+    const rest = reference(params);
+    const measured: Record<string, { first: number; max: number; mean: number }> = {};
+    for (const [what, bytes] of Object.entries(files)) {
+      const f = readGltf(bytes);
+      const anim = f.json.animations?.find((x) => x.name === 'bend');
+      if (!anim) throw new Error(`no clip in the file ${what}`);
+      const atKey = (k: number) => {
+        const keys = new Map<number, Record<string, number[]>>();
+        for (const ch of anim.channels) {
+          const width = ch.target.path === 'rotation' ? 4 : 3;
+          const out = readAccessor(f, anim.samplers[ch.sampler].output);
+          const key = keys.get(ch.target.node) ?? {};
+          key[ch.target.path] = Array.from(out.subarray(k * width, (k + 1) * width));
+          keys.set(ch.target.node, key);
+        }
+        return skinnedPositions(
+          f,
+          worldMatrices(f, (n) => nodeMatrix({ ...f.json.nodes[n], ...keys.get(n) })),
+        );
+      };
+      const second = atKey(1);
+      let mean = 0;
+      for (let i = 0; i < second.length; i += 3)
+        mean += Math.hypot(second[i] - truth[i], second[i + 1] - truth[i + 1], second[i + 2] - truth[i + 2]);
+      measured[what] = {
+        first: maxDistance(atKey(0), rest),
+        max: maxDistance(second, truth),
+        mean: mean / (second.length / 3),
+      };
+      const m = measured[what];
+      console.log(
+        `VRM clip, ${what}: T-pose key ${m.first.toExponential(2)} m; bent key max ${(m.max * 1000).toFixed(2)} mm, mean ${(m.mean * 1000).toFixed(3)} mm from the evaluator`,
+      );
+    }
+    const atTPose = measured['bound at the T-pose'];
+    expect(atTPose.first).toBeLessThan(3e-6); // measured 2.6e-7
+    // Neither file animates the pose's correctives; binding at the T-pose adds LBS from there.
+    expect(atTPose.max).toBeLessThan(0.05); // measured 9.6 mm
   });
 });
