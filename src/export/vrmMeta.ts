@@ -39,10 +39,12 @@ export function vrmMeta(name: string, provenance: Record<string, unknown>): Reco
           otherLicenseUrl: CC0,
           avatarPermission: 'everyone',
           allowExcessivelyViolentUsage: true,
-          allowExcessivelySexualUsage: true,
+          // CC0 forbids nothing, but these two are the avatar's own terms of use, which its user (the
+          // author of the body) sets; the export keeps the conservative answers until they choose.
+          allowExcessivelySexualUsage: false,
           commercialUsage: 'corporation',
           allowPoliticalOrReligiousUsage: true,
-          allowAntisocialOrHateUsage: true,
+          allowAntisocialOrHateUsage: false,
           creditNotation: 'unnecessary',
           allowRedistribution: true,
           modification: 'allowModificationRedistribution',
