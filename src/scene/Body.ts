@@ -49,6 +49,11 @@ export interface BodyEvents {
    * asynchronous result of the backend): a viewer that draws on demand draws then.
    */
   changed: object;
+  /**
+   * A joint drag in a viewer began (`active`) or ended on joint `joint` (the viewer sets the pose
+   * through {@link Body.params} as any control does); a pose panel picks that joint and stops a clip.
+   */
+  jointDrag: { joint: number; active: boolean };
 }
 
 /**
@@ -188,6 +193,14 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
   /** `[J,3]` joint world positions after the last evaluation, metres (body-local). */
   get jointPositions(): Float32Array {
     return this.evaluator.jointPositions;
+  }
+
+  /**
+   * `[J,4,4]` each joint's world transform after the last evaluation, column-major, body-local (its
+   * rotation times the joint's scale 2^σ, and its position): what a joint drag turns a joint in.
+   */
+  get worldTransforms(): Float32Array {
+    return this.evaluator.worldTransforms;
   }
 
   /** `[A]` the skeletal attributes ℓ used, after the PCA and clamping. */

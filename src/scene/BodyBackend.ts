@@ -32,6 +32,8 @@ export interface BodyBackend {
   readonly attributes: Float32Array;
   /** `[J,4,4]` skinning transforms G after the last update, column-major (what the mesh is skinned with). */
   readonly skinningTransforms: Float32Array;
+  /** `[J,4,4]` each joint's world transform after the last update, column-major, body-local (scale included). */
+  readonly worldTransforms: Float32Array;
   /**
    * Called when the backend has something new to show outside {@link BodyBackend.update} (the GPU
    * backend: onnxruntime-web's correctives for a pose arrived), so that a viewer drawing on demand

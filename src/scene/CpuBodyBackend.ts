@@ -84,6 +84,11 @@ export class CpuBodyBackend implements BodyBackend {
     return this.evaluator.rig.skinningTransforms;
   }
 
+  /** `[J,4,4]` joint world transforms after the last update, column-major (a view into wasm memory). */
+  get worldTransforms(): Float32Array {
+    return this.evaluator.rig.worldTransforms;
+  }
+
   /** Never called: the CPU backend has no asynchronous stage. */
   onAsyncChange: (() => void) | null = null;
 

@@ -87,6 +87,11 @@ export class GpuBodyBackend implements BodyBackend {
     return this.rig.rig.skinningTransforms;
   }
 
+  /** `[J,4,4]` joint world transforms after the last update, column-major (a view into wasm memory). */
+  get worldTransforms(): Float32Array {
+    return this.rig.rig.worldTransforms;
+  }
+
   /** Called when onnxruntime-web's correctives for a pose arrived and the next frame shows them. */
   onAsyncChange: (() => void) | null = null;
 

@@ -4,8 +4,11 @@ import {
   Color,
   LineBasicMaterial,
   LineSegments,
+  Mesh,
+  MeshBasicMaterial,
   Points,
   PointsMaterial,
+  SphereGeometry,
 } from 'three/webgpu';
 
 /** Relative bone-length change drawn at full colour: ±25 %. */
@@ -19,6 +22,12 @@ const UNMOVED = new Color(0x646a78);
 const DRAG_FULL_CHANGE = 0.05;
 /** … and any change above this (a hundredth of a percent, past float noise) at least half. */
 const DRAG_THRESHOLD = 1e-4;
+/** The marker of a joint under the pointer (hover) or being dragged: radius, metres, and colours. */
+const MARKER_RADIUS = 0.012;
+const MARKER_COLOURS = { hover: new Color(0x5fe3ff), drag: new Color(0xffb020) } as const;
+
+/** How a joint is marked: under the pointer, or being dragged. */
+export type JointMark = keyof typeof MARKER_COLOURS;
 
 /**
  * A body's skeleton drawn over it: one line per bone (joint to parent) and a dot per joint, each bone
@@ -30,15 +39,21 @@ const DRAG_THRESHOLD = 1e-4;
  * moves: each bone is coloured by its length change since the drag began — red longer, blue shorter,
  * from half colour at the first visible change to full at ±5 % — and the bones it does not move are
  * dimmed; it is drawn then even where it is otherwise hidden.
+ *
+ * One joint may be marked ({@link SkeletonOverlay.markJoint}): a ball over it (drawn on top), cyan under the
+ * pointer, amber while it is dragged (the viewport's joint drag).
  */
 export class SkeletonOverlay extends LineSegments<BufferGeometry, LineBasicMaterial> {
   /** Marks this object as a skeleton overlay for code that walks a scene. */
   readonly isSkeletonOverlay = true;
-  private readonly parents: Int32Array;
+  /** `[J]` parent per joint, −1 for the root. */
+  readonly parents: Int32Array;
   private readonly restLengths: Float32Array;
   private readonly joints: Points<BufferGeometry, PointsMaterial>;
   private readonly current: Float32Array;
   private highlight: { from: Float32Array; wasVisible: boolean } | null = null;
+  private readonly marker: Mesh<SphereGeometry, MeshBasicMaterial>;
+  private marked = -1;
 
   /**
    * @param parents `[J]` parent per joint, −1 for the root
@@ -63,6 +78,15 @@ export class SkeletonOverlay extends LineSegments<BufferGeometry, LineBasicMater
     this.joints.renderOrder = 11;
     this.joints.frustumCulled = false;
     this.add(this.joints);
+    this.marker = new Mesh(
+      new SphereGeometry(MARKER_RADIUS, 16, 12),
+      new MeshBasicMaterial({ color: MARKER_COLOURS.hover, depthTest: false, transparent: true }),
+    );
+    this.marker.name = 'joint-marker';
+    this.marker.renderOrder = 12;
+    this.marker.frustumCulled = false;
+    this.marker.visible = false;
+    this.add(this.marker);
     this.renderOrder = 10;
     this.frustumCulled = false;
     this.name = 'skeleton';
@@ -83,6 +107,23 @@ export class SkeletonOverlay extends LineSegments<BufferGeometry, LineBasicMater
     const points = this.joints.geometry.getAttribute('position') as BufferAttribute;
     (points.array as Float32Array).set(jointPositions);
     points.needsUpdate = true;
+    if (this.marked >= 0) this.marker.position.fromArray(this.current, this.marked * 3);
+  }
+
+  /**
+   * Marks joint `joint` (see the class doc), or none for −1. The caller asks for a frame (the overlay
+   * does not know the viewer).
+   */
+  markJoint(joint: number, mark: JointMark = 'hover'): void {
+    this.marked = joint >= 0 && joint < this.parents.length ? joint : -1;
+    this.marker.visible = this.marked >= 0;
+    this.marker.material.color.copy(MARKER_COLOURS[mark]);
+    if (this.marked >= 0) this.marker.position.fromArray(this.current, this.marked * 3);
+  }
+
+  /** The joint {@link SkeletonOverlay.markJoint} marked, −1 for none. */
+  get markedJoint(): number {
+    return this.marked;
   }
 
   /**
@@ -121,6 +162,8 @@ export class SkeletonOverlay extends LineSegments<BufferGeometry, LineBasicMater
     this.material.dispose();
     this.joints.geometry.dispose();
     this.joints.material.dispose();
+    this.marker.geometry.dispose();
+    this.marker.material.dispose();
   }
 
   private recolour(): void {

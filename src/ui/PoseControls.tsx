@@ -1,4 +1,4 @@
-import { useMemo, useState } from 'react';
+import { useEffect, useMemo, useState } from 'react';
 import type { BodyParameters } from '../model/BodyParameters';
 import { groupJoints } from '../model/poses/jointGroups';
 import { ParameterSlider } from './ParameterSlider';
@@ -13,6 +13,8 @@ export interface PoseControlsProps {
   revision?: number;
   /** Called after each slider edit has been set on `params`. */
   onEdited?: () => void;
+  /** A joint to pick, each time a new object is passed (the one dragged in the viewport); absent for none. */
+  focus?: { joint: number } | null;
 }
 
 const AXES = ['x', 'y', 'z'] as const;
@@ -23,10 +25,13 @@ const degrees = (radians: number) => (radians * 180) / Math.PI;
  * A joint picker, grouped by body part, and the picked joint's three Euler angles (XYZ, degrees on the
  * sliders, radians in the model), each slider spanning the joint's anatomical range.
  */
-export function PoseControls({ params, limits, revision = 0, onEdited }: PoseControlsProps) {
+export function PoseControls({ params, limits, revision = 0, onEdited, focus = null }: PoseControlsProps) {
   const joints = params.names.joint;
   const groups = useMemo(() => groupJoints(joints), [joints]);
   const [joint, setJoint] = useState(Math.max(0, joints.indexOf('upperarm01.L')));
+  useEffect(() => {
+    if (focus && focus.joint >= 0 && focus.joint < joints.length) setJoint(focus.joint);
+  }, [focus, joints]);
   return (
     <div className="pose-joint">
       <label>

@@ -15,6 +15,7 @@ import {
 import { Body } from '../scene/Body';
 import { createStudioLights } from '../scene/studioLights';
 import { CameraFraming } from './viewport/CameraFraming';
+import { JointDragger } from './viewport/JointDragger';
 
 /** What the viewer has drawn since it was made: for the fps readout, the benchmarks and the tests. */
 export interface ViewerStats {
@@ -50,6 +51,8 @@ export class Viewer {
   readonly camera = new PerspectiveCamera(35, 1, 0.01, 100);
   /** What has been drawn so far. */
   readonly stats: ViewerStats = { frames: 0, drawMs: 0, lastFrameAt: 0, lastDrawMs: 0 };
+  /** Poses a body by dragging its joints while its skeleton overlay is shown (docs/pose.md). */
+  readonly jointDragger: JointDragger;
   private readonly framing: CameraFraming;
   /** Draws on WebGPU with the colour-space conversion in the material shaders; `null` on WebGL. */
   private readonly pipeline: DirectRenderPipeline | null;
@@ -80,6 +83,11 @@ export class Viewer {
     this.scene.add(floor);
     this.framing = new CameraFraming(this.camera, canvas, this.invalidateNow);
     this.framing.lookFrom(new Vector3(0, 1.0, 3.2), new Vector3(0, 0.9, 0));
+    this.jointDragger = new JointDragger(canvas, this.camera, {
+      bodies: () => this.scene.children.filter((c): c is Body => c instanceof Body),
+      holdCamera: (hold) => this.framing.holdStill(hold),
+      invalidate: this.invalidateNow,
+    });
     this.scene.addEventListener('childadded', ({ child }) => {
       if (child instanceof Body) child.addEventListener('changed', this.invalidateNow);
       if (this.wireframe) setWireframe(child, true);
@@ -214,6 +222,7 @@ export class Viewer {
     this.running = false;
     if (this.frameRequested) cancelAnimationFrame(this.frameRequested);
     this.resizeObserver?.disconnect();
+    this.jointDragger.dispose();
     this.framing.dispose();
     this.pipeline?.dispose();
     this.renderer.dispose();

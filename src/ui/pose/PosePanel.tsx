@@ -52,6 +52,8 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
   const seen = useRef(params.revisions.pose);
   const [note, setNote] = useState<{ text: string; failed: boolean } | null>(null);
   const decoder = useRef<Promise<PoseDecoder> | null>(null);
+  // The joint last dragged in the viewport: the joint picker shows it.
+  const [dragged, setDragged] = useState<{ joint: number } | null>(null);
 
   const poseSet = useCallback(() => {
     seen.current = params.revisions.pose;
@@ -65,6 +67,16 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
     body.addEventListener('evaluated', evaluated);
     return () => body.removeEventListener('evaluated', evaluated);
   }, [body, params, player, poseSet]);
+  // A joint dragged in the viewport stops a playing clip (which would set the pose back) and is picked.
+  useEffect(() => {
+    const dragging = ({ joint, active }: { joint: number; active: boolean }) => {
+      if (!active) return;
+      player.pause();
+      setDragged({ joint });
+    };
+    body.addEventListener('jointDrag', dragging);
+    return () => body.removeEventListener('jointDrag', dragging);
+  }, [body, player]);
 
   const act = (what: () => string | undefined) => {
     player.pause();
@@ -201,6 +213,7 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
         params={params}
         limits={limits}
         revision={revision}
+        focus={dragged}
         onEdited={() => {
           player.pause();
           seen.current = params.revisions.pose;

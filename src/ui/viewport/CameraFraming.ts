@@ -27,6 +27,7 @@ export class CameraFraming {
   private readonly camera: PerspectiveCamera;
   private readonly onChange: () => void;
   private dragging = false;
+  private held = false;
   private lastUserMove = Number.NEGATIVE_INFINITY;
   private gliding: { from: Placement; to: Placement; start: number } | null = null;
   /** The user's placement and the body's height then; `glidedAway` while a glide left it. */
@@ -58,6 +59,17 @@ export class CameraFraming {
       this.userMoved = true;
     });
     this.controls.addEventListener('change', () => this.changed());
+  }
+
+  /**
+   * Holds the camera still while something else takes the pointer (a joint drag): the orbit controls
+   * ignore it and no reframe starts, as during a drag of the camera; on release the body's new bounds
+   * are taken as seen after the same pause as after a camera drag.
+   */
+  holdStill(hold: boolean): void {
+    this.controls.enabled = !hold;
+    this.held = hold;
+    if (!hold) this.lastUserMove = performance.now();
   }
 
   /** The orbit's target, metres, world. */
@@ -93,7 +105,7 @@ export class CameraFraming {
    */
   step(box: Box3, now: number): boolean {
     if (!box.isEmpty() && !box.equals(this.seen)) {
-      const handsOff = !this.dragging && now - this.lastUserMove > HANDS_OFF_MS;
+      const handsOff = !this.dragging && !this.held && now - this.lastUserMove > HANDS_OFF_MS;
       if (this.framedHeight === 0) this.framedHeight = box.max.y - box.min.y;
       if (this.anchor.height === 0) this.anchor.height = box.max.y - box.min.y;
       if (handsOff) this.reframe(box, now);
