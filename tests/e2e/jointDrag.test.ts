@@ -155,7 +155,6 @@ describe('dragging a joint in the viewport', () => {
       const bent = await viewerState(page);
       await dragJoint(page, -60, -60);
       const further = await viewerState(page);
-      console.log(`past the limits: ${bent.angles} then ${further.angles}; limits ${limits.lower} … ${limits.upper}`);
       for (const angles of [bent.angles, further.angles]) {
         expect(angles[0]).toBe(limits.upper[0]);
         angles.forEach((v, k) => {

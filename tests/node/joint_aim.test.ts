@@ -32,7 +32,8 @@ type M3 = number[][];
 const mul = (a: M3, b: M3): M3 =>
   a.map((row) => [0, 1, 2].map((c) => row[0] * b[0][c] + row[1] * b[1][c] + row[2] * b[2][c]));
 /** R(θ) = Rx(θx)·Ry(θy)·Rz(θz), written out (docs/kinematics.md, "Conventions"). */
-function plainEuler([x, y, z]: ArrayLike<number>): M3 {
+function plainEuler(angles: ArrayLike<number>): M3 {
+  const [x, y, z] = [angles[0], angles[1], angles[2]];
   const rx = [
     [1, 0, 0],
     [0, Math.cos(x), -Math.sin(x)],
