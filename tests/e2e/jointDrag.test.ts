@@ -22,8 +22,11 @@ import {
 
 const JOINT = 'lowerarm01.L';
 
-/** What the page's viewer holds: the joint's angles (radians, float32 values), every angle, the camera, frames drawn. */
-async function viewerState(page: Page) {
+/**
+ * What the page's viewer holds: joint `name`'s angles (radians, float32 values) and where it is drawn,
+ * every angle and joint position, the camera, the frames drawn.
+ */
+async function viewerState(page: Page, name = JOINT) {
   return page.evaluate((name) => {
     const viewer = window.atlasViewer;
     const body = viewer?.scene.children.find((c) => c.name === 'body') as Body | undefined;
@@ -33,18 +36,20 @@ async function viewerState(page: Page) {
       joint: j,
       angles: Array.from(body.params.rotations.subarray(j * 3, j * 3 + 3)),
       rotations: Array.from(body.params.rotations),
+      positions: Array.from(body.jointPositions),
+      names: [...body.params.names.joint],
       camera: [...viewer.camera.position.toArray(), ...viewer.camera.quaternion.toArray()],
       screen: viewer.jointDragger.screenPosition(body, j),
       wrist: viewer.jointDragger.screenPosition(body, body.params.names.joint.indexOf('wrist.L')),
       frames: viewer.stats.frames,
     };
-  }, JOINT);
+  }, name);
 }
 
-/** Presses on the joint, drags by (dx, dy) CSS px in a few steps, releases, and moves the pointer off the body. */
-async function dragJoint(page: Page, dx: number, dy: number): Promise<void> {
+/** Presses on joint `name`, drags by (dx, dy) CSS px in a few steps, releases, and moves the pointer off the body. */
+async function dragJoint(page: Page, dx: number, dy: number, name = JOINT): Promise<void> {
   const canvas = await page.getByTestId('viewer-canvas').boundingBox();
-  const { screen } = await viewerState(page);
+  const { screen } = await viewerState(page, name);
   if (!canvas || !screen) throw new Error('the joint is not on the screen');
   const [x, y] = [canvas.x + screen.x, canvas.y + screen.y];
   await page.mouse.move(x, y);
@@ -109,11 +114,11 @@ describe('dragging a joint in the viewport', () => {
       const start = await viewerState(page);
       expect(start.angles).toEqual([0, 0, 0]);
 
-      await dragJoint(page, 60, -50);
+      await dragJoint(page, -30, -40);
       const after = await settledCanvas(page);
       const moved = await viewerState(page);
-      // Measured (0.2532, −0.0873, 0.0873) rad: the bend, y and z on their ±5° limits.
-      expect(moved.angles.some((v) => Math.abs(v) > 0.05)).toBe(true);
+      // Measured (0.4101, −0.0312, 0.0712) rad: a bend of 23.5°; a tenth of it as the bound.
+      expect(moved.angles[0]).toBeGreaterThan(0.04);
       // No other angle changed (no left/right linking for the pose), and the camera did not move.
       moved.rotations.forEach((v, i) => {
         if (Math.floor(i / 3) !== moved.joint) expect(v, `angle ${i}`).toBe(start.rotations[i]);
@@ -131,8 +136,8 @@ describe('dragging a joint in the viewport', () => {
       let far = 0;
       for (const [x, y] of changed) far = Math.max(far, Math.hypot(x - elbow.x * scale, y - elbow.y * scale));
       const middle = bodyMiddle(before);
-      // Measured 1,558 pixels changed, the farthest 79.5 px from the elbow (1.9 forearm lengths: the hand
-      // beyond the wrist), the leftmost 34 px right of the body's middle (SwiftShader, 448 px wide canvas).
+      // Measured 1,410 pixels changed, the farthest 79.5 px from the elbow (1.9 forearm lengths: the hand
+      // beyond the wrist), the leftmost 33 px right of the body's middle (SwiftShader, 448 px wide canvas).
       expect(changed.length).toBeGreaterThan(155);
       expect(far / forearm).toBeLessThan(2.5);
       for (const [x, y] of changed) expect(x, `changed pixel at ${x},${y}`).toBeGreaterThan(middle);
@@ -149,9 +154,9 @@ describe('dragging a joint in the viewport', () => {
 
       // Past the limits: the hand pulled up and in past the elbow's full bend stops on the bend's upper
       // limit exactly (110°), and a second drag further on stays there; no angle ever leaves its limits.
-      // Measured (1.9199, 0.0102, −0.0419) then (1.9199, 0.0036, −0.0477) rad.
+      // Measured (1.9199, 0.0139, −0.0381) then (1.9199, 0.0102, −0.0422) rad.
       const limits = await limitsOf(app.url(), start.joint);
-      await dragJoint(page, -100, -100);
+      await dragJoint(page, -200, -200);
       const bent = await viewerState(page);
       await dragJoint(page, -60, -60);
       const further = await viewerState(page);
@@ -181,23 +186,39 @@ describe('dragging a joint in the viewport', () => {
     });
   }, 240_000);
 
-  it('drags a joint on the CPU + WebGL fallback too', async () => {
+  it('drags a joint on the CPU + WebGL fallback too, and twists one with Shift', async () => {
     await app.withPage(noWebgpuArgs, async (page) => {
       expect(await waitForBody(page)).toMatch(/evaluated on CPU \(wasm\) \+ WebGL/);
       await expectBodyDrawn(page);
       await page.getByRole('button', { name: 'Skeleton', exact: true }).click();
       const before = await settledCanvas(page);
       const start = await viewerState(page);
-      await dragJoint(page, 60, -50);
+      await dragJoint(page, -30, -40);
       const after = await settledCanvas(page);
       const moved = await viewerState(page);
-      // Measured (0.4521, −0.0873, 0.0873) rad and 451 pixels changed (the fallback's canvas is framed otherwise).
-      expect(moved.angles.some((v) => Math.abs(v) > 0.05)).toBe(true);
+      // Measured (0.9338, −0.0259, 0.0873) rad and 474 pixels changed (the fallback's canvas is framed otherwise).
+      expect(moved.angles[0]).toBeGreaterThan(0.04);
       expect(moved.camera).toEqual(start.camera);
       expect(changedPixels(before, after)).toBeGreaterThan(45);
       await page.keyboard.press('Control+z');
       await expect.poll(async () => (await viewerState(page)).rotations).toEqual(start.rotations);
       expect(changedPixels(before, await settledCanvas(page), 0)).toBe(0);
+
+      // Shift: a drag to the right twists the left upper arm about its bone; the bone's end stays put.
+      const arm = 'upperarm01.L';
+      const untwisted = await viewerState(page, arm);
+      await page.keyboard.down('Shift');
+      await dragJoint(page, 40, 0, arm);
+      await page.keyboard.up('Shift');
+      const twisted = await viewerState(page, arm);
+      const end = twisted.names.indexOf('upperarm02.L');
+      const endMoved = Math.hypot(
+        ...[0, 1, 2].map((k) => twisted.positions[end * 3 + k] - untwisted.positions[end * 3 + k]),
+      );
+      const turned = Math.hypot(...[0, 1, 2].map((k) => twisted.angles[k] - untwisted.angles[k]));
+      // Measured: the angles moved by 0.419 (a twist of 40 px · π/300 = 0.419 rad) and the end 7.5e-9 m.
+      expect(turned).toBeGreaterThan(0.04);
+      expect(endMoved).toBeLessThan(1e-7);
     });
   }, 180_000);
 });

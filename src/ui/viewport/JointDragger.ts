@@ -14,6 +14,14 @@ import { nearestJoint, pointOnViewPlane, projectJoints, type ScreenSize } from '
 
 /** A press this near a joint's dot (CSS px) picks it. */
 export const PICK_RADIUS_PX = 10;
+/**
+ * The pointer moves a point on the bone at least this far from the joint on the screen (CSS px; at most
+ * {@link MAX_LEVER} bone lengths out), so that a short bone (the elbow's, to the forearm's twist joint
+ * halfway down) does not swing a whole bend for a few pixels.
+ */
+export const LEVER_PX = 80;
+/** The farthest along its bone the dragged point lies, in bone lengths (a bone seen end-on stays usable). */
+export const MAX_LEVER = 4;
 /** A Shift-drag twists the joint about its bone by this much per pixel to the right, radians (180° per 300 px). */
 export const TWIST_RADIANS_PER_PX = Math.PI / 300;
 
@@ -37,7 +45,7 @@ interface Drag {
   start: AimStart;
   /** The joint's position at the press, body-local. */
   origin: Vector3;
-  /** The bone's end at the press, world, and where it was drawn, CSS px. */
+  /** The point on the bone the pointer moves ({@link LEVER_PX}) at the press, world, and where it was drawn, CSS px. */
   endWorld: Vector3;
   endScreen: { x: number; y: number };
   /** The pointer at the press, CSS px. */
@@ -50,8 +58,9 @@ interface Drag {
 /**
  * Poses a body by dragging its joints in the viewport, while its skeleton overlay is shown. Hovering a
  * joint's dot marks it; pressing on it and dragging turns that joint so that its bone (towards its
- * children's mean position) points at the pointer: the bone's end follows the pointer across the
- * plane through it that faces the camera. With Shift held at the press, dragging right or left twists
+ * children's mean position) follows the pointer: a point on the bone (its end, or farther out along
+ * it where the bone is short on the screen, {@link LEVER_PX}) moves with the pointer across the plane
+ * through that point that faces the camera. With Shift held at the press, dragging right or left twists
  * the joint about its bone instead. The angles go through `body.params.setJointRotation`, nearest to
  * the joint's previous ones, clamped to the joint's limits as the pose sliders are; only that joint
  * changes (no left/right linking, as with the sliders). The orbit controls do not move during a joint
@@ -173,8 +182,12 @@ export class JointDragger {
     const origin = new Vector3().fromArray(joints, joint * 3);
     const end = new Vector3(ends[joint * 3], ends[joint * 3 + 1], ends[joint * 3 + 2]);
     body.updateMatrixWorld();
-    const endWorld = end.clone().applyMatrix4(body.matrixWorld);
-    const endScreen = projectJoints([end.x, end.y, end.z], body.matrixWorld, this.camera, this.size());
+    const seen = projectJoints([...origin.toArray(), ...end.toArray()], body.matrixWorld, this.camera, this.size());
+    const along = Math.hypot(seen[2] - seen[0], seen[3] - seen[1]);
+    const lever = along > 0 ? Math.min(MAX_LEVER, Math.max(1, LEVER_PX / along)) : MAX_LEVER;
+    const handle = origin.clone().lerp(end, lever);
+    const endWorld = handle.clone().applyMatrix4(body.matrixWorld);
+    const endScreen = projectJoints(handle.toArray(), body.matrixWorld, this.camera, this.size());
     const angles = clampAngles(body.params.rotations.subarray(joint * 3, joint * 3 + 3), joint, jointLimits(body));
     this.drag = {
       body,
@@ -211,7 +224,8 @@ export class JointDragger {
     }
     if (e.pointerId !== drag.pointerId) return;
     const angles = this.anglesAt(drag, at);
-    if (!angles) return;
+    // None where the pointer's ray misses the plane or the joint lies behind the camera: the pose stays.
+    if (!angles?.every(Number.isFinite)) return;
     const set = clampAngles(angles, drag.joint, drag.limits);
     const now = drag.body.params.rotations.subarray(drag.joint * 3, drag.joint * 3 + 3);
     if (set.every((v, k) => Math.fround(v) === now[k])) return;
