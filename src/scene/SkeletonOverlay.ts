@@ -22,7 +22,7 @@ const UNMOVED = new Color(0x646a78);
 const DRAG_FULL_CHANGE = 0.05;
 /** … and any change above this (a hundredth of a percent, past float noise) at least half. */
 const DRAG_THRESHOLD = 1e-4;
-/** The marker of a joint under the pointer (hover) or being dragged: radius, metres, and colours. */
+/** The marker of a joint under the pointer (hover) or being dragged: its default radius, metres, and colours. */
 const MARKER_RADIUS = 0.012;
 const MARKER_COLOURS = { hover: new Color(0x5fe3ff), drag: new Color(0xffb020) } as const;
 
@@ -111,13 +111,15 @@ export class SkeletonOverlay extends LineSegments<BufferGeometry, LineBasicMater
   }
 
   /**
-   * Marks joint `joint` (see the class doc), or none for −1. The caller asks for a frame (the overlay
+   * Marks joint `joint` (see the class doc), or none for −1, with a ball of `radius` metres (a viewer
+   * passes what a few pixels are at the joint's distance). The caller asks for a frame (the overlay
    * does not know the viewer).
    */
-  markJoint(joint: number, mark: JointMark = 'hover'): void {
+  markJoint(joint: number, mark: JointMark = 'hover', radius = MARKER_RADIUS): void {
     this.marked = joint >= 0 && joint < this.parents.length ? joint : -1;
     this.marker.visible = this.marked >= 0;
     this.marker.material.color.copy(MARKER_COLOURS[mark]);
+    this.marker.scale.setScalar(radius / MARKER_RADIUS);
     if (this.marked >= 0) this.marker.position.fromArray(this.current, this.marked * 3);
   }
 

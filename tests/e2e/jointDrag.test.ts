@@ -12,6 +12,7 @@ import { noWebgpuArgs, webgpuArgs } from '../support/chromium.mjs';
 import {
   type CanvasPixels,
   changedPixels,
+  drawnOver,
   expectBodyDrawn,
   fetchModelJson,
   serveApp,
@@ -113,6 +114,17 @@ describe('dragging a joint in the viewport', () => {
       const before = await settledCanvas(page);
       const start = await viewerState(page);
       expect(start.angles).toEqual([0, 0, 0]);
+
+      // Hovering the elbow marks it (a cyan ball, 0x5fe3ff); moving off it takes the mark away.
+      const canvasBox = await page.getByTestId('viewer-canvas').boundingBox();
+      if (!canvasBox || !start.screen) throw new Error('the elbow is not on the screen');
+      await page.mouse.move(canvasBox.x + start.screen.x, canvasBox.y + start.screen.y);
+      const hovered = await settledCanvas(page);
+      const cyan = drawnOver(before, hovered).filter(([r, g, b]) => b > 200 && g > 180 && r < 150).length;
+      // Measured 151 cyan pixels (a 7 px ball: π·7² = 154); a tenth as the bound.
+      expect(cyan).toBeGreaterThan(15);
+      await page.mouse.move(canvasBox.x + 4, canvasBox.y + 4);
+      expect(changedPixels(before, await settledCanvas(page), 0)).toBe(0);
 
       await dragJoint(page, -30, -40);
       const after = await settledCanvas(page);

@@ -22,6 +22,8 @@ export const PICK_RADIUS_PX = 10;
 export const LEVER_PX = 80;
 /** The farthest along its bone the dragged point lies, in bone lengths (a bone seen end-on stays usable). */
 export const MAX_LEVER = 4;
+/** The joint marker's radius on the screen, CSS px. */
+export const MARKER_PX = 7;
 /** A Shift-drag twists the joint about its bone by this much per pixel to the right, radians (180° per 300 px). */
 export const TWIST_RADIANS_PER_PX = Math.PI / 300;
 
@@ -132,6 +134,14 @@ export class JointDragger {
     this.detach();
   }
 
+  /** Metres that {@link MARKER_PX} pixels span at joint `joint`'s distance from the camera. */
+  private markerRadius(body: Body, joint: number): number {
+    const at = new Vector3().fromArray(body.jointPositions, joint * 3).applyMatrix4(body.matrixWorld);
+    const distance = at.distanceTo(new Vector3().setFromMatrixPosition(this.camera.matrixWorld));
+    const metresPerPixel = (2 * distance * Math.tan((this.camera.fov * Math.PI) / 360)) / this.size().height;
+    return MARKER_PX * metresPerPixel;
+  }
+
   private size(): ScreenSize {
     return { width: Math.max(1, this.canvas.clientWidth), height: Math.max(1, this.canvas.clientHeight) };
   }
@@ -162,7 +172,7 @@ export class JointDragger {
     const was = this.hovered;
     if (was?.body === next?.body && was?.joint === next?.joint) return;
     if (was && was.body !== next?.body) was.body.skeleton.markJoint(-1);
-    if (next) next.body.skeleton.markJoint(next.joint, 'hover');
+    if (next) next.body.skeleton.markJoint(next.joint, 'hover', this.markerRadius(next.body, next.joint));
     this.hovered = next;
     this.hooks.invalidate();
   }
@@ -209,7 +219,7 @@ export class JointDragger {
     this.canvas.setPointerCapture?.(e.pointerId);
     this.hooks.holdCamera(true);
     this.hovered = hit;
-    body.skeleton.markJoint(joint, 'drag');
+    body.skeleton.markJoint(joint, 'drag', this.markerRadius(body, joint));
     body.dispatchEvent({ type: 'jointDrag', joint, active: true });
     this.hooks.invalidate();
   }
@@ -253,7 +263,7 @@ export class JointDragger {
     this.drag = null;
     if (this.canvas.hasPointerCapture?.(drag.pointerId)) this.canvas.releasePointerCapture(drag.pointerId);
     this.hooks.holdCamera(false);
-    drag.body.skeleton.markJoint(drag.joint, 'hover');
+    drag.body.skeleton.markJoint(drag.joint, 'hover', this.markerRadius(drag.body, drag.joint));
     drag.body.dispatchEvent({ type: 'jointDrag', joint: drag.joint, active: false });
     this.hooks.invalidate();
   }
