@@ -11,6 +11,13 @@ import { CpuBodyBackend } from './CpuBodyBackend';
 import { FloorContact } from './FloorContact';
 import { GpuBodyBackend } from './GpuBodyBackend';
 import { SkeletonOverlay } from './SkeletonOverlay';
+import { Stool } from './Stool';
+
+/** The joints whose skin a seated body sits on, and the knees its seat must be under. */
+const SEAT_JOINTS = ['root', 'spine05', 'pelvis.L', 'pelvis.R', 'upperleg01.L', 'upperleg01.R'];
+const KNEE_JOINTS = ['lowerleg01.L', 'lowerleg01.R'];
+/** How far above the knees' mean height a seat may be and still count as sitting, metres. */
+const SEAT_ABOVE_KNEES = 0.05;
 
 /** What every body is made of: the model, a material per part, a level to start at. */
 interface BodyOptions {
@@ -78,6 +85,14 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
   private readonly scaleAttributes: boolean[];
   private readonly floorContact: FloorContact;
   private grounded = false;
+  private readonly stool = new Stool();
+  private wantsStool = false;
+  /** `[J]` 1 for the joints whose skin is the seat (pelvis, upper thighs); `null` where the model lacks them. */
+  private readonly seatJoints: Uint8Array | null;
+  /** The knee joints, whose mean height a seat must be under for the stool to show. */
+  private readonly kneeJoints: number[];
+  /** The hip joints, between which the stool stands. */
+  private readonly hipJoints: number[];
   private readonly stopListening: () => void;
 
   private constructor(model: AtlasModel, evaluator: BodyBackend, source: MeshSource) {
@@ -97,6 +112,14 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
     this.skeleton = new SkeletonOverlay(model.tensor('skeleton.parents') as Int32Array, restJoints);
     this.skeleton.visible = false;
     this.add(this.skeleton);
+    const names = model.meta.joints.map((j) => j.name);
+    const seat = SEAT_JOINTS.map((n) => names.indexOf(n));
+    this.kneeJoints = KNEE_JOINTS.map((n) => names.indexOf(n));
+    this.hipJoints = ['upperleg01.L', 'upperleg01.R'].map((n) => names.indexOf(n));
+    this.seatJoints =
+      seat.every((j) => j >= 0) && this.kneeJoints.every((j) => j >= 0) ? new Uint8Array(names.length) : null;
+    for (const j of seat) if (this.seatJoints) this.seatJoints[j] = 1;
+    this.add(this.stool);
     // How far the skin reaches beyond the joints at rest, to bound the posed body by its joints.
     const skin = new Box3().setFromArray(model.template);
     const joints = new Box3().setFromArray(restJoints);
@@ -150,6 +173,7 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
     this.grounded = on;
     if (on) this.ground();
     else this.position.y = 0;
+    this.placeStool();
     this.dispatchEvent({ type: 'changed' });
   }
 
@@ -172,6 +196,23 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
    */
   handCorrectivesToOrt(ort: OrtCorrectives): boolean {
     return this.evaluator.handCorrectivesToOrt(ort);
+  }
+
+  /** Whether a stool is put under the body while it sits ({@link Body.showStool}). */
+  get stoolShown(): boolean {
+    return this.wantsStool;
+  }
+
+  /**
+   * Puts a round stool under the body's seat (the lowest point of the skin of the pelvis and upper
+   * thighs, by the same CPU skinning as {@link Body.lowestPoint}) from the floor up, while the body
+   * sits: while that seat is lower than 5 cm above the knees. Off by default; the Pose panel's
+   * "Sitting" turns it on. Not a parameter: undo and share links leave it alone.
+   */
+  showStool(on: boolean): void {
+    this.wantsStool = on;
+    this.placeStool();
+    this.dispatchEvent({ type: 'changed' });
   }
 
   /** Shows or hides the skeleton overlay. */
@@ -242,6 +283,7 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
     this.evaluator.onAsyncChange = null;
     this.evaluator.dispose();
     this.skeleton.dispose();
+    this.stool.dispose();
   }
 
   private refreshBounds(): void {
@@ -258,6 +300,22 @@ export class Body extends Group<Object3DEventMap & BodyEvents> {
     this.bounds.max.addScaledVector(this.restMargin.high, grow);
     this.evaluator.setBounds(this.bounds);
     if (this.grounded) this.ground();
+    this.placeStool();
+  }
+
+  private placeStool(): void {
+    const mask = this.seatJoints;
+    if (!this.wantsStool || !mask) {
+      this.stool.visible = false;
+      return;
+    }
+    const seat = this.floorContact.lowestPointOf(this.evaluator.skinningTransforms, this.params.surface, mask);
+    const p = this.jointPositions;
+    const knees = this.kneeJoints.reduce((sum, j) => sum + p[j * 3 + 1], 0) / this.kneeJoints.length;
+    // Centred between the hips across the body, under the seat's lowest point front to back.
+    const hips = this.hipJoints.reduce((sum, j) => sum + p[j * 3], 0) / this.hipJoints.length;
+    if (!(seat.height < knees + SEAT_ABOVE_KNEES)) this.stool.visible = false;
+    else this.stool.place(hips, seat.z, seat.height, -this.position.y);
   }
 
   private ground(): void {

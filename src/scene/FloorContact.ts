@@ -20,6 +20,8 @@ export class FloorContact {
   readonly candidateCount: number;
   /** `[C]` base-mesh index of each candidate. */
   readonly candidates: Uint32Array;
+  /** `[C]` the joint of each candidate's largest skin weight. */
+  private readonly dominant: Int32Array;
   private readonly template: Float32Array;
   private readonly source: Pick<MeshSource, 'surface' | 'influences'>;
   /** `[C,3]` the candidates' rest positions X̃ for {@link FloorContact.blended}'s coefficients. */
@@ -48,6 +50,12 @@ export class FloorContact {
     for (let v = 0; v < V; v++) if (t[v * 3 + 1] <= feet || v % BODY_STRIDE === 0) picked.push(v);
     this.candidates = Uint32Array.from(picked);
     this.candidateCount = picked.length;
+    const { joints, weights } = source.influences;
+    this.dominant = Int32Array.from(picked, (v) => {
+      let best = 0;
+      for (let k = 1; k < 8; k++) if (weights[v * 8 + k] > weights[v * 8 + best]) best = k;
+      return joints[v * 8 + best];
+    });
     this.template = t;
     this.source = source;
     this.rest = new Float32Array(picked.length * 3);
@@ -61,11 +69,51 @@ export class FloorContact {
    * @param surface `[S]` surface coefficients β^s (shorter: the rest are zero)
    */
   lowestPoint(transforms: Float32Array, surface: ArrayLike<number>): number {
+    return this.lowest(transforms, surface, null).height;
+  }
+
+  /**
+   * The lowest skinned candidate among those whose largest skin weight is on a joint `joints` marks
+   * (the seat: the pelvis and thighs), metres in the body's own frame: its height and where it is.
+   * @param transforms `[J,4,4]` skinning transforms G, column-major
+   * @param surface `[S]` surface coefficients β^s
+   * @param joints `[J]` 1 for each joint whose vertices count
+   * @returns height `Infinity` and x, z NaN where no candidate counts
+   */
+  lowestPointOf(
+    transforms: Float32Array,
+    surface: ArrayLike<number>,
+    joints: Uint8Array,
+  ): { height: number; x: number; z: number } {
+    const { height, candidate } = this.lowest(transforms, surface, joints);
+    if (candidate < 0) return { height, x: Number.NaN, z: Number.NaN };
+    const { joints: influence, weights } = this.source.influences;
+    const v = this.candidates[candidate];
+    const [x, y, z] = [this.rest[candidate * 3], this.rest[candidate * 3 + 1], this.rest[candidate * 3 + 2]];
+    let px = 0;
+    let pz = 0;
+    for (let k = 0; k < 8; k++) {
+      const w = weights[v * 8 + k];
+      const m = influence[v * 8 + k] * 16;
+      px += w * (transforms[m] * x + transforms[m + 4] * y + transforms[m + 8] * z + transforms[m + 12]);
+      pz += w * (transforms[m + 2] * x + transforms[m + 6] * y + transforms[m + 10] * z + transforms[m + 14]);
+    }
+    return { height, x: px, z: pz };
+  }
+
+  /** The lowest candidate (among those whose dominant joint `mask` marks, or all) and its height. */
+  private lowest(
+    transforms: Float32Array,
+    surface: ArrayLike<number>,
+    mask: Uint8Array | null,
+  ): { height: number; candidate: number } {
     if (!this.sameSurface(surface)) this.blend(surface);
     const { joints, weights } = this.source.influences;
     const rest = this.rest;
     let lowest = Infinity;
+    let candidate = -1;
     for (let c = 0; c < this.candidateCount; c++) {
+      if (mask && !mask[this.dominant[c]]) continue;
       const v = this.candidates[c];
       const x = rest[c * 3];
       const y = rest[c * 3 + 1];
@@ -78,9 +126,12 @@ export class FloorContact {
         const m = joints[v * 8 + k] * 16;
         h += w * (transforms[m + 1] * x + transforms[m + 5] * y + transforms[m + 9] * z + transforms[m + 13]);
       }
-      if (h < lowest) lowest = h;
+      if (h < lowest) {
+        lowest = h;
+        candidate = c;
+      }
     }
-    return lowest;
+    return { height: lowest, candidate };
   }
 
   private sameSurface(surface: ArrayLike<number>): boolean {

@@ -54,6 +54,12 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
   const decoder = useRef<Promise<PoseDecoder> | null>(null);
   // The joint last dragged in the viewport: the joint picker shows it.
   const [dragged, setDragged] = useState<{ joint: number } | null>(null);
+  // A stool under a seated body: on with "Sitting", off with the other presets and the rest pose.
+  const [stool, setStool] = useState(body.stoolShown);
+  const showStool = (on: boolean) => {
+    body.showStool(on);
+    setStool(on);
+  };
 
   const poseSet = useCallback(() => {
     seen.current = params.revisions.pose;
@@ -132,6 +138,7 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
             onClick={() =>
               act(() => {
                 setRotations(presetRotations(preset, params.names.joint));
+                showStool(preset.id === 'sitting');
                 return undefined;
               })
             }
@@ -140,6 +147,10 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
           </button>
         ))}
       </fieldset>
+      <label className="pose-row" title="A stool under the body while it sits (its seat below its knees)">
+        <input type="checkbox" checked={stool} onChange={(e) => showStool(e.target.checked)} /> stool under a seated
+        body
+      </label>
       <div className="pose-row">
         <button
           type="button"
@@ -159,6 +170,7 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
           onClick={() =>
             act(() => {
               setRotations(new Float32Array(params.rotations.length));
+              showStool(false);
               return undefined;
             })
           }
