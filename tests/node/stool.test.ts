@@ -37,7 +37,7 @@ describe('a stool under a seated body (default model, CPU backend)', () => {
     const names = model.meta.joints.map((j) => j.name);
     const seat = new Set(SEAT.map((n) => names.indexOf(n)));
     const { joints, weights } = source.influences;
-    const e = CpuEvaluator.create(kinematics, correctives ? source : { ...source, correctives: null }, 'base');
+    const e = CpuEvaluator.create(kinematics, correctives ? source : { ...source, correctives: undefined }, 'base');
     try {
       e.setParams(body.params.getParams());
       e.evaluate();
