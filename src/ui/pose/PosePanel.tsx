@@ -52,6 +52,14 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
   const seen = useRef(params.revisions.pose);
   const [note, setNote] = useState<{ text: string; failed: boolean } | null>(null);
   const decoder = useRef<Promise<PoseDecoder> | null>(null);
+  // The joint last dragged in the viewport: the joint picker shows it.
+  const [dragged, setDragged] = useState<{ joint: number } | null>(null);
+  // A stool under a seated body: on with "Sitting", off with the other presets and the rest pose.
+  const [stool, setStool] = useState(body.stoolShown);
+  const showStool = (on: boolean) => {
+    body.showStool(on);
+    setStool(on);
+  };
 
   const poseSet = useCallback(() => {
     seen.current = params.revisions.pose;
@@ -65,6 +73,16 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
     body.addEventListener('evaluated', evaluated);
     return () => body.removeEventListener('evaluated', evaluated);
   }, [body, params, player, poseSet]);
+  // A joint dragged in the viewport stops a playing clip (which would set the pose back) and is picked.
+  useEffect(() => {
+    const dragging = ({ joint, active }: { joint: number; active: boolean }) => {
+      if (!active) return;
+      player.pause();
+      setDragged({ joint });
+    };
+    body.addEventListener('jointDrag', dragging);
+    return () => body.removeEventListener('jointDrag', dragging);
+  }, [body, player]);
 
   const act = (what: () => string | undefined) => {
     player.pause();
@@ -120,6 +138,7 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
             onClick={() =>
               act(() => {
                 setRotations(presetRotations(preset, params.names.joint));
+                showStool(preset.id === 'sitting');
                 return undefined;
               })
             }
@@ -128,6 +147,10 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
           </button>
         ))}
       </fieldset>
+      <label className="pose-row" title="A stool under the body while it sits (its seat below its knees)">
+        <input type="checkbox" checked={stool} onChange={(e) => showStool(e.target.checked)} /> stool under a seated
+        body
+      </label>
       <div className="pose-row">
         <button
           type="button"
@@ -147,6 +170,7 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
           onClick={() =>
             act(() => {
               setRotations(new Float32Array(params.rotations.length));
+              showStool(false);
               return undefined;
             })
           }
@@ -201,6 +225,7 @@ export function PosePanel({ body, modelJsonUrl, clipsUrl, onParametersReplaced }
         params={params}
         limits={limits}
         revision={revision}
+        focus={dragged}
         onEdited={() => {
           player.pause();
           seen.current = params.revisions.pose;
