@@ -14,7 +14,7 @@ const FIXTURES = '/tests/fixtures/fit-renders/';
 /** Means of a list of error records. */
 function meanOf(list: RenderErrors[]): RenderErrors {
   const out = { paMpjpe: 0, paPve: 0, mpjpe: 0, keypointPx: 0, boneMm: 0 };
-  for (const e of list) for (const k of Object.keys(out) as (keyof RenderErrors)[]) out[k] += e[k] / list.length;
+  for (const e of list) for (const k of Object.keys(out) as (keyof typeof out)[]) out[k] += e[k] / list.length;
   return out;
 }
 

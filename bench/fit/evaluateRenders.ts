@@ -18,6 +18,7 @@ import { type BodyFitInput, type BodyFitOptions, fitBody } from '../../src/fit/s
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import { loadModel } from '../../src/model/loadModel';
 import { decodePng } from '../../tests/e2e/png';
+import { BODY_PARTS, vertexParts } from './bodyParts';
 import type { RenderScene } from './renderScene';
 import { cameraOf, errorsOf, evaluateBody, type RenderErrors } from './truth';
 
@@ -85,6 +86,11 @@ export type RenderOutcome =
       iterations: number;
       /** The solver's stages that ran (`surface` where stage 3 fitted the mask). */
       stages: string[];
+      /**
+       * PA-PVE (mm) with one half of the fit replaced by the truth: `trueSkeleton` the fitted pose on the
+       * true β^k, `truePose` the fitted β^k in the true pose (where the evaluation asked for parts).
+       */
+      swapped?: { trueSkeleton: number; truePose: number };
     }
   | { ok: false; failure: string };
 
@@ -114,6 +120,7 @@ export async function evaluateRender(
   render: LoadedRender,
   configurations: readonly FitConfiguration[] = CONFIGURATIONS,
   options: Partial<BodyFitOptions> = {},
+  parts?: Uint8Array,
 ): Promise<RenderOutcome[]> {
   const { scene, image } = render;
   const t0 = performance.now();
@@ -153,9 +160,16 @@ export async function evaluateRender(
     const t1 = performance.now();
     try {
       const r = await fitBody(model, given, { terms, ...options, ...c.options } as BodyFitOptions);
+      const p = r.parameters;
+      const t = scene.parameters;
+      const swapped = parts && {
+        trueSkeleton: errorsOf(model, scene, truth, { ...p, skeleton: t.skeleton }).paPve,
+        truePose: errorsOf(model, scene, truth, { ...p, pose: t.pose }).paPve,
+      };
       out.push({
         ok: true,
-        errors: errorsOf(model, scene, truth, r.parameters),
+        swapped,
+        errors: errorsOf(model, scene, truth, p, parts),
         detectionPx,
         perceptionMs,
         solveMs: performance.now() - t1,
@@ -167,6 +181,40 @@ export async function evaluateRender(
     }
   }
   return out;
+}
+
+/** `[J]` the default model's joint names (model.json), for the body parts. */
+export function jointNames(): string[] {
+  const url = new URL('../../public/models/default/model.json', import.meta.url);
+  const meta = JSON.parse(readFileSync(url, 'utf8')) as { joints: { name: string }[] };
+  return meta.joints.map((j) => j.name);
+}
+
+/** Prints the PA-PVE per body part and with half of each fit swapped for the truth (means, mm). */
+function printParts(
+  print: (line: string) => void,
+  labels: string[],
+  all: RenderOutcome[][],
+  ceiling: RenderErrors[],
+): void {
+  print(`\nPA-PVE per body part, mm (means; the whole body's alignment)\n`);
+  print(`| energy | ${BODY_PARTS.join(' | ')} | fitted pose, true β^k | true pose, fitted β^k |`);
+  print(`| --- | ${BODY_PARTS.map(() => '---').join(' | ')} | --- | --- |`);
+  const mean = (values: number[]) => values.reduce((a, b) => a + b, 0) / values.length;
+  const row = (label: string, errors: RenderErrors[], swapped: string[]) => {
+    const cells = BODY_PARTS.map((p) => mean(errors.map((e) => e.parts?.[p] ?? Number.NaN)).toFixed(1));
+    print(`| ${label} | ${cells.join(' | ')} | ${swapped.join(' | ')} |`);
+  };
+  all.forEach((outcomes, i) => {
+    const ok = outcomes.flatMap((o) => (o.ok ? [o] : []));
+    const swaps = ok.flatMap((o) => (o.swapped ? [o.swapped] : []));
+    row(
+      labels[i],
+      ok.map((o) => o.errors),
+      [mean(swaps.map((w) => w.trueSkeleton)).toFixed(1), mean(swaps.map((w) => w.truePose)).toFixed(1)],
+    );
+  });
+  row('the truth with the mean surface', ceiling, ['—', '—']);
 }
 
 /** Means of the successful outcomes' figures. */
@@ -228,6 +276,7 @@ export async function evaluateRenderFolder(
     .slice(0, options.count);
   if (names.length === 0) throw new Error(`no render-<seed>.json in ${dir}: run node scripts/fitRenders.mjs render`);
   const model = await loadFitModel();
+  const parts = vertexParts(model, jointNames());
   const pipeline = await loadPosePipeline();
   const all: RenderOutcome[][] = configurations.map(() => []);
   const ceiling: RenderErrors[] = [];
@@ -236,7 +285,7 @@ export async function evaluateRenderFolder(
   try {
     for (const name of names) {
       const render = readRender(dir, name);
-      const outcomes = await evaluateRender(model, pipeline, render, configurations, fit);
+      const outcomes = await evaluateRender(model, pipeline, render, configurations, fit, parts);
       outcomes.forEach((o, i) => {
         all[i].push(o);
       });
@@ -262,7 +311,7 @@ export async function evaluateRenderFolder(
       const scene = render.scene;
       // The true skeleton and pose with the mean surface and no expressions: the best stage 1 can do.
       const p = scene.parameters;
-      ceiling.push(errorsOf(model, scene, evaluateBody(model, p), { ...p, surface: [], expression: [] }));
+      ceiling.push(errorsOf(model, scene, evaluateBody(model, p), { ...p, surface: [], expression: [] }, parts));
     }
   } finally {
     await pipeline.dispose();
@@ -299,6 +348,12 @@ export async function evaluateRenderFolder(
   print(
     `| the truth with the mean surface | ${ceiling.length} | 0 | ${c.means.paMpjpe.toFixed(1)} (${c.medians.paMpjpe.toFixed(1)}) | ` +
       `${c.means.paPve.toFixed(1)} (${c.medians.paPve.toFixed(1)}) | ${c.means.mpjpe.toFixed(1)} | ${c.means.keypointPx.toFixed(1)} | — | ${c.means.boneMm.toFixed(1)} | — | — | — |`,
+  );
+  printParts(
+    print,
+    configurations.map((c) => c.label),
+    all,
+    ceiling,
   );
   const failures = (all[0] ?? []).filter((o) => !o.ok);
   if (failures.length) print(`\nfailures: ${failures.map((o) => (o.ok ? '' : o.failure)).join('; ')}`);

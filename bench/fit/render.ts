@@ -111,6 +111,11 @@ async function start(): Promise<(scene: RenderScene) => Promise<void>> {
     canvas.style.height = `${height}px`;
     viewer.resize();
     viewer.viewFrom(new Vector3(0, 0, 0), new Vector3(0, 0, -1), scene.camera.fovYDegrees);
+    // The viewer keeps its orbit camera above the floor (y = 0), which lifts this one: put it back at
+    // the solver's pinhole (the page never starts the viewer's loop, so nothing moves it after this).
+    viewer.camera.position.set(0, 0, 0);
+    viewer.camera.lookAt(0, 0, -1);
+    viewer.camera.updateMatrixWorld();
     hemisphere.color.setHex(light.hemisphere.sky);
     hemisphere.groundColor.setHex(light.hemisphere.ground);
     hemisphere.intensity = light.hemisphere.intensity;

@@ -6,7 +6,8 @@
 import type { BodyKeypointModel } from '../../src/fit/solve/BodyKeypointModel';
 import { FitCamera } from '../../src/fit/solve/FitCamera';
 import type { BodyParams } from '../../src/model/BodyParameters';
-import { procrustesError } from '../../tests/node/procrustes';
+import { procrustesDistances, procrustesError } from '../../tests/node/procrustes';
+import { type BodyPart, partMeans } from './bodyParts';
 import type { RenderScene } from './renderScene';
 
 /** What the render's JSON holds beside the scene, for readers without the evaluator. */
@@ -113,14 +114,20 @@ export interface RenderErrors {
   keypointPx: number;
   /** Mean |fitted − true| over the 60 bone lengths, mm. */
   boneMm: number;
+  /** The PA-PVE's vertices averaged per body part (the same alignment), mm; where `parts` was given. */
+  parts?: Record<BodyPart, number>;
 }
 
-/** The errors of the body at `fitted` against the render's truth (`truth` from {@link evaluateBody}). */
+/**
+ * The errors of the body at `fitted` against the render's truth (`truth` from {@link evaluateBody});
+ * with `parts` (`[V]` from `vertexParts`) the PA-PVE per body part too.
+ */
 export function errorsOf(
   model: BodyKeypointModel,
   scene: RenderScene,
   truth: Evaluated,
   fitted: BodyParams,
+  parts?: Uint8Array,
 ): RenderErrors {
   const f = evaluateBody(model, fitted);
   const camera = cameraOf(scene);
@@ -142,11 +149,14 @@ export function errorsOf(
   let bone = 0;
   const A = f.attributes.length;
   for (let a = 16; a < A; a++) bone += Math.abs(f.attributes[a] - truth.attributes[a]) / (A - 16);
-  return {
+  const distances = procrustesDistances(f.vertices, truth.vertices).map((d) => 1000 * d);
+  const errors: RenderErrors = {
     paMpjpe: 1000 * procrustesError(f.joints, truth.joints),
-    paPve: 1000 * procrustesError(f.vertices, truth.vertices),
+    paPve: distances.reduce((s, d) => s + d, 0) / distances.length,
     mpjpe: 1000 * mpjpe,
     keypointPx: px,
     boneMm: 1000 * bone,
   };
+  if (parts) errors.parts = partMeans(distances, parts);
+  return errors;
 }

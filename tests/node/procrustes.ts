@@ -2,6 +2,12 @@
 
 /** Mean distance of `a` to `b` (both `[n,3]`) after the similarity transform that best maps a onto b (Umeyama). */
 export function procrustesError(a: Float64Array, b: Float64Array): number {
+  const d = procrustesDistances(a, b);
+  return d.reduce((s, v) => s + v, 0) / d.length;
+}
+
+/** `[n]` each point's distance to `b` after the similarity transform that best maps all of `a` onto `b`. */
+export function procrustesDistances(a: Float64Array, b: Float64Array): Float64Array {
   const n = a.length / 3;
   const ma = [0, 0, 0];
   const mb = [0, 0, 0];
@@ -33,7 +39,7 @@ export function procrustesError(a: Float64Array, b: Float64Array): number {
   let tr = 0;
   for (let i = 0; i < 9; i++) tr += R[i] * cov[i];
   const s = tr / va;
-  let e = 0;
+  const out = new Float64Array(n);
   for (let i = 0; i < n; i++) {
     const x = [0, 1, 2].map((c) => a[3 * i + c] - ma[c]);
     let d2 = 0;
@@ -41,9 +47,9 @@ export function procrustesError(a: Float64Array, b: Float64Array): number {
       const y = s * (R[3 * r] * x[0] + R[3 * r + 1] * x[1] + R[3 * r + 2] * x[2]) + mb[r];
       d2 += (y - b[3 * i + r]) ** 2;
     }
-    e += Math.sqrt(d2) / n;
+    out[i] = Math.sqrt(d2);
   }
-  return e;
+  return out;
 }
 
 function invert3(m: number[]): number[] {

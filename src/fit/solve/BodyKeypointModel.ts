@@ -64,7 +64,8 @@ export class BodyKeypointModel {
   private readonly angles: Float64Array;
   private readonly dThetaDz: Float64Array;
 
-  private constructor(
+  /** Use {@link BodyKeypointModel.create} (or a subclass's factory). */
+  protected constructor(
     decoder: PoseDecoder,
     evaluator: CpuEvaluator,
     keypoints: KeypointEvaluator,
@@ -121,6 +122,15 @@ export class BodyKeypointModel {
   }
 
   /**
+   * The body's shape at `state` in the model's own coefficients: `skeleton` `[K]` β^k and `surface`
+   * `[S]` β^s, or null where the state leaves the surface at its mean (this model: `state.skeleton`
+   * is β^k; a vertex-centric variant maps its shape coefficients onto both).
+   */
+  shapeOf(state: BodyState): { skeleton: Float64Array; surface: Float64Array | null } {
+    return { skeleton: state.skeleton, surface: null };
+  }
+
+  /**
    * `[J,3]` the rig's Euler angles of `state` (root from its matrix, decoded joints, zeros elsewhere),
    * plus `offsets` `[J,3]` when given (later stages' hand and wrist angles).
    */
@@ -149,7 +159,7 @@ export class BodyKeypointModel {
     const rig = this.evaluator.rig;
     rig.rotations.set(this.rotationsOf(state, offsets, options.latentJacobian));
     rig.translation.set(state.translation);
-    rig.skeletonCoefficients.set(state.skeleton);
+    rig.skeletonCoefficients.set(this.shapeOf(state).skeleton);
     rig.attributeOffsets.fill(0);
     if (options.rest) this.evaluator.evaluate();
     else rig.update();

@@ -374,7 +374,8 @@ export async function fitBody(
   }
   const parameters = parametersOf(model, state, offsets);
   parameters.expression = expression;
-  parameters.surface = surface;
+  // A vertex-centric model's shape moves the surface in stage 1 already; stage 3 (ours) replaces it.
+  parameters.surface = surface.length > 0 ? surface : Array.from(model.shapeOf(state).surface ?? []);
   return {
     parameters,
     latent: Array.from(state.latent),
@@ -395,7 +396,10 @@ export function parametersOf(
   return {
     surface: [],
     expression: [],
-    skeleton: { coefficients: Array.from(state.skeleton), attributeOffsets: new Array(rig.attributeCount).fill(0) },
+    skeleton: {
+      coefficients: Array.from(model.shapeOf(state).skeleton),
+      attributeOffsets: new Array(rig.attributeCount).fill(0),
+    },
     pose: { rotations: Array.from(model.rotationsOf(state, offsets)), translation: Array.from(state.translation) },
   };
 }
