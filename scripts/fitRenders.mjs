@@ -9,6 +9,9 @@
 //     --configurations replaces the ablation's rows, e.g. '[{"label":"+ mask","depth":true,"mask":true}]'
 //     (`FitConfiguration`: `mask` hands perception's person mask to the solver, `options` go to fitBody);
 //     --json writes every render's outcomes.
+//   node scripts/fitRenders.mjs noise [--dir=.cache/fit-val]
+//     perception alone: each body keypoint's RMS detection error in units of the person's size
+//     (bench/fit/detectionNoise.ts), on the validation renders, for stage 1's per-keypoint noise.
 // The TypeScript loads through vite's SSR module loader, as vitest does.
 import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -23,8 +26,8 @@ const option = (name, fallback) => {
   const a = rest.find((x) => x === `--${name}` || x.startsWith(`--${name}=`));
   return a === undefined ? fallback : a.includes('=') ? a.slice(a.indexOf('=') + 1) : true;
 };
-if (command !== 'render' && command !== 'evaluate') {
-  console.error(`unknown command "${command}": expected render or evaluate`);
+if (command !== 'render' && command !== 'evaluate' && command !== 'noise') {
+  console.error(`unknown command "${command}": expected render, evaluate or noise`);
   process.exit(2);
 }
 
@@ -35,7 +38,21 @@ const server = await createServer({
 });
 try {
   if (command === 'render') await render();
-  else {
+  else if (command === 'noise') {
+    const { measureDetectionNoise } = await server.ssrLoadModule('/bench/fit/detectionNoise.ts');
+    const noise = await measureDetectionNoise(resolve(option('dir', join(root, '.cache/fit-val'))), (line) =>
+      console.log(line),
+    );
+    const round = (a) => a.map((v) => Number(v.toFixed(4)));
+    console.log(
+      JSON.stringify({
+        rms: round(noise.rms),
+        median: round(noise.median),
+        count: noise.count,
+        renders: noise.renders,
+      }),
+    );
+  } else {
     const { evaluateRenderFolder } = await server.ssrLoadModule('/bench/fit/evaluateRenders.ts');
     await evaluateRenderFolder(resolve(option('dir', join(root, '.cache/fit-renders'))), {
       count: option('count') ? Number(option('count')) : undefined,

@@ -10,11 +10,13 @@ import { readFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import * as ort from 'onnxruntime-web';
 import { fitInput, PhotoFitError } from '../../src/fit/PhotoFitter';
+import { HandPipeline } from '../../src/fit/perception/HandPipeline';
 import { PerceptionError } from '../../src/fit/perception/PerceptionError';
 import { PosePipeline, type PoseResult } from '../../src/fit/perception/PosePipeline';
 import type { RgbaImage } from '../../src/fit/perception/types';
 import { BodyKeypointModel } from '../../src/fit/solve/BodyKeypointModel';
-import { type BodyFitInput, type BodyFitOptions, fitBody } from '../../src/fit/solve/fitBody';
+import { type BodyFitInput, type BodyFitOptions, type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
+import { VertexCentricModel } from '../../src/fit/solve/VertexCentricModel';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import { loadModel } from '../../src/model/loadModel';
 import { decodePng } from '../../tests/e2e/png';
@@ -34,6 +36,18 @@ export async function loadFitModel(): Promise<BodyKeypointModel> {
     },
   });
   return BodyKeypointModel.create(await Kinematics.load(), atlas);
+}
+
+/** The vertex-centric baseline of the default model (`VertexCentricModel`, built at load: a few seconds). */
+export async function loadBaselineModel(): Promise<VertexCentricModel> {
+  const url = new URL('../../public/models/default/model.json', import.meta.url);
+  const atlas = await loadModel(url, {
+    read: async (u) => {
+      const b = await readFile(u);
+      return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
+    },
+  });
+  return VertexCentricModel.createVertexCentric(await Kinematics.load(), atlas);
 }
 
 /** Perception's pose pipeline in Node (one wasm thread). */
@@ -57,6 +71,13 @@ export interface FitConfiguration {
   mask?: boolean;
   /** Extra solver options. */
   options?: Partial<BodyFitOptions> & Record<string, unknown>;
+  /**
+   * The body model the solver fits: ours (default), or the vertex-centric baseline
+   * (`VertexCentricModel`, the SMPLify-X analog). The errors are always against our model's truth.
+   */
+  model?: 'ours' | 'vertex-centric';
+  /** Fit the hands too (stage 2) from perception's hand landmarks. */
+  hands?: boolean;
 }
 
 /**
@@ -67,7 +88,13 @@ export const CONFIGURATIONS: readonly FitConfiguration[] = [
   { label: 'E_kps2d + priors', depth: false },
   { label: 'E_kps2d + E_depth + priors', depth: true },
   { label: 'E_kps2d + E_depth + E_mask + priors', depth: true, mask: true },
+  { label: 'vertex-centric baseline, E_kps2d + E_depth + priors', depth: true, model: 'vertex-centric' },
 ];
+
+/** What must match for a row without the mask to be read off a mask row's stage 1. */
+function stageOneKey(c: FitConfiguration): string {
+  return JSON.stringify([c.depth, c.model ?? 'ours', c.hands === true, c.options ?? {}]);
+}
 
 /** Settings for `npm test`: stage 1's two phases cut to 10 + 25 iterations. */
 export const FAST_SCHEDULE = [
@@ -120,17 +147,20 @@ export async function evaluateRender(
   render: LoadedRender,
   configurations: readonly FitConfiguration[] = CONFIGURATIONS,
   options: Partial<BodyFitOptions> = {},
-  parts?: Uint8Array,
+  extra: { parts?: Uint8Array; baseline?: BodyKeypointModel; hands?: HandPipeline } = {},
 ): Promise<RenderOutcome[]> {
+  const { parts, baseline } = extra;
   const { scene, image } = render;
   const t0 = performance.now();
   let pose: PoseResult;
   let input: BodyFitInput;
   try {
     pose = await pipeline.run(image);
+    // Hands only where a row fits them (stage 2: the wrists' offsets and the hand pose from 21 landmarks each).
+    const hands = extra.hands && configurations.some((c) => c.hands) ? await extra.hands.run(image) : undefined;
     input = fitInput(
       { width: scene.width, height: scene.height, exif: { focalLength35mm: scene.camera.focal35mm } },
-      { pose },
+      { pose, hands },
     );
   } catch (error) {
     const known = error instanceof PerceptionError || error instanceof PhotoFitError;
@@ -149,35 +179,68 @@ export async function evaluateRender(
     n++;
   }
   const detectionPx = sum / n;
-  const out: RenderOutcome[] = [];
-  for (const c of configurations) {
+  const out: RenderOutcome[] = new Array(configurations.length);
+  // Stage 3 moves no joint and leaves stage 1's result as it was, so a row without the mask whose
+  // stage 1 matches a mask row's is that fit's parameters before stage 3 (the mask rows run first).
+  const stageOne = new Map<string, { parameters: BodyFitResult['parameters']; ms: number; iterations: number }>();
+  const order = configurations
+    .map((_, i) => i)
+    .sort((a, b) => Number(!!configurations[b].mask) - Number(!!configurations[a].mask));
+  const measure = (parameters: BodyFitResult['parameters']) => {
+    const t = scene.parameters;
+    const swapped = parts && {
+      trueSkeleton: errorsOf(model, scene, truth, { ...parameters, skeleton: t.skeleton }).paPve,
+      truePose: errorsOf(model, scene, truth, { ...parameters, pose: t.pose }).paPve,
+    };
+    return { swapped, errors: errorsOf(model, scene, truth, parameters, parts) };
+  };
+  for (const i of order) {
+    const c = configurations[i];
+    const reuse = c.mask ? undefined : stageOne.get(stageOneKey(c));
+    if (reuse) {
+      out[i] = {
+        ok: true,
+        ...measure(reuse.parameters),
+        detectionPx,
+        perceptionMs,
+        solveMs: reuse.ms,
+        iterations: reuse.iterations,
+        stages: ['initialise', 'body'],
+      };
+      continue;
+    }
+    const solver = c.model === 'vertex-centric' ? baseline : model;
+    if (!solver) throw new Error(`evaluateRender: the row "${c.label}" needs the vertex-centric model`);
     // Each term is switched both ways, by the input and by stage 3's `terms` option, so that the rows
     // mean the same before and after `fitInput` starts handing the solver the mask itself.
     const given: BodyFitInput & { mask?: unknown } = { ...input, depth: c.depth ? input.depth : undefined };
     if (!c.mask) delete given.mask;
-    else given.mask ??= { width: image.width, height: image.height, data: pose.pose.mask };
+    if (!c.hands) {
+      delete given.leftHand;
+      delete given.rightHand;
+    } else given.mask ??= { width: image.width, height: image.height, data: pose.pose.mask };
     const terms = { depth: c.depth, mask: c.mask === true };
     const t1 = performance.now();
     try {
-      const r = await fitBody(model, given, { terms, ...options, ...c.options } as BodyFitOptions);
-      const p = r.parameters;
-      const t = scene.parameters;
-      const swapped = parts && {
-        trueSkeleton: errorsOf(model, scene, truth, { ...p, skeleton: t.skeleton }).paPve,
-        truePose: errorsOf(model, scene, truth, { ...p, pose: t.pose }).paPve,
-      };
-      out.push({
+      const r = await fitBody(solver, given, { terms, ...options, ...c.options } as BodyFitOptions);
+      const bodyIterations = r.energies.filter((e) => e.stage === 'body').reduce((sum, e) => sum + e.iterations, 0);
+      if (c.mask) {
+        const ms = r.energies
+          .filter((e) => e.stage === 'initialise' || e.stage === 'body')
+          .reduce((sum, e) => sum + e.milliseconds, 0);
+        stageOne.set(stageOneKey(c), { parameters: { ...r.parameters, surface: [] }, ms, iterations: bodyIterations });
+      }
+      out[i] = {
         ok: true,
-        swapped,
-        errors: errorsOf(model, scene, truth, p, parts),
+        ...measure(r.parameters),
         detectionPx,
         perceptionMs,
         solveMs: performance.now() - t1,
-        iterations: r.energies.filter((e) => e.stage === 'body').reduce((sum, e) => sum + e.iterations, 0),
+        iterations: bodyIterations,
         stages: r.energies.map((e) => e.stage as string),
-      });
+      };
     } catch (error) {
-      out.push({ ok: false, failure: `fit: ${error instanceof Error ? error.message : String(error)}` });
+      out[i] = { ok: false, failure: `fit: ${error instanceof Error ? error.message : String(error)}` };
     }
   }
   return out;
@@ -277,7 +340,11 @@ export async function evaluateRenderFolder(
   if (names.length === 0) throw new Error(`no render-<seed>.json in ${dir}: run node scripts/fitRenders.mjs render`);
   const model = await loadFitModel();
   const parts = vertexParts(model, jointNames());
+  const baseline = configurations.some((c) => c.model === 'vertex-centric') ? await loadBaselineModel() : undefined;
   const pipeline = await loadPosePipeline();
+  const hands = configurations.some((c) => c.hands)
+    ? await HandPipeline.create(ort, async (file) => new Uint8Array(readFileSync(new URL(file, MODELS))))
+    : undefined;
   const all: RenderOutcome[][] = configurations.map(() => []);
   const ceiling: RenderErrors[] = [];
   const records: unknown[] = [];
@@ -285,7 +352,7 @@ export async function evaluateRenderFolder(
   try {
     for (const name of names) {
       const render = readRender(dir, name);
-      const outcomes = await evaluateRender(model, pipeline, render, configurations, fit, parts);
+      const outcomes = await evaluateRender(model, pipeline, render, configurations, fit, { parts, baseline, hands });
       outcomes.forEach((o, i) => {
         all[i].push(o);
       });
@@ -296,6 +363,8 @@ export async function evaluateRenderFolder(
       const detected = first?.ok ? `detections ${first.detectionPx.toFixed(1)} px; ` : '';
       print(`${name}: ${detected}PA-MPJPE/PA-PVE ${cells.join(', ')}`);
       records.push({ name, background: render.scene.background.kind, camera: render.scene.camera, outcomes });
+      // Written after every render, so that a long run cut short keeps what it measured.
+      if (options.json) writeFileSync(options.json, `${JSON.stringify({ configurations, records }, null, 1)}\n`);
       // A mask row on a solver without stage 3 would repeat the depth row: dropped after the first render.
       if (all[0].length === 1) {
         const kept = configurations.filter((c, i) => {
@@ -315,9 +384,10 @@ export async function evaluateRenderFolder(
     }
   } finally {
     await pipeline.dispose();
+    await hands?.dispose();
     model.dispose();
+    baseline?.dispose();
   }
-  if (options.json) writeFileSync(options.json, `${JSON.stringify({ configurations, records }, null, 1)}\n`);
   const summaries = all.map(summarise);
   print(
     `\n${names.length} renders (${names[0]} … ${names[names.length - 1]}) in ${dir}${options.fast ? ', fast schedule' : ''}; means\n`,

@@ -28,6 +28,11 @@ export interface Stage1Weights {
   latent: number;
   /** Weight of ‖β^k‖² (1: β^k in standard deviations). */
   skeleton: number;
+  /**
+   * `[N]` optional: each keypoint's noise as a multiple of σ_n (its own detection error relative to
+   * the others'; the Geman–McClure scale stays `robustScale`·S for every keypoint). Absent: all 1.
+   */
+  keypointNoiseScale?: readonly number[];
 }
 
 /** Default weights, chosen on the synthetic set (docs/fitting.md). */
@@ -169,12 +174,17 @@ export class KeypointFitProblem implements LeastSquaresProblem<BodyState> {
     this.camera.project(this.q, this.uv, withJacobian ? this.duv : undefined);
     const r = new Float64Array(M);
     const jac = withJacobian ? new Float64Array(M * P) : new Float64Array(0);
-    const unit = w.keypointNoise * o.scale;
-    const tau2 = (w.robustScale / w.keypointNoise) ** 2;
+    const perPoint = w.keypointNoiseScale;
+    if (perPoint && perPoint.length !== N) {
+      throw new Error(`KeypointFitProblem: keypointNoiseScale has ${perPoint.length} values, expected ${N}`);
+    }
     let kps2d = 0;
     for (let k = 0; k < N; k++) {
       const c = o.weights[k];
       if (c === 0) continue;
+      const noise = w.keypointNoise * (perPoint ? perPoint[k] : 1);
+      const unit = noise * o.scale;
+      const tau2 = (w.robustScale / noise) ** 2;
       const ex = (this.uv[2 * k] - o.points[2 * k]) / unit;
       const ey = (this.uv[2 * k + 1] - o.points[2 * k + 1]) / unit;
       const s = ex * ex + ey * ey;
