@@ -16,6 +16,7 @@ import { PosePipeline, type PoseResult } from '../../src/fit/perception/PosePipe
 import type { RgbaImage } from '../../src/fit/perception/types';
 import { BodyKeypointModel } from '../../src/fit/solve/BodyKeypointModel';
 import { type BodyFitInput, type BodyFitOptions, type BodyFitResult, fitBody } from '../../src/fit/solve/fitBody';
+import { eulerToMatrix } from '../../src/fit/solve/rotation';
 import { VertexCentricModel } from '../../src/fit/solve/VertexCentricModel';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import { loadModel } from '../../src/model/loadModel';
@@ -85,10 +86,11 @@ export interface FitConfiguration {
  * (`fitBody` reports a `surface` stage); {@link evaluateRenderFolder} drops it elsewhere.
  */
 export const CONFIGURATIONS: readonly FitConfiguration[] = [
-  { label: 'E_kps2d + priors', depth: false },
-  { label: 'E_kps2d + E_depth + priors', depth: true },
-  { label: 'E_kps2d + E_depth + E_mask + priors', depth: true, mask: true },
-  { label: 'vertex-centric baseline, E_kps2d + E_depth + priors', depth: true, model: 'vertex-centric' },
+  { label: 'E_kps2d + priors, hands', depth: false, hands: true },
+  { label: 'E_kps2d + E_depth + priors, hands', depth: true, hands: true },
+  { label: 'E_kps2d + E_depth + E_mask + priors, hands', depth: true, mask: true, hands: true },
+  { label: 'E_kps2d + E_depth + priors, no hands', depth: true },
+  { label: 'vertex-centric baseline, E_kps2d + E_depth + priors, no hands', depth: true, model: 'vertex-centric' },
 ];
 
 /** What must match for a row without the mask to be read off a mask row's stage 1. */
@@ -225,10 +227,29 @@ export async function evaluateRender(
       const r = await fitBody(solver, given, { terms, ...options, ...c.options } as BodyFitOptions);
       const bodyIterations = r.energies.filter((e) => e.stage === 'body').reduce((sum, e) => sum + e.iterations, 0);
       if (c.mask) {
-        const ms = r.energies
-          .filter((e) => e.stage === 'initialise' || e.stage === 'body')
-          .reduce((sum, e) => sum + e.milliseconds, 0);
-        stageOne.set(stageOneKey(c), { parameters: { ...r.parameters, surface: [] }, ms, iterations: bodyIterations });
+        const msOf = (stages: string[]) =>
+          r.energies.filter((e) => stages.includes(e.stage)).reduce((sum, e) => sum + e.milliseconds, 0);
+        const before = { ...r.parameters, surface: [] };
+        stageOne.set(stageOneKey(c), {
+          parameters: before,
+          ms: msOf(['initialise', 'body', 'hands']),
+          iterations: bodyIterations,
+        });
+        if (c.hands) {
+          // Stage 2 only adds the hands' angles to stage 1's: stage 1's own are the state's again.
+          const rot = r.parameters.pose.rotations;
+          const state = {
+            ...solver.createState(),
+            rootRotation: eulerToMatrix(rot[0], rot[1], rot[2]),
+            latent: Float64Array.from(r.latent),
+          };
+          const stage1 = { ...before, pose: { ...before.pose, rotations: Array.from(solver.rotationsOf(state)) } };
+          stageOne.set(stageOneKey({ ...c, hands: false }), {
+            parameters: stage1,
+            ms: msOf(['initialise', 'body']),
+            iterations: bodyIterations,
+          });
+        }
       }
       out[i] = {
         ok: true,

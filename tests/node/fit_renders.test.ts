@@ -9,9 +9,9 @@
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import {
-  CONFIGURATIONS,
   evaluateRender,
   FAST_SCHEDULE,
+  type FitConfiguration,
   loadFitModel,
   loadPosePipeline,
   type RenderOutcome,
@@ -25,10 +25,13 @@ import type { BodyKeypointModel } from '../../src/fit/solve/BodyKeypointModel';
 import { missingModels } from './perceptionFixtures';
 
 /**
- * Keypoints only and + depth; the mask row (stage 3, `CONFIGURATIONS`' third) gets its bounds here once
- * the solver fits the surface from the mask.
+ * Keypoints only and + depth, without the hands (this test runs the pose pipeline alone); the mask and
+ * vertex-centric rows of `CONFIGURATIONS` are measured by `node scripts/fitRenders.mjs evaluate`.
  */
-const ROWS = CONFIGURATIONS.filter((c) => !c.mask);
+const ROWS: FitConfiguration[] = [
+  { label: 'E_kps2d + priors', depth: false },
+  { label: 'E_kps2d + E_depth + priors', depth: true },
+];
 const DIR = join(new URL('.', import.meta.url).pathname, '../fixtures/fit-renders');
 const { missing, message } = missingModels(['pose_detection.onnx', 'pose_landmark_full.onnx']);
 
