@@ -9,6 +9,8 @@
 //     --configurations replaces the ablation's rows, e.g. '[{"label":"+ mask","depth":true,"mask":true}]'
 //     (`FitConfiguration`: `mask` hands perception's person mask to the solver, `options` go to fitBody);
 //     --json writes every render's outcomes.
+//   node scripts/fitRenders.mjs summarise --json=FILE [--dir=.cache/fit-renders]
+//     the tables of an evaluate run's JSON (written after every render, so also of a run cut short).
 //   node scripts/fitRenders.mjs noise [--dir=.cache/fit-val]
 //     perception alone: each body keypoint's RMS detection error in units of the person's size
 //     (bench/fit/detectionNoise.ts), on the validation renders, for stage 1's per-keypoint noise.
@@ -26,8 +28,8 @@ const option = (name, fallback) => {
   const a = rest.find((x) => x === `--${name}` || x.startsWith(`--${name}=`));
   return a === undefined ? fallback : a.includes('=') ? a.slice(a.indexOf('=') + 1) : true;
 };
-if (command !== 'render' && command !== 'evaluate' && command !== 'noise') {
-  console.error(`unknown command "${command}": expected render, evaluate or noise`);
+if (!['render', 'evaluate', 'noise', 'summarise'].includes(command)) {
+  console.error(`unknown command "${command}": expected render, evaluate, noise or summarise`);
   process.exit(2);
 }
 
@@ -38,7 +40,14 @@ const server = await createServer({
 });
 try {
   if (command === 'render') await render();
-  else if (command === 'noise') {
+  else if (command === 'summarise') {
+    const { summariseJson } = await server.ssrLoadModule('/bench/fit/evaluationTables.ts');
+    const file = option('json');
+    if (typeof file !== 'string') throw new Error('summarise needs --json=FILE (what evaluate --json wrote)');
+    await summariseJson(resolve(file), resolve(option('dir', join(root, '.cache/fit-renders'))), (line) =>
+      console.log(line),
+    );
+  } else if (command === 'noise') {
     const { measureDetectionNoise } = await server.ssrLoadModule('/bench/fit/detectionNoise.ts');
     const noise = await measureDetectionNoise(resolve(option('dir', join(root, '.cache/fit-val'))), (line) =>
       console.log(line),

@@ -21,7 +21,8 @@ import { VertexCentricModel } from '../../src/fit/solve/VertexCentricModel';
 import { Kinematics } from '../../src/kinematics/Kinematics';
 import { loadModel } from '../../src/model/loadModel';
 import { decodePng } from '../../tests/e2e/png';
-import { BODY_PARTS, vertexParts } from './bodyParts';
+import { vertexParts } from './bodyParts';
+import { printTables } from './evaluationTables';
 import type { RenderScene } from './renderScene';
 import { cameraOf, errorsOf, evaluateBody, type RenderErrors } from './truth';
 
@@ -274,33 +275,6 @@ export function jointNames(): string[] {
   return meta.joints.map((j) => j.name);
 }
 
-/** Prints the PA-PVE per body part and with half of each fit swapped for the truth (means, mm). */
-function printParts(
-  print: (line: string) => void,
-  labels: string[],
-  all: RenderOutcome[][],
-  ceiling: RenderErrors[],
-): void {
-  print(`\nPA-PVE per body part, mm (means; the whole body's alignment)\n`);
-  print(`| energy | ${BODY_PARTS.join(' | ')} | fitted pose, true β^k | true pose, fitted β^k |`);
-  print(`| --- | ${BODY_PARTS.map(() => '---').join(' | ')} | --- | --- |`);
-  const mean = (values: number[]) => values.reduce((a, b) => a + b, 0) / values.length;
-  const row = (label: string, errors: RenderErrors[], swapped: string[]) => {
-    const cells = BODY_PARTS.map((p) => mean(errors.map((e) => e.parts?.[p] ?? Number.NaN)).toFixed(1));
-    print(`| ${label} | ${cells.join(' | ')} | ${swapped.join(' | ')} |`);
-  };
-  all.forEach((outcomes, i) => {
-    const ok = outcomes.flatMap((o) => (o.ok ? [o] : []));
-    const swaps = ok.flatMap((o) => (o.swapped ? [o.swapped] : []));
-    row(
-      labels[i],
-      ok.map((o) => o.errors),
-      [mean(swaps.map((w) => w.trueSkeleton)).toFixed(1), mean(swaps.map((w) => w.truePose)).toFixed(1)],
-    );
-  });
-  row('the truth with the mean surface', ceiling, ['—', '—']);
-}
-
 /** Means of the successful outcomes' figures. */
 export interface OutcomeSummary {
   fitted: number;
@@ -410,43 +384,7 @@ export async function evaluateRenderFolder(
     baseline?.dispose();
   }
   const summaries = all.map(summarise);
-  print(
-    `\n${names.length} renders (${names[0]} … ${names[names.length - 1]}) in ${dir}${options.fast ? ', fast schedule' : ''}; means\n`,
-  );
-  print(
-    '| energy | fitted | failed | PA-MPJPE mm (median) | PA-PVE mm (median) | MPJPE mm | 2D px | detections px | bones mm | perception ms | solve ms | iterations |',
-  );
-  print('| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |');
-  summaries.forEach((s, i) => {
-    const m = s.means;
-    print(
-      `| ${configurations[i].label} | ${s.fitted} | ${s.failed} | ${m.paMpjpe.toFixed(1)} (${s.medians.paMpjpe.toFixed(1)}) | ` +
-        `${m.paPve.toFixed(1)} (${s.medians.paPve.toFixed(1)}) | ${m.mpjpe.toFixed(1)} | ${m.keypointPx.toFixed(1)} | ` +
-        `${m.detectionPx.toFixed(1)} | ${m.boneMm.toFixed(1)} | ${m.perceptionMs.toFixed(0)} | ${m.solveMs.toFixed(0)} | ${m.iterations.toFixed(1)} |`,
-    );
-  });
-  const c = summarise(
-    ceiling.map((errors) => ({
-      ok: true,
-      errors,
-      detectionPx: 0,
-      perceptionMs: 0,
-      solveMs: 0,
-      iterations: 0,
-      stages: [],
-    })),
-  );
-  print(
-    `| the truth with the mean surface | ${ceiling.length} | 0 | ${c.means.paMpjpe.toFixed(1)} (${c.medians.paMpjpe.toFixed(1)}) | ` +
-      `${c.means.paPve.toFixed(1)} (${c.medians.paPve.toFixed(1)}) | ${c.means.mpjpe.toFixed(1)} | ${c.means.keypointPx.toFixed(1)} | — | ${c.means.boneMm.toFixed(1)} | — | — | — |`,
-  );
-  printParts(
-    print,
-    configurations.map((c) => c.label),
-    all,
-    ceiling,
-  );
-  const failures = (all[0] ?? []).filter((o) => !o.ok);
-  if (failures.length) print(`\nfailures: ${failures.map((o) => (o.ok ? '' : o.failure)).join('; ')}`);
+  const where = `${names.length} renders (${names[0]} … ${names[names.length - 1]}) in ${dir}${options.fast ? ', fast schedule' : ''}`;
+  printTables(print, where, configurations, all, ceiling);
   return summaries;
 }
