@@ -106,7 +106,7 @@ export async function benchFit(): Promise<BenchSuite> {
       { label: 'first fit (models fetched, compiled)', medianMs: first, runs: 1 },
       { label: `PhotoFitter.fit, ${size}`, medianMs: runs ? median(times.total) : undefined, runs },
       { label: '  perception (pose, hands)', medianMs: runs ? median(times.perception) : undefined, runs },
-      { label: '  solver (stages 1, 2)', medianMs: runs ? median(times.solve) : undefined, runs },
+      { label: '  solver (stages 1–3)', medianMs: runs ? median(times.solve) : undefined, runs },
     ],
     facts,
   };
