@@ -130,7 +130,7 @@ export interface StageEnergy {
  * radians, `translation` `[3]` metres.
  */
 export interface FittedParameters extends BodyParams {
-  /** `[S]` β^s from the mask (stage 3), or `[0]` (the mean surface) without one. */
+  /** `[S]` β^s from the mask (stage 3) or a vertex-centric model's shape, else `[0]` (the mean surface). */
   surface: number[];
   /** `[E]` β^f from the face keypoints, or `[0]` (none) without them. */
   expression: number[];
