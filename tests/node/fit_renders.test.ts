@@ -40,9 +40,9 @@ const { missing, message } = missingModels(['pose_detection.onnx', 'pose_landmar
  * `npx vitest run --project node tests/node/fit_renders.test.ts`, which prints every render's errors).
  */
 const BOUNDS: Record<string, { paMpjpe: number; paPve: number; keypointPx: number; boneMm: number }> = {
-  // Measured: PA-MPJPE 35.1 mm, PA-PVE 50.8 mm, 2D 5.31 px, bone lengths 7.32 mm.
+  // Measured: PA-MPJPE 35.4 mm, PA-PVE 50.8 mm, 2D 5.32 px, bone lengths 7.19 mm (35.1, 50.8, 5.31, 7.32 when first measured, before the model's rebuild of 052d8a3).
   'E_kps2d + priors': { paMpjpe: 53, paPve: 76, keypointPx: 8.0, boneMm: 11 },
-  // Measured: PA-MPJPE 36.1 mm, PA-PVE 51.5 mm, 2D 5.30 px, bone lengths 6.49 mm.
+  // Measured: PA-MPJPE 36.4 mm, PA-PVE 52.1 mm, 2D 5.30 px, bone lengths 6.35 mm (36.1, 51.5, 5.30, 6.49 when first measured).
   'E_kps2d + E_depth + priors': { paMpjpe: 54, paPve: 77, keypointPx: 8.0, boneMm: 9.7 },
 };
 
