@@ -14,7 +14,7 @@ const FIXTURES = '/tests/fixtures/fit-renders/';
 /** Means of a list of error records. */
 function meanOf(list: RenderErrors[]): RenderErrors {
   const out = { paMpjpe: 0, paPve: 0, mpjpe: 0, keypointPx: 0, boneMm: 0 };
-  for (const e of list) for (const k of Object.keys(out) as (keyof RenderErrors)[]) out[k] += e[k] / list.length;
+  for (const e of list) for (const k of Object.keys(out) as (keyof typeof out)[]) out[k] += e[k] / list.length;
   return out;
 }
 
@@ -106,7 +106,7 @@ export async function benchFit(): Promise<BenchSuite> {
       { label: 'first fit (models fetched, compiled)', medianMs: first, runs: 1 },
       { label: `PhotoFitter.fit, ${size}`, medianMs: runs ? median(times.total) : undefined, runs },
       { label: '  perception (pose, hands)', medianMs: runs ? median(times.perception) : undefined, runs },
-      { label: '  solver (stages 1, 2)', medianMs: runs ? median(times.solve) : undefined, runs },
+      { label: '  solver (stages 1–3)', medianMs: runs ? median(times.solve) : undefined, runs },
     ],
     facts,
   };
