@@ -21,12 +21,12 @@ function wasmBesideBundle(): Plugin {
   };
 }
 
-/** `<atlas-body>` as an ES module library (`dist/lib/atlas-body.js`); three.js stays the host's. */
+/** `<atlas-body>` as an ES module library (`dist-lib/package/atlas-body.js`; not under dist/, which `vite build` empties); three.js stays the host's. */
 export default defineConfig({
   plugins: [wasmBesideBundle()],
   publicDir: false,
   build: {
-    outDir: 'dist/lib',
+    outDir: 'dist-lib/package',
     emptyOutDir: true,
     target: 'es2022',
     lib: { entry: 'src/widget/library.ts', formats: ['es'], fileName: () => 'atlas-body.js' },

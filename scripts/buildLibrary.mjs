@@ -4,13 +4,16 @@
 // beside itself at run time (the default model, the skin masks, the motion clips, the wasm module), a package.json, and
 // the tarball `npm pack` makes of it.
 //
-//   node scripts/buildLibrary.mjs        → dist/lib/ and dist/atlas-body-<version>.tgz
+//   node scripts/buildLibrary.mjs        → dist-lib/package/ and dist-lib/atlas-body-<version>.tgz
+//
+// Its own folder, not under the app's dist/: `npm run build` (vite build) empties dist/ each time.
 import { execFileSync } from 'node:child_process';
 import { cpSync, mkdirSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 
 const root = join(import.meta.dirname, '..');
-const out = join(root, 'dist', 'lib');
+const outRoot = join(root, 'dist-lib');
+const out = join(outRoot, 'package');
 const bin = (name) => join(root, 'node_modules', '.bin', name);
 const run = (command, args) => execFileSync(command, args, { cwd: root, stdio: 'inherit' });
 
@@ -43,5 +46,5 @@ const pkg = {
 };
 writeFileSync(join(out, 'package.json'), `${JSON.stringify(pkg, null, 2)}\n`);
 cpSync(join(root, 'public', 'models', 'default', 'LICENSE.md'), join(out, 'LICENSE.md'));
-run('npm', ['pack', '--silent', '--pack-destination', join(root, 'dist'), out]);
-console.log(`atlas-body ${pkg.version}: dist/lib/ and dist/atlas-body-${pkg.version}.tgz`);
+run('npm', ['pack', '--silent', '--pack-destination', outRoot, out]);
+console.log(`atlas-body ${pkg.version}: dist-lib/package/ and dist-lib/atlas-body-${pkg.version}.tgz`);

@@ -67,7 +67,7 @@ body.addEventListener('error', (e) => {
 beforeAll(async () => {
   execFileSync('node', ['scripts/buildLibrary.mjs'], { cwd: root, stdio: 'pipe' });
   scratch = mkdtempSync(join(tmpdir(), 'atlas-scratch-'));
-  const tarball = join(root, 'dist', `atlas-body-${app.version}.tgz`);
+  const tarball = join(root, 'dist-lib', `atlas-body-${app.version}.tgz`);
   const pkg = {
     name: 'scratch',
     private: true,
