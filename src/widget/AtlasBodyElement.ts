@@ -1,35 +1,19 @@
 import type { SkinnedExportOptions } from '../export/BodyExporter';
 import type { BodyParams, ParameterNames } from '../model/BodyParameters';
-import type { LevelName } from '../model/lod';
-import type { ClipPlayer } from '../scene/ClipPlayer';
 import { assetUrl } from './assets';
-import { type CameraOrbit, DEFAULT_ORBIT, parseCameraOrbit } from './cameraOrbit';
+import { ClipSlot } from './ClipSlot';
 import { parseParamsAttribute, presetPose } from './paramsAttribute';
-import { loadWidgetClip } from './WidgetClip';
+import { applyViewAttributes, OBSERVED_ATTRIBUTES, readLevel } from './viewAttributes';
+import type { WebglSlotHolder } from './WebglSlots';
 import { WidgetFrame } from './WidgetFrame';
 import { WidgetRuntime } from './WidgetRuntime';
 import { WidgetView } from './WidgetView';
+import type { AtlasBodyErrorDetail, AtlasBodyProgress } from './widgetEvents';
+
+export type { AtlasBodyErrorDetail, AtlasBodyProgress } from './widgetEvents';
 
 /** The bundled default model, relative to the widget's asset base (`assets.ts`). */
 export const DEFAULT_SRC = 'models/default/model.json';
-
-const LEVELS: readonly LevelName[] = ['base', 'high', 'ultra'];
-
-/** `detail` of the `progress` event: bytes of the model read so far and their total. */
-export interface AtlasBodyProgress {
-  /** Bytes read. */
-  loaded: number;
-  /** Bytes the model's files hold (`model.json`'s sizes). */
-  total: number;
-}
-
-/** `detail` of the `error` event. */
-export interface AtlasBodyErrorDetail {
-  /** What went wrong, as shown in the widget. */
-  message: string;
-  /** The error thrown. */
-  error: unknown;
-}
 
 const message = (error: unknown) => (error instanceof Error ? error.message : String(error));
 
@@ -46,19 +30,7 @@ const message = (error: unknown) => (error instanceof Error ? error.message : St
  */
 export class AtlasBodyElement extends HTMLElement {
   /** Attributes whose changes the element follows. */
-  static readonly observedAttributes = [
-    'src',
-    'params',
-    'pose',
-    'clip',
-    'level',
-    'controls',
-    'auto-rotate',
-    'camera-orbit',
-    'loading',
-    'poster',
-    'background',
-  ];
+  static readonly observedAttributes = OBSERVED_ATTRIBUTES;
 
   private readonly frame: WidgetFrame;
   private view: WidgetView | null = null;
@@ -66,7 +38,8 @@ export class AtlasBodyElement extends HTMLElement {
   private pending: BodyParams | null = null;
   private visible = false;
   private animationFrame = 0;
-  private player: ClipPlayer | null = null;
+  private readonly clip = new ClipSlot();
+  private readonly failer = (text: string, error: unknown) => this.fail(text, error);
   private stopParams: (() => void) | null = null;
   private intersection: IntersectionObserver | null = null;
   private inViewObserver: IntersectionObserver | null = null;
@@ -75,10 +48,19 @@ export class AtlasBodyElement extends HTMLElement {
   private stopDeviceWatch: (() => void) | null = null;
   private loadedOnce = false;
   private frames = 0;
+  private lastUse = 0;
+  // On WebGL, the page's least recently used widget gives its context to one that needs it.
+  private readonly slotHolder: WebglSlotHolder = {
+    lastUsed: () => this.lastUse,
+    yieldSlot: () => this.yieldWebglSlot(),
+  };
 
   constructor() {
     super();
     this.frame = new WidgetFrame(this.attachShadow({ mode: 'open' }));
+    // A still (no context left for it) comes back to life when the user reaches for it.
+    for (const type of ['pointerdown', 'wheel', 'keydown'] as const)
+      this.addEventListener(type, () => this.use(), { passive: true });
   }
 
   /** Whether the body is loaded and drawn (after the `load` event). */
@@ -120,9 +102,9 @@ export class AtlasBodyElement extends HTMLElement {
         this.visible = entries.some((e) => e.isIntersecting);
         if (this.visible) {
           this.start();
-          this.player?.play();
+          this.clip.play();
         } else {
-          this.player?.pause();
+          this.clip.pause();
         }
         this.scheduleDraw();
       },
@@ -161,13 +143,13 @@ export class AtlasBodyElement extends HTMLElement {
         if (this.view || this.starting) this.rebuild();
         return;
       case 'params':
-        if (value !== null) this.applyParams(value);
+        if (value !== null) this.applyParams(() => parseParamsAttribute(value));
         return;
       case 'pose':
-        if (value !== null) this.applyPose(value);
+        if (value !== null) this.applyParams(() => presetPose(value, this.view?.body.params.names.joint ?? null));
         return;
       case 'clip':
-        void this.applyClip(value);
+        void this.clip.show(value, this.view?.body ?? null, this.visible, this.failer);
         return;
       case 'poster':
         this.updatePoster();
@@ -195,6 +177,7 @@ export class AtlasBodyElement extends HTMLElement {
       this.changed();
     } else {
       this.pending = { ...(this.pending ?? {}), ...p };
+      this.use();
     }
   }
 
@@ -239,20 +222,24 @@ export class AtlasBodyElement extends HTMLElement {
     const runtime = WidgetRuntime.shared();
     const src = this.getAttribute('src');
     const url = src ? new URL(src, document.baseURI) : assetUrl(DEFAULT_SRC);
-    this.say('Loading the body…', false);
+    if (!this.frame.showingStill) this.say('Loading the body…', false);
     try {
       const shared = await runtime.model(url, (loaded, total) => {
         this.dispatchEvent(new CustomEvent<AtlasBodyProgress>('progress', { detail: { loaded, total } }));
-        if (!this.view)
+        if (!this.view && !this.loadedOnce)
           this.say(`Loading the body… ${(loaded / 1e6).toFixed(1)} of ${(total / 1e6).toFixed(1)} MB`, false);
       });
-      if (!this.gpuReady() && runtime.webglSlotsFull) this.say('Waiting for a free 3D view on this page…', false);
-      const view = await WidgetView.create(this.frame.canvas, runtime, url, shared, this.level());
+      if (!this.gpuReady() && runtime.webglSlotsFull && !this.frame.showingStill)
+        this.say('Waiting for a free 3D view on this page…', false);
+      const level = readLevel(this, this.failer);
+      const view = await WidgetView.create(this.frame.canvas, runtime, url, shared, level, this.slotHolder);
       if (!this.isConnected) {
         view.dispose();
         return;
       }
       this.view = view;
+      this.lastUse = performance.now();
+      if (view.backend === 'webgl') runtime.announceWebglViewReady();
       view.controls.addEventListener('change', () => this.scheduleDraw());
       // A clip (or any code holding the parameters) changes them between frames: draw then too.
       this.stopParams = view.body.params.onChange(() => this.scheduleDraw());
@@ -260,15 +247,16 @@ export class AtlasBodyElement extends HTMLElement {
       this.pending = null;
       if (waiting) this.trySet(waiting);
       const params = this.getAttribute('params');
-      if (params !== null && !waiting) this.applyParams(params, false);
+      if (params !== null && !waiting) this.applyParams(() => parseParamsAttribute(params), false);
       const pose = this.getAttribute('pose');
-      if (pose !== null && !waiting) this.applyPose(pose, false);
+      if (pose !== null && !waiting) this.applyParams(() => presetPose(pose, view.body.params.names.joint), false);
       const clip = this.getAttribute('clip');
-      if (clip) void this.applyClip(clip);
+      if (clip) void this.clip.show(clip, view.body, this.visible, this.failer);
       this.fit();
       this.applyView();
       this.draw(view);
       this.frame.hidePoster();
+      this.frame.hideStill();
       this.say('', false);
       if (!this.loadedOnce) {
         this.loadedOnce = true;
@@ -292,90 +280,61 @@ export class AtlasBodyElement extends HTMLElement {
     if (this.visible && this.isConnected) this.start();
   }
 
+  /** Marks the widget used now (for the WebGL slots' LRU), and brings a still back to life. */
+  private use(): void {
+    this.lastUse = performance.now();
+    if (!this.view && this.loadedOnce && this.visible && this.isConnected) this.start();
+  }
+
+  /** On WebGL, gives the context to a widget that needs it and keeps a still of the last frame. */
+  private yieldWebglSlot(): boolean {
+    if (this.view?.backend !== 'webgl') return false;
+    this.teardown();
+    this.say('A still: this page has more bodies in view than 3D views. Click it to turn it again.', false);
+    return true;
+  }
+
   private teardown(): void {
-    this.player?.dispose();
-    this.player = null;
+    this.clip.dispose();
     this.stopParams?.();
     this.stopParams = null;
-    if (!this.view) return;
-    this.pending = this.view.body.params.getParams();
-    const webgl = this.view.backend === 'webgl';
-    this.view.dispose();
+    const view = this.view;
+    if (!view) return;
+    this.pending = view.body.params.getParams();
+    const webgl = view.backend === 'webgl';
+    if (webgl) {
+      // Drawn and copied in one task: the WebGL canvas keeps its picture only until the task ends.
+      view.draw();
+      this.frame.showStill();
+    }
+    view.dispose();
     this.view = null;
     // A canvas whose context was given back cannot have a new one: the next view draws on a fresh one.
     if (webgl) this.frame.replaceCanvas();
   }
 
-  private level(): LevelName {
-    const level = this.getAttribute('level') ?? 'base';
-    if ((LEVELS as readonly string[]).includes(level)) return level as LevelName;
-    this.fail(`level "${level}" is not one of ${LEVELS.join(', ')}; showing base`, new Error(level));
-    return 'base';
-  }
-
-  /** The view attributes: level, controls, auto-rotate, camera-orbit, background. */
   private applyView(): void {
     const view = this.view;
     if (!view) return;
-    const level = this.level();
-    if (view.body.level !== level) view.body.setLevel(level);
-    view.controls.enabled = this.hasAttribute('controls');
-    view.controls.autoRotate = this.hasAttribute('auto-rotate');
-    view.setBackground(this.getAttribute('background'));
-    let orbit: CameraOrbit = DEFAULT_ORBIT;
-    const attr = this.getAttribute('camera-orbit');
-    if (attr) {
-      try {
-        orbit = parseCameraOrbit(attr);
-      } catch (error) {
-        this.fail(message(error), error);
-      }
-    }
-    view.setOrbit(orbit);
+    applyViewAttributes(this, view, this.failer);
     this.scheduleDraw();
   }
 
-  private applyParams(value: string, announce = true): void {
+  /** Applies parameters read from an attribute (`params`, `pose`); they wait where the body is not there. */
+  private applyParams(read: () => BodyParams, announce = true): void {
     let p: BodyParams;
     try {
-      p = parseParamsAttribute(value);
+      p = read();
     } catch (error) {
       this.fail(message(error), error);
       return;
     }
     if (!this.view) {
-      this.pending = p;
+      this.pending = { ...(this.pending ?? {}), ...p };
+      this.use();
       return;
     }
     if (this.trySet(p) && announce) this.changed();
-  }
-
-  /** The `pose` attribute: a preset's id (docs/pose.md: `a-pose`, `t-pose`, `walking`, …). */
-  private applyPose(id: string, announce = true): void {
-    let p: BodyParams;
-    try {
-      p = presetPose(id, this.view?.body.params.names.joint ?? null);
-    } catch (error) {
-      this.fail(message(error), error);
-      return;
-    }
-    if (this.view && this.trySet(p) && announce) this.changed();
-  }
-
-  /** The `clip` attribute: a shipped clip's id (docs/pose.md), played in a loop while in view; none where `null`. */
-  private async applyClip(id: string | null): Promise<void> {
-    this.player?.dispose();
-    this.player = null;
-    const view = this.view;
-    if (!id || !view) return;
-    try {
-      const player = await loadWidgetClip(view.body, id);
-      if (this.view !== view || this.getAttribute('clip') !== id) return player.dispose();
-      this.player = player;
-      if (this.visible) player.play();
-    } catch (error) {
-      this.fail(`clip: ${message(error)}`, error);
-    }
   }
 
   private trySet(p: BodyParams): boolean {
@@ -389,6 +348,7 @@ export class AtlasBodyElement extends HTMLElement {
   }
 
   private changed(): void {
+    this.lastUse = performance.now();
     this.scheduleDraw();
     this.dispatchEvent(new CustomEvent('change', { detail: { parameters: this.getParameters() } }));
   }

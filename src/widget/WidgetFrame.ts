@@ -8,6 +8,7 @@ import { widgetStyles } from './widgetStyles';
 export class WidgetFrame {
   /** The canvas the view draws on now. */
   canvas: HTMLCanvasElement;
+  private readonly still: HTMLCanvasElement;
   private readonly poster: HTMLImageElement;
   private readonly status: HTMLDivElement;
 
@@ -15,13 +16,17 @@ export class WidgetFrame {
   constructor(root: ShadowRoot) {
     root.adoptedStyleSheets = [widgetStyles()];
     this.canvas = WidgetFrame.createCanvas();
+    // A 2D canvas: it costs no WebGL context, which is what a still stands in for.
+    this.still = document.createElement('canvas');
+    this.still.setAttribute('part', 'still');
+    this.still.hidden = true;
     this.poster = document.createElement('img');
     this.poster.setAttribute('part', 'poster');
     this.poster.alt = '';
     this.status = document.createElement('div');
     this.status.setAttribute('part', 'status');
     this.status.setAttribute('role', 'status');
-    root.append(this.canvas, this.poster, this.status);
+    root.append(this.canvas, this.still, this.poster, this.status);
   }
 
   /** Puts a fresh canvas in the old one's place (after a WebGL context was given back). */
@@ -29,6 +34,27 @@ export class WidgetFrame {
     const fresh = WidgetFrame.createCanvas();
     this.canvas.replaceWith(fresh);
     this.canvas = fresh;
+  }
+
+  /**
+   * Keeps the canvas's picture as a still over it (call right after drawing, in the same task: a WebGL
+   * canvas keeps its picture only until then).
+   */
+  showStill(): void {
+    this.still.width = this.canvas.width;
+    this.still.height = this.canvas.height;
+    this.still.getContext('2d')?.drawImage(this.canvas, 0, 0);
+    this.still.hidden = false;
+  }
+
+  /** Hides the still (a live view draws again). */
+  hideStill(): void {
+    this.still.hidden = true;
+  }
+
+  /** Whether a still stands in for the live view. */
+  get showingStill(): boolean {
+    return !this.still.hidden;
   }
 
   /** Shows `url` as the poster (none where `null`), unless the body is already drawn. */

@@ -10,6 +10,7 @@ import { createEyeMaterial } from '../scene/eyeMaterial';
 import { createSkinMaterial, loadSkinMasks } from '../scene/skinMaterial';
 import { assetUrl, wasmUrl } from './assets';
 import { ProgressReader } from './ProgressReader';
+import { type WebglSlotHolder, WebglSlots } from './WebglSlots';
 
 /** The page's WebGPU device and the one renderer every widget draws with (each into its own canvas). */
 export interface SharedGpu {
@@ -63,8 +64,7 @@ export class WidgetRuntime {
   private readonly models = new Map<string, { loaded: Promise<SharedModel>; reader: ProgressReader }>();
   private readonly gpuModels = new Map<string, BodyModelGpu<ModelSource>>();
   private readonly replacedListeners = new Set<() => void>();
-  private webglRenderers = 0;
-  private readonly webglWaiting: (() => void)[] = [];
+  private readonly webglSlots = new WebglSlots(MAX_WEBGL_RENDERERS);
 
   /** The page's runtime (created, empty, on first use). */
   static shared(): WidgetRuntime {
@@ -116,26 +116,22 @@ export class WidgetRuntime {
   }
 
   /**
-   * Waits for a WebGL fallback renderer slot (at most {@link MAX_WEBGL_RENDERERS} alive at once).
+   * A WebGL fallback renderer slot for `holder` (at most {@link MAX_WEBGL_RENDERERS} alive at once): a free
+   * one, else the least recently used widget's (which keeps a still of its last frame), else the first freed.
    * @returns a function that gives the slot back
    */
-  async acquireWebglSlot(): Promise<() => void> {
-    if (this.webglRenderers >= MAX_WEBGL_RENDERERS) {
-      await new Promise<void>((resolve) => this.webglWaiting.push(resolve));
-    }
-    this.webglRenderers++;
-    let released = false;
-    return () => {
-      if (released) return;
-      released = true;
-      this.webglRenderers--;
-      this.webglWaiting.shift()?.();
-    };
+  acquireWebglSlot(holder: WebglSlotHolder): Promise<() => void> {
+    return this.webglSlots.acquire(holder);
   }
 
-  /** Whether a widget asking for a WebGL slot now would have to wait. */
+  /** Says that a widget's WebGL view is built, so that a widget waiting for a slot may take its (LRU). */
+  announceWebglViewReady(): void {
+    this.webglSlots.announceYieldable();
+  }
+
+  /** Whether a widget asking for a WebGL slot now would take another's or wait. */
   get webglSlotsFull(): boolean {
-    return this.webglRenderers >= MAX_WEBGL_RENDERERS;
+    return this.webglSlots.full;
   }
 
   /** Calls `listener` after a lost device was replaced; returns a function that stops it. */
@@ -159,7 +155,7 @@ export class WidgetRuntime {
       models: this.models.size,
       gpuModels: this.gpuModels.size,
       wasmInstances: this.kinematicsPromise ? 1 : 0,
-      webglRenderers: this.webglRenderers,
+      webglRenderers: this.webglSlots.used,
     };
   }
 

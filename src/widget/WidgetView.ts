@@ -6,6 +6,7 @@ import type { LevelName } from '../model/lod';
 import { Body } from '../scene/Body';
 import { createStudioLights } from '../scene/studioLights';
 import { type CameraOrbit, orbitPosition } from './cameraOrbit';
+import type { WebglSlotHolder } from './WebglSlots';
 import type { SharedGpu, SharedModel, WidgetRuntime } from './WidgetRuntime';
 
 /** Where a view draws: the page's shared WebGPU renderer through a canvas target, or its own WebGL one. */
@@ -44,7 +45,7 @@ export class WidgetView {
 
   /**
    * A view of `shared` on `canvas`: drawn by the shared WebGPU renderer where the page has one, else by a
-   * WebGL renderer of its own (waiting for one of the runtime's slots).
+   * WebGL renderer of its own (one of the runtime's slots, asked for on `holder`'s behalf).
    */
   static async create(
     canvas: HTMLCanvasElement,
@@ -52,6 +53,7 @@ export class WidgetView {
     url: URL,
     shared: SharedModel,
     level: LevelName,
+    holder: WebglSlotHolder,
   ): Promise<WidgetView> {
     const [gpu, kinematics] = await Promise.all([runtime.gpu(), runtime.kinematics()]);
     const { model, source, materials } = shared;
@@ -60,7 +62,7 @@ export class WidgetView {
       const body = Body.createGpu({ model, gpuModel, renderer: gpu.renderer, kinematics, material: materials, level });
       return new WidgetView(canvas, { kind: 'webgpu', gpu, target: new CanvasTarget(canvas) }, body);
     }
-    const release = await runtime.acquireWebglSlot();
+    const release = await runtime.acquireWebglSlot(holder);
     try {
       const renderer = new WebGPURenderer({ canvas, antialias: true, alpha: true, forceWebGL: true });
       await renderer.init();

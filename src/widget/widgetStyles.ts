@@ -11,6 +11,7 @@ export function widgetStyles(): CSSStyleSheet {
     :host { display: block; position: relative; width: 300px; height: 400px; contain: content; }
     :host([hidden]) { display: none; }
     canvas { display: block; width: 100%; height: 100%; touch-action: none; outline: none; }
+    canvas[part='still'] { position: absolute; inset: 0; cursor: pointer; }
     img[part='poster'] { position: absolute; inset: 0; width: 100%; height: 100%; object-fit: contain; }
     [hidden] { display: none !important; }
     div[part='status'] {
