@@ -12,6 +12,7 @@ import { chromium } from 'playwright-core';
 import { build, createServer } from 'vite';
 import { baseArgs, chromeMissingHint, chromePath, hasChromium, webgpuArgs } from '../tests/support/chromium.mjs';
 import { benchViewer } from './viewerSuite.mjs';
+import { benchWidget } from './widgetSuite.mjs';
 
 const root = new URL('..', import.meta.url).pathname;
 const hardware = process.argv.includes('--hardware-gpu');
@@ -56,6 +57,12 @@ try {
   // The app itself, on its own page (bench/viewerSuite.mjs).
   if (outcome.ok && (!wanted || wanted.includes('viewer'))) {
     outcome.result.suites.push(await benchViewer(context, server.resolvedUrls.local[0], profile));
+  }
+  // <atlas-body> on a page of its own (bench/widgetSuite.mjs); --cycles=N --updates=N for a quick look.
+  if (outcome.ok && (!wanted || wanted.includes('widget'))) {
+    const count = (name) => Number(process.argv.find((a) => a.startsWith(`--${name}=`))?.split('=')[1]) || undefined;
+    const options = { cycles: count('cycles'), updates: count('updates') };
+    outcome.result.suites.push(await benchWidget(context, server.resolvedUrls.local[0], options));
   }
 } finally {
   const browserVersion = context.browser()?.version() ?? 'unknown';

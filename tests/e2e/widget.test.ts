@@ -268,7 +268,7 @@ describe('<atlas-body> on a host page', () => {
     await page.close();
   }, 900_000);
 
-  it('recovers every widget, with its parameters, when the shared device is lost', async () => {
+  it('recovers every widget, with its parameters, when the shared device is lost, an update in flight and another during the loss', async () => {
     const { page, errors } = await open('/examples/widgets.html?n=3');
     await page.waitForFunction(() => document.querySelectorAll('atlas-body').length === 3, null, { timeout: 120_000 });
     await expect.poll(() => loadedCount(page), { timeout: 180_000 }).toBe(3);
@@ -279,9 +279,16 @@ describe('<atlas-body> on a host page', () => {
     const before = await page.evaluate(() =>
       [...document.querySelectorAll('atlas-body')].map((e) => (e as unknown as El).framesDrawn),
     );
-    await page.evaluate(() =>
-      (customElements.get('atlas-body') as unknown as { loseSharedDevice(): Promise<void> }).loseSharedDevice(),
-    );
+    await page.evaluate(async () => {
+      const els = [...document.querySelectorAll('atlas-body')] as unknown as El[];
+      // An update in flight (set, its frame not drawn yet) when the device goes, and one while it is gone.
+      els[0].setParameters({ expression: [0.25] });
+      const lost = (
+        customElements.get('atlas-body') as unknown as { loseSharedDevice(): Promise<void> }
+      ).loseSharedDevice();
+      els[2].setParameters({ expression: [0.75] });
+      await lost;
+    });
     await expect
       .poll(
         () =>
@@ -295,7 +302,7 @@ describe('<atlas-body> on a host page', () => {
     const after = await page.evaluate(() =>
       [...document.querySelectorAll('atlas-body')].map((e) => (e as unknown as El).getParameters().expression[0]),
     );
-    expect(after).toEqual([0, 0.5, 0]);
+    expect(after).toEqual([0.25, 0.5, 0.75]);
     // The new device holds one renderer and one upload of the model, as before.
     expect(await stats(page)).toEqual({ renderers: 1, models: 1, gpuModels: 1, wasmInstances: 1, webglRenderers: 0 });
     expect(errors).toEqual([]);
