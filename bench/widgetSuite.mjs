@@ -8,6 +8,8 @@
 //   of the frame that shows it (every changed widget drawn, the GPU queue idle); and what each extra
 //   widget holds (GPU bytes, JS heap).
 
+import { setTimeout as sleep } from 'node:timers/promises';
+
 const CYCLES = 100;
 const CYCLE_STEP = 10;
 const UPDATES = 10_000;
@@ -34,6 +36,9 @@ export async function benchWidget(context, url, { cycles = CYCLES, updates = UPD
   try {
     await page.goto(`${url}bench/widget.html`);
     await page.waitForFunction(() => window.atlasWidgetBench !== undefined, null, { timeout: 10 * 60_000 });
+    // A dependency vite had not bundled yet reloads the page once it has: wait for that to pass.
+    await sleep(3000);
+    await page.waitForFunction(() => window.atlasWidgetBench !== undefined, null, { timeout: 10 * 60_000 });
     const cdp = await context.newCDPSession(page);
     const sample = async () => {
       const resources = await page.evaluate(() => window.atlasWidgetBench.snapshot());
@@ -54,11 +59,27 @@ export async function benchWidget(context, url, { cycles = CYCLES, updates = UPD
       fact(`${when}: JS heap after GC`, s.heap, 'B');
     };
 
+    const empty = await sample();
+    const held = {};
+    const times = {};
+    for (const n of COUNTS) {
+      await page.evaluate((k) => window.atlasWidgetBench.mount(k), n);
+      held[n] = await sample();
+      console.log(`widget suite: ${n} widgets hold`, JSON.stringify(held[n]));
+      for (const which of ['one', 'all']) {
+        times[`${n} ${which}`] = median(
+          await page.evaluate(([w, r]) => window.atlasWidgetBench.timeChanges(w, r), [which, RUNS]),
+        );
+        console.log(`widget suite: ${n} widgets, ${which} changing: ${times[`${n} ${which}`].toFixed(1)} ms`);
+      }
+    }
+    await page.evaluate(() => window.atlasWidgetBench.unmountAll());
     const byCycle = [];
     let started = performance.now();
     for (let c = 0; c < cycles; c += CYCLE_STEP) {
       await page.evaluate((n) => window.atlasWidgetBench.cycles(n), Math.min(CYCLE_STEP, cycles - c));
       byCycle.push(await sample());
+      console.log(`widget suite: after ${c + CYCLE_STEP} cycles`, JSON.stringify(byCycle.at(-1)));
     }
     rows.push({
       label: 'widget added, loaded, drawn, removed',
@@ -75,6 +96,7 @@ export async function benchWidget(context, url, { cycles = CYCLES, updates = UPD
     for (let u = 0; u < updates; u += UPDATE_STEP) {
       await page.evaluate((n) => window.atlasWidgetBench.updates(n), Math.min(UPDATE_STEP, updates - u));
       byUpdate.push(await sample());
+      console.log(`widget suite: after ${u + UPDATE_STEP} updates`, JSON.stringify(byUpdate.at(-1)));
     }
     rows.push({ label: 'one update, set to drawn', medianMs: (performance.now() - started) / updates, runs: updates });
     resourceFacts(`after ${UPDATE_STEP} updates`, byUpdate[0]);
@@ -82,19 +104,6 @@ export async function benchWidget(context, url, { cycles = CYCLES, updates = UPD
     fact(`JS heap, update ${UPDATE_STEP} to ${updates}`, byUpdate[byUpdate.length - 1].heap - byUpdate[0].heap, 'B');
     await page.evaluate(() => window.atlasWidgetBench.unmountAll());
 
-    const empty = await sample();
-    const held = {};
-    const times = {};
-    for (const n of COUNTS) {
-      await page.evaluate((k) => window.atlasWidgetBench.mount(k), n);
-      held[n] = await sample();
-      for (const which of ['one', 'all']) {
-        times[`${n} ${which}`] = median(
-          await page.evaluate(([w, r]) => window.atlasWidgetBench.timeChanges(w, r), [which, RUNS]),
-        );
-      }
-    }
-    await page.evaluate(() => window.atlasWidgetBench.unmountAll());
     for (const n of COUNTS) {
       rows.push({ label: `${n} widgets, one changes: change to frame`, medianMs: times[`${n} one`], runs: RUNS });
       rows.push({ label: `${n} widgets, all change: change to frame`, medianMs: times[`${n} all`], runs: RUNS });

@@ -36,6 +36,7 @@ export class AtlasBodyElement extends HTMLElement {
   private view: WidgetView | null = null;
   private starting: Promise<void> | null = null;
   private pending: BodyParams | null = null;
+  private readonly poses: (() => BodyParams)[] = [];
   private visible = false;
   private animationFrame = 0;
   private readonly clip = new ClipSlot();
@@ -146,7 +147,8 @@ export class AtlasBodyElement extends HTMLElement {
         if (value !== null) this.applyParams(() => parseParamsAttribute(value));
         return;
       case 'pose':
-        if (value !== null) this.applyParams(() => presetPose(value, this.view?.body.params.names.joint ?? null));
+        if (value !== null)
+          this.applyParams(() => presetPose(value, this.view?.body.params.names.joint ?? null), true, true);
         return;
       case 'clip':
         void this.clip.show(value, this.view?.body ?? null, this.visible, this.failer);
@@ -192,6 +194,8 @@ export class AtlasBodyElement extends HTMLElement {
    * @throws Error before the body has loaded
    */
   async toBlob(type = 'image/png', quality?: number): Promise<Blob> {
+    // A still (its WebGL context given to another widget) gives the frame it keeps.
+    if (!this.view && this.frame.showingStill) return this.frame.toBlob(type, quality);
     if (!this.view) throw new Error('atlas-body: toBlob before the body has loaded (wait for the load event)');
     // Drawn and read in one task: a WebGPU canvas keeps its picture only until the task ends.
     this.draw(this.view);
@@ -206,7 +210,8 @@ export class AtlasBodyElement extends HTMLElement {
    */
   async exportGLB(options: SkinnedExportOptions = {}): Promise<Blob> {
     const view = this.view;
-    if (!view) throw new Error('atlas-body: exportGLB before the body has loaded (wait for the load event)');
+    const why = this.frame.showingStill ? 'of a still: click it or set its parameters first' : 'before the load event';
+    if (!view) throw new Error(`atlas-body: exportGLB ${why}`);
     return view.exportGlb(await WidgetRuntime.shared().kinematics(), options);
   }
 
@@ -229,7 +234,7 @@ export class AtlasBodyElement extends HTMLElement {
         if (!this.view && !this.loadedOnce)
           this.say(`Loading the body… ${(loaded / 1e6).toFixed(1)} of ${(total / 1e6).toFixed(1)} MB`, false);
       });
-      if (!this.gpuReady() && runtime.webglSlotsFull && !this.frame.showingStill)
+      if (runtime.stats().renderers === 0 && runtime.webglSlotsFull && !this.frame.showingStill)
         this.say('Waiting for a free 3D view on this page…', false);
       const level = readLevel(this, this.failer);
       const view = await WidgetView.create(this.frame.canvas, runtime, url, shared, level, this.slotHolder);
@@ -243,13 +248,11 @@ export class AtlasBodyElement extends HTMLElement {
       view.controls.addEventListener('change', () => this.scheduleDraw());
       // A clip (or any code holding the parameters) changes them between frames: draw then too.
       this.stopParams = view.body.params.onChange(() => this.scheduleDraw());
+      // What was set while there was no view, in order: the parameters, then any pose preset chosen.
       const waiting = this.pending;
       this.pending = null;
       if (waiting) this.trySet(waiting);
-      const params = this.getAttribute('params');
-      if (params !== null && !waiting) this.applyParams(() => parseParamsAttribute(params), false);
-      const pose = this.getAttribute('pose');
-      if (pose !== null && !waiting) this.applyParams(() => presetPose(pose, view.body.params.names.joint), false);
+      for (const read of this.poses.splice(0)) this.applyParams(read, false);
       const clip = this.getAttribute('clip');
       if (clip) void this.clip.show(clip, view.body, this.visible, this.failer);
       this.fit();
@@ -267,10 +270,6 @@ export class AtlasBodyElement extends HTMLElement {
     } catch (error) {
       this.fail(`The body could not be shown: ${message(error)}`, error);
     }
-  }
-
-  private gpuReady(): boolean {
-    return WidgetRuntime.shared().stats().renderers > 0;
   }
 
   private rebuild(): void {
@@ -320,8 +319,11 @@ export class AtlasBodyElement extends HTMLElement {
     this.scheduleDraw();
   }
 
-  /** Applies parameters read from an attribute (`params`, `pose`); they wait where the body is not there. */
-  private applyParams(read: () => BodyParams, announce = true): void {
+  /**
+   * Applies parameters read from an attribute (`params`, `pose`). Without a view they wait for it: kept
+   * as parameters, or, where `needsModel` (a pose preset needs the model's joint names), read again then.
+   */
+  private applyParams(read: () => BodyParams, announce = true, needsModel = false): void {
     let p: BodyParams;
     try {
       p = read();
@@ -330,7 +332,8 @@ export class AtlasBodyElement extends HTMLElement {
       return;
     }
     if (!this.view) {
-      this.pending = { ...(this.pending ?? {}), ...p };
+      if (needsModel) this.poses.push(read);
+      else this.pending = { ...(this.pending ?? {}), ...p };
       this.use();
       return;
     }

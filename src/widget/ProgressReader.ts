@@ -10,12 +10,25 @@ import type { ModelFileReader } from '../model/loadModel';
 export class ProgressReader {
   private loaded = 0;
   private total = 0;
+  private finished = false;
   private readonly followers = new Set<(loaded: number, total: number) => void>();
 
-  /** Reports progress to `follower` from now on (and at once, where some has been made). */
+  /**
+   * Reports progress to `follower` from now on (and at once, where some has been made), until
+   * {@link ProgressReader.finish}; after it, once.
+   */
   follow(follower: (loaded: number, total: number) => void): void {
-    this.followers.add(follower);
-    if (this.total > 0) follower(this.loaded, this.total);
+    if (this.total > 0) follower(Math.min(this.loaded, this.total), this.total);
+    if (!this.finished) this.followers.add(follower);
+  }
+
+  /**
+   * Forgets every follower: the load is over. Each holds its widget, which would otherwise stay in
+   * memory for the page's life after its removal.
+   */
+  finish(): void {
+    this.finished = true;
+    this.followers.clear();
   }
 
   /** Reads `url` with `fetch`, counting its bytes as they arrive. */

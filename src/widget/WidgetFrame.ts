@@ -75,14 +75,14 @@ export class WidgetFrame {
     this.status.setAttribute('role', failed ? 'alert' : 'status');
   }
 
-  /** The canvas's picture now as an image (draw first, in the same task: WebGPU keeps it only till then). */
+  /**
+   * The picture shown now as an image: the still where one is shown, else the canvas's (draw first, in
+   * the same task: WebGPU keeps it only till then).
+   */
   toBlob(type: string, quality?: number): Promise<Blob> {
+    const source = this.showingStill ? this.still : this.canvas;
     return new Promise((resolve, reject) =>
-      this.canvas.toBlob(
-        (b) => (b ? resolve(b) : reject(new Error('atlas-body: the canvas gave no image'))),
-        type,
-        quality,
-      ),
+      source.toBlob((b) => (b ? resolve(b) : reject(new Error('atlas-body: the canvas gave no image'))), type, quality),
     );
   }
 

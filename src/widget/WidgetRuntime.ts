@@ -98,7 +98,10 @@ export class WidgetRuntime {
       const loaded = this.loadShared(url, reader);
       entry = { loaded, reader };
       this.models.set(key, entry);
-      loaded.catch(() => this.models.delete(key));
+      loaded.then(
+        () => reader.finish(),
+        () => this.models.delete(key),
+      );
     }
     if (onProgress) entry.reader.follow(onProgress);
     return entry.loaded;

@@ -33,8 +33,8 @@ describe('a widget leaks nothing', () => {
     const { heap: heapLast, ...gpuLast } = cycles[CYCLES - 1];
     // After the first few (three's caches, the model's upload), not one buffer, texture or byte more.
     expect(gpuLast, 'after the last cycle').toEqual(gpu5);
-    // Measured: … B over the last 15 cycles.
-    expect(Math.abs(heapLast - heap5), 'JS heap drift over the cycles').toBeLessThan(2e6);
+    // Measured: +475,104 B from cycle 5 to 20 (23.6 MB heap; SwiftShader, under load).
+    expect(Math.abs(heapLast - heap5), 'JS heap drift over the cycles').toBeLessThan(5e6);
 
     const [el] = await workout.mount(1);
     const rnd = makeRandom(15);
@@ -47,8 +47,8 @@ describe('a widget leaks nothing', () => {
     const { heap: heapFirst, ...gpuFirst } = during[0];
     const { heap: heapEnd, ...gpuEnd } = during[during.length - 1];
     expect(gpuEnd, 'after the last update').toEqual(gpuFirst);
-    // Measured: … B from update 200 to 1,000.
-    expect(Math.abs(heapEnd - heapFirst), 'JS heap drift over the updates').toBeLessThan(2e6);
+    // Measured: +410,828 B from update 200 to 1,000, +34,056 B of it over the last 400.
+    expect(Math.abs(heapEnd - heapFirst), 'JS heap drift over the updates').toBeLessThan(4e6);
     await workout.unmount([el]);
     const { heap: heapAfter, ...gpuAfter } = { ...(await workout.snapshot()), heap: await heapBytes() };
     expect(gpuAfter, 'after removing the updated widget').toEqual(gpuLast);

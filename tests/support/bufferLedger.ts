@@ -54,6 +54,7 @@ export class BufferLedger {
   private readonly live = new Map<GPUBuffer, number>();
   private readonly liveTextures = new Map<GPUTexture, number>();
   private readonly restore: () => void;
+  private readonly problems = new Set<string>();
 
   /** Starts counting the buffers and textures `device` creates from now on. */
   constructor(device: GPUDevice) {
@@ -71,7 +72,14 @@ export class BufferLedger {
     const createTexture = device.createTexture.bind(device);
     device.createTexture = (descriptor: GPUTextureDescriptor): GPUTexture => {
       const texture = createTexture(descriptor);
-      this.liveTextures.set(texture, textureBytes(descriptor));
+      // Thrown inside three.js, an error would stall the renderer silently: kept, and thrown by the reader.
+      let bytes = Number.NaN;
+      try {
+        bytes = textureBytes(descriptor);
+      } catch (error) {
+        this.problems.add(String(error));
+      }
+      this.liveTextures.set(texture, bytes);
       const destroy = texture.destroy.bind(texture);
       texture.destroy = () => {
         this.liveTextures.delete(texture);
@@ -102,8 +110,12 @@ export class BufferLedger {
     return this.liveTextures.size;
   }
 
-  /** Their bytes summed ({@link textureBytes}). */
+  /**
+   * Their bytes summed ({@link textureBytes}).
+   * @throws Error naming a texture format the ledger could not size
+   */
   get textureBytes(): number {
+    if (this.problems.size) throw new Error([...this.problems].join('; '));
     let sum = 0;
     for (const size of this.liveTextures.values()) sum += size;
     return sum;

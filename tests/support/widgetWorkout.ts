@@ -5,7 +5,7 @@
  * holds (a {@link BufferLedger} on it) and the wasm module's memory.
  */
 import type { BodyParams } from '../../src/model/BodyParameters';
-import type { AtlasBodyElement } from '../../src/widget/index';
+import { type AtlasBodyElement, defineAtlasBody } from '../../src/widget/index';
 import { WidgetRuntime } from '../../src/widget/WidgetRuntime';
 import { BufferLedger } from './bufferLedger';
 
@@ -37,6 +37,7 @@ export class WidgetWorkout {
    * @throws Error where the browser has no WebGPU (the figures are the shared device's)
    */
   static async start(): Promise<WidgetWorkout> {
+    defineAtlasBody();
     const gpu = await WidgetRuntime.shared().gpu();
     if (!gpu) throw new Error('widgetWorkout: no WebGPU device (the figures are of the shared device)');
     return new WidgetWorkout(gpu.device, new BufferLedger(gpu.device));
