@@ -100,7 +100,7 @@ describe('<atlas-body> on WebGL with more widgets in view than contexts', () => 
     for (const i of stills) {
       expect(settled[i].live).toBe(false);
       expect(settled[i].status).toMatch(/^A still: this page has more bodies in view than 3D views/);
-      // The body's last frame, not a blank: measured 7,243 and 7,549 drawn pixels of the still's 203×260.
+      // The body's last frame, not a blank: measured 7,243 and 7,549 drawn pixels of a still about 195×260 px.
       expect(settled[i].inked).toBeGreaterThan(700);
     }
     // A click on a still brings it back; the least recently used live widget becomes the still.
