@@ -289,7 +289,7 @@ export class AtlasBodyElement extends HTMLElement {
   private yieldWebglSlot(): boolean {
     if (this.view?.backend !== 'webgl') return false;
     this.teardown();
-    this.say('A still: this page has more bodies in view than 3D views. Click it to turn it again.', false);
+    this.say('A still (more bodies in view than 3D views): click to turn it', false);
     return true;
   }
 

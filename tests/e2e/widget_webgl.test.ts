@@ -99,7 +99,7 @@ describe('<atlas-body> on WebGL with more widgets in view than contexts', () => 
     expect(stills).toHaveLength(2);
     for (const i of stills) {
       expect(settled[i].live).toBe(false);
-      expect(settled[i].status).toMatch(/^A still: this page has more bodies in view than 3D views/);
+      expect(settled[i].status).toBe('A still (more bodies in view than 3D views): click to turn it');
       // The body's last frame, not a blank: measured 7,243 and 7,549 drawn pixels of a still about 195×260 px.
       expect(settled[i].inked).toBeGreaterThan(700);
     }
