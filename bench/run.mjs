@@ -58,10 +58,12 @@ try {
   if (outcome.ok && (!wanted || wanted.includes('viewer'))) {
     outcome.result.suites.push(await benchViewer(context, server.resolvedUrls.local[0], profile));
   }
-  // <atlas-body> on a page of its own (bench/widgetSuite.mjs); --cycles=N --updates=N for a quick look.
+  // <atlas-body> on a page of its own (bench/widgetSuite.mjs); --cycles=N --updates=N for a quick look,
+  // --widget-only=frames|cycles|updates for one part.
   if (outcome.ok && (!wanted || wanted.includes('widget'))) {
     const count = (name) => Number(process.argv.find((a) => a.startsWith(`--${name}=`))?.split('=')[1]) || undefined;
-    const options = { cycles: count('cycles'), updates: count('updates') };
+    const only = process.argv.find((a) => a.startsWith('--widget-only='))?.split('=')[1];
+    const options = { cycles: count('cycles'), updates: count('updates'), only };
     outcome.result.suites.push(await benchWidget(context, server.resolvedUrls.local[0], options));
   }
 } finally {

@@ -26,10 +26,10 @@ const median = (values) => {
 /**
  * Runs the suite on a fresh page of `context`.
  * @param url the dev server's root URL
- * @param options `cycles`, `updates` (fewer for a quick look)
+ * @param options `cycles`, `updates` (fewer for a quick look); `only`: `frames`, `cycles` or `updates`, one part
  * @returns {Promise<import('./types').BenchSuite>}
  */
-export async function benchWidget(context, url, { cycles = CYCLES, updates = UPDATES } = {}) {
+export async function benchWidget(context, url, { cycles = CYCLES, updates = UPDATES, only } = {}) {
   const page = await context.newPage();
   // Twenty 160×200 widgets in three rows, all within the viewport (a widget out of view does not draw).
   await page.setViewportSize({ width: 1280, height: 800 });
@@ -62,69 +62,77 @@ export async function benchWidget(context, url, { cycles = CYCLES, updates = UPD
     const empty = await sample();
     const held = {};
     const times = {};
-    for (const n of COUNTS) {
-      await page.evaluate((k) => window.atlasWidgetBench.mount(k), n);
-      held[n] = await sample();
-      console.log(`widget suite: ${n} widgets hold`, JSON.stringify(held[n]));
-      for (const which of ['one', 'all']) {
-        times[`${n} ${which}`] = median(
-          await page.evaluate(([w, r]) => window.atlasWidgetBench.timeChanges(w, r), [which, RUNS]),
-        );
-        console.log(`widget suite: ${n} widgets, ${which} changing: ${times[`${n} ${which}`].toFixed(1)} ms`);
+    if (!only || only === 'frames') {
+      for (const n of COUNTS) {
+        await page.evaluate((k) => window.atlasWidgetBench.mount(k), n);
+        held[n] = await sample();
+        console.log(`widget suite: ${n} widgets hold`, JSON.stringify(held[n]));
+        for (const which of ['one', 'all']) {
+          times[`${n} ${which}`] = median(
+            await page.evaluate(([w, r]) => window.atlasWidgetBench.timeChanges(w, r), [which, RUNS]),
+          );
+          console.log(`widget suite: ${n} widgets, ${which} changing: ${times[`${n} ${which}`].toFixed(1)} ms`);
+        }
       }
+      await page.evaluate(() => window.atlasWidgetBench.unmountAll());
+      for (const n of COUNTS) {
+        rows.push({ label: `${n} widgets, one changes: change to frame`, medianMs: times[`${n} one`], runs: RUNS });
+        rows.push({ label: `${n} widgets, all change: change to frame`, medianMs: times[`${n} all`], runs: RUNS });
+      }
+      for (const n of COUNTS.slice(1)) {
+        fact(`${n} widgets / 1, one changes`, times[`${n} one`] / times['1 one'], '×');
+        fact(`${n} widgets / 1, all change`, times[`${n} all`] / times['1 all'], '×');
+      }
+      const last = COUNTS[COUNTS.length - 1];
+      const per = (key) => (held[last][key] - held[1][key]) / (last - 1);
+      fact(
+        'first widget: GPU buffer + texture bytes',
+        held[1].bufferBytes + held[1].textureBytes - empty.bufferBytes - empty.textureBytes,
+        'B',
+      );
+      fact('first widget: JS heap', held[1].heap - empty.heap, 'B');
+      fact(`each extra widget (1 → ${last}): GPU buffers`, per('buffers'), 'bufs');
+      fact(`each extra widget (1 → ${last}): GPU buffer bytes`, per('bufferBytes'), 'B');
+      fact(`each extra widget (1 → ${last}): GPU textures`, per('textures'), 'texs');
+      fact(`each extra widget (1 → ${last}): GPU texture bytes`, per('textureBytes'), 'B');
+      fact(`each extra widget (1 → ${last}): JS heap`, per('heap'), 'B');
     }
-    await page.evaluate(() => window.atlasWidgetBench.unmountAll());
-    const byCycle = [];
-    let started = performance.now();
-    for (let c = 0; c < cycles; c += CYCLE_STEP) {
-      await page.evaluate((n) => window.atlasWidgetBench.cycles(n), Math.min(CYCLE_STEP, cycles - c));
-      byCycle.push(await sample());
-      console.log(`widget suite: after ${c + CYCLE_STEP} cycles`, JSON.stringify(byCycle.at(-1)));
+    if (!only || only === 'cycles') {
+      const byCycle = [];
+      const started = performance.now();
+      for (let c = 0; c < cycles; c += CYCLE_STEP) {
+        await page.evaluate((n) => window.atlasWidgetBench.cycles(n), Math.min(CYCLE_STEP, cycles - c));
+        byCycle.push(await sample());
+        console.log(`widget suite: after ${c + CYCLE_STEP} cycles`, JSON.stringify(byCycle.at(-1)));
+      }
+      rows.push({
+        label: 'widget added, loaded, drawn, removed',
+        medianMs: (performance.now() - started) / cycles,
+        runs: cycles,
+      });
+      resourceFacts(`after ${CYCLE_STEP} cycles`, byCycle[0]);
+      resourceFacts(`after ${cycles} cycles`, byCycle[byCycle.length - 1]);
+      fact(`JS heap, cycle ${CYCLE_STEP} to ${cycles}`, byCycle[byCycle.length - 1].heap - byCycle[0].heap, 'B');
     }
-    rows.push({
-      label: 'widget added, loaded, drawn, removed',
-      medianMs: (performance.now() - started) / cycles,
-      runs: cycles,
-    });
-    resourceFacts(`after ${CYCLE_STEP} cycles`, byCycle[0]);
-    resourceFacts(`after ${cycles} cycles`, byCycle[byCycle.length - 1]);
-    fact(`JS heap, cycle ${CYCLE_STEP} to ${cycles}`, byCycle[byCycle.length - 1].heap - byCycle[0].heap, 'B');
-
-    await page.evaluate(() => window.atlasWidgetBench.mount(1));
-    const byUpdate = [];
-    started = performance.now();
-    for (let u = 0; u < updates; u += UPDATE_STEP) {
-      await page.evaluate((n) => window.atlasWidgetBench.updates(n), Math.min(UPDATE_STEP, updates - u));
-      byUpdate.push(await sample());
-      console.log(`widget suite: after ${u + UPDATE_STEP} updates`, JSON.stringify(byUpdate.at(-1)));
+    if (!only || only === 'updates') {
+      await page.evaluate(() => window.atlasWidgetBench.mount(1));
+      const byUpdate = [];
+      const started = performance.now();
+      for (let u = 0; u < updates; u += UPDATE_STEP) {
+        await page.evaluate((n) => window.atlasWidgetBench.updates(n), Math.min(UPDATE_STEP, updates - u));
+        byUpdate.push(await sample());
+        console.log(`widget suite: after ${u + UPDATE_STEP} updates`, JSON.stringify(byUpdate.at(-1)));
+      }
+      rows.push({
+        label: 'one update, set to drawn',
+        medianMs: (performance.now() - started) / updates,
+        runs: updates,
+      });
+      resourceFacts(`after ${UPDATE_STEP} updates`, byUpdate[0]);
+      resourceFacts(`after ${updates} updates`, byUpdate[byUpdate.length - 1]);
+      fact(`JS heap, update ${UPDATE_STEP} to ${updates}`, byUpdate[byUpdate.length - 1].heap - byUpdate[0].heap, 'B');
+      await page.evaluate(() => window.atlasWidgetBench.unmountAll());
     }
-    rows.push({ label: 'one update, set to drawn', medianMs: (performance.now() - started) / updates, runs: updates });
-    resourceFacts(`after ${UPDATE_STEP} updates`, byUpdate[0]);
-    resourceFacts(`after ${updates} updates`, byUpdate[byUpdate.length - 1]);
-    fact(`JS heap, update ${UPDATE_STEP} to ${updates}`, byUpdate[byUpdate.length - 1].heap - byUpdate[0].heap, 'B');
-    await page.evaluate(() => window.atlasWidgetBench.unmountAll());
-
-    for (const n of COUNTS) {
-      rows.push({ label: `${n} widgets, one changes: change to frame`, medianMs: times[`${n} one`], runs: RUNS });
-      rows.push({ label: `${n} widgets, all change: change to frame`, medianMs: times[`${n} all`], runs: RUNS });
-    }
-    for (const n of COUNTS.slice(1)) {
-      fact(`${n} widgets / 1, one changes`, times[`${n} one`] / times['1 one'], '×');
-      fact(`${n} widgets / 1, all change`, times[`${n} all`] / times['1 all'], '×');
-    }
-    const last = COUNTS[COUNTS.length - 1];
-    const per = (key) => (held[last][key] - held[1][key]) / (last - 1);
-    fact(
-      'first widget: GPU buffer + texture bytes',
-      held[1].bufferBytes + held[1].textureBytes - empty.bufferBytes - empty.textureBytes,
-      'B',
-    );
-    fact('first widget: JS heap', held[1].heap - empty.heap, 'B');
-    fact(`each extra widget (1 → ${last}): GPU buffers`, per('buffers'), 'bufs');
-    fact(`each extra widget (1 → ${last}): GPU buffer bytes`, per('bufferBytes'), 'B');
-    fact(`each extra widget (1 → ${last}): GPU textures`, per('textures'), 'texs');
-    fact(`each extra widget (1 → ${last}): GPU texture bytes`, per('textureBytes'), 'B');
-    fact(`each extra widget (1 → ${last}): JS heap`, per('heap'), 'B');
     return {
       name: 'widget',
       method:

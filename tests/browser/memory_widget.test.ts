@@ -33,7 +33,7 @@ describe('a widget leaks nothing', () => {
     const { heap: heapLast, ...gpuLast } = cycles[CYCLES - 1];
     // After the first few (three's caches, the model's upload), not one buffer, texture or byte more.
     expect(gpuLast, 'after the last cycle').toEqual(gpu5);
-    // Measured: +475,104 B from cycle 5 to 20 (23.6 MB heap; SwiftShader, under load).
+    // Measured: +386,496 B from cycle 5 to 20 (of 24.4 MB; SwiftShader, under load).
     expect(Math.abs(heapLast - heap5), 'JS heap drift over the cycles').toBeLessThan(5e6);
 
     const [el] = await workout.mount(1);
@@ -47,7 +47,7 @@ describe('a widget leaks nothing', () => {
     const { heap: heapFirst, ...gpuFirst } = during[0];
     const { heap: heapEnd, ...gpuEnd } = during[during.length - 1];
     expect(gpuEnd, 'after the last update').toEqual(gpuFirst);
-    // Measured: +410,828 B from update 200 to 1,000, +34,056 B of it over the last 400.
+    // Measured: +410,644 B from update 200 to 1,000, +35,516 B of it over the last 400.
     expect(Math.abs(heapEnd - heapFirst), 'JS heap drift over the updates').toBeLessThan(4e6);
     await workout.unmount([el]);
     const { heap: heapAfter, ...gpuAfter } = { ...(await workout.snapshot()), heap: await heapBytes() };
